@@ -1,0 +1,229 @@
+/**
+ * The controller of paper §4.1: sensor inputs → a CPG layer → one tanh output per actuator.
+ *
+ * The CPG is a continuous-time recurrent neural network (Beer's CTRNN, the Wilson–Cowan-style
+ * rate model the paper cites) of N fully interconnected neurons:
+ *
+ *   τ_i dy_i/dt = −y_i + Σ_j W_ij σ(y_j + θ_j) + Σ_k U_ik in_k,      σ(x) = 1 / (1 + e^−x)
+ *   out_m = tanh(Σ_i V_mi σ(y_i + θ_i) + b_m)
+ *
+ * integrated by forward Euler with the physics time step. With N = 0 ("reflexes only") the
+ * inputs drive the outputs directly: out_m = tanh(Σ_k U_mk in_k + b_m).
+ *
+ * Genes are the parameters in physical units except the time constants, kept as ln τ so that
+ * one mutation step size suits every τ. Layout (N > 0): W (N×N, row i = into neuron i), θ (N),
+ * ln τ (N), U (N×inputs), V (outputs×N), b (outputs). Layout (N = 0): U (outputs×inputs), b.
+ */
+
+export type CpgSize = 0 | 2 | 3 | 4;
+export const CPG_SIZES: readonly CpgSize[] = [0, 2, 3, 4];
+
+export interface NetworkShape {
+  inputs: number;
+  outputs: number;
+  neurons: CpgSize;
+}
+
+/** Where each parameter group lives in the genome. */
+export interface GeneLayout {
+  weights: GeneRange;
+  biases: GeneRange;
+  logTau: GeneRange;
+  inputWeights: GeneRange;
+  outputWeights: GeneRange;
+  outputBiases: GeneRange;
+  size: number;
+}
+export interface GeneRange {
+  offset: number;
+  length: number;
+}
+
+export function geneLayout({ inputs, outputs, neurons: n }: NetworkShape): GeneLayout {
+  let offset = 0;
+  const take = (length: number): GeneRange => {
+    const range = { offset, length };
+    offset += length;
+    return range;
+  };
+  const weights = take(n * n);
+  const biases = take(n);
+  const logTau = take(n);
+  const inputWeights = take(n > 0 ? n * inputs : outputs * inputs);
+  const outputWeights = take(n * outputs);
+  const outputBiases = take(outputs);
+  return { weights, biases, logTau, inputWeights, outputWeights, outputBiases, size: offset };
+}
+
+export function parameterCount(shape: NetworkShape): number {
+  return geneLayout(shape).size;
+}
+
+/** Bounds and mutation scales per parameter group (physical units; τ in seconds). */
+export const GENE_LIMITS = {
+  weight: { bound: 16, scale: 2 },
+  bias: { bound: 32, scale: 2 },
+  /** τ from 20 ms (≥ 4 physics steps of 5 ms, so Euler stays stable) to 2 s. */
+  tau: { min: 0.02, max: 2, logScale: 0.3 },
+  inputWeight: { bound: 8, scale: 1 },
+  outputWeight: { bound: 8, scale: 1 },
+  outputBias: { bound: 4, scale: 0.5 },
+} as const;
+
+/** Per-gene lower/upper bounds and mutation scales for the evolution strategy. */
+export function geneBounds(shape: NetworkShape): { lower: Float32Array; upper: Float32Array; scales: Float32Array } {
+  const layout = geneLayout(shape);
+  const lower = new Float32Array(layout.size);
+  const upper = new Float32Array(layout.size);
+  const scales = new Float32Array(layout.size);
+  const fill = (r: GeneRange, lo: number, hi: number, scale: number) => {
+    lower.fill(lo, r.offset, r.offset + r.length);
+    upper.fill(hi, r.offset, r.offset + r.length);
+    scales.fill(scale, r.offset, r.offset + r.length);
+  };
+  const L = GENE_LIMITS;
+  fill(layout.weights, -L.weight.bound, L.weight.bound, L.weight.scale);
+  fill(layout.biases, -L.bias.bound, L.bias.bound, L.bias.scale);
+  fill(layout.logTau, Math.log(L.tau.min), Math.log(L.tau.max), L.tau.logScale);
+  fill(layout.inputWeights, -L.inputWeight.bound, L.inputWeight.bound, L.inputWeight.scale);
+  fill(layout.outputWeights, -L.outputWeight.bound, L.outputWeight.bound, L.outputWeight.scale);
+  fill(layout.outputBiases, -L.outputBias.bound, L.outputBias.bound, L.outputBias.scale);
+  return { lower, upper, scales };
+}
+
+const sigmoid = (x: number) => 1 / (1 + Math.exp(-x));
+
+/**
+ * A decoded network with its state. `step` allocates nothing; call `reset` between episodes.
+ */
+export class Network {
+  readonly shape: NetworkShape;
+  /** Current CPG neuron outputs σ(y + θ), for plots. */
+  readonly neuronOutputs: Float64Array;
+  /** Current outputs in [−1, 1]. */
+  readonly outputs: Float64Array;
+  private readonly w: Float64Array;
+  private readonly theta: Float64Array;
+  private readonly invTau: Float64Array;
+  private readonly u: Float64Array;
+  private readonly v: Float64Array;
+  private readonly b: Float64Array;
+  private readonly y: Float64Array;
+  private readonly drive: Float64Array;
+
+  constructor(shape: NetworkShape, genome: ArrayLike<number>) {
+    const layout = geneLayout(shape);
+    if (genome.length !== layout.size) {
+      throw new Error(`genome has ${genome.length} genes; a network with ${shape.inputs} inputs, ${shape.neurons} CPG neurons and ${shape.outputs} outputs needs ${layout.size}`);
+    }
+    this.shape = shape;
+    const slice = (r: GeneRange) => Float64Array.from({ length: r.length }, (_, i) => genome[r.offset + i]);
+    this.w = slice(layout.weights);
+    this.theta = slice(layout.biases);
+    this.invTau = slice(layout.logTau).map((g) => 1 / Math.exp(g));
+    this.u = slice(layout.inputWeights);
+    this.v = slice(layout.outputWeights);
+    this.b = slice(layout.outputBiases);
+    this.y = new Float64Array(shape.neurons);
+    this.drive = new Float64Array(shape.neurons);
+    this.neuronOutputs = new Float64Array(shape.neurons);
+    this.outputs = new Float64Array(shape.outputs);
+    this.reset();
+  }
+
+  /**
+   * Initial neuron states: small, distinct values, so that a CPG whose equilibrium sits at
+   * y = 0 (as center-crossing puts it) is not started exactly there.
+   */
+  reset(): void {
+    for (let i = 0; i < this.y.length; i++) this.y[i] = 0.1 * (i + 1);
+    this.refreshNeuronOutputs();
+    this.outputs.fill(0);
+  }
+
+  /** Advances the CPG by `dt` seconds under `inputs` and recomputes the outputs. */
+  step(inputs: ArrayLike<number>, dt: number): Float64Array {
+    const { inputs: nIn, outputs: nOut, neurons: n } = this.shape;
+    const { w, u, v, b, y, drive, neuronOutputs: s, outputs } = this;
+    if (n === 0) {
+      for (let m = 0; m < nOut; m++) {
+        let a = b[m];
+        for (let k = 0; k < nIn; k++) a += u[m * nIn + k] * inputs[k];
+        outputs[m] = Math.tanh(a);
+      }
+      return outputs;
+    }
+    for (let i = 0; i < n; i++) {
+      let a = -y[i];
+      for (let j = 0; j < n; j++) a += w[i * n + j] * s[j];
+      for (let k = 0; k < nIn; k++) a += u[i * nIn + k] * inputs[k];
+      drive[i] = a;
+    }
+    for (let i = 0; i < n; i++) y[i] += dt * this.invTau[i] * drive[i];
+    this.refreshNeuronOutputs();
+    for (let m = 0; m < nOut; m++) {
+      let a = b[m];
+      for (let i = 0; i < n; i++) a += v[m * n + i] * s[i];
+      outputs[m] = Math.tanh(a);
+    }
+    return outputs;
+  }
+
+  private refreshNeuronOutputs(): void {
+    for (let i = 0; i < this.y.length; i++) this.neuronOutputs[i] = sigmoid(this.y[i] + this.theta[i]);
+  }
+}
+
+/** Center-crossing biases (Mathayomchan & Beer 2002): θ_i = −½ Σ_j W_ij. */
+export function centerCrossingBiases(weights: ArrayLike<number>, n: number): Float64Array {
+  const theta = new Float64Array(n);
+  for (let i = 0; i < n; i++) {
+    let sum = 0;
+    for (let j = 0; j < n; j++) sum += weights[i * n + j];
+    theta[i] = -sum / 2;
+  }
+  return theta;
+}
+
+export interface Oscillation {
+  oscillates: boolean;
+  /** Peak-to-peak of the first neuron's output σ(y + θ) after the transient, in [0, 1]. */
+  amplitude: number;
+  /** Mean period in seconds, NaN when fewer than two cycles were seen. */
+  period: number;
+  cycles: number;
+}
+
+/**
+ * Runs the CPG alone (zero inputs) for `seconds` and measures the first neuron's rhythm over
+ * the second half. A CPG counts as oscillating with an amplitude ≥ `minAmplitude` and at least
+ * three cycles.
+ */
+export function measureOscillation(
+  shape: NetworkShape,
+  genome: ArrayLike<number>,
+  { dt = 0.005, seconds = 20, minAmplitude = 0.1 } = {},
+): Oscillation {
+  if (shape.neurons === 0) return { oscillates: false, amplitude: 0, period: NaN, cycles: 0 };
+  const net = new Network(shape, genome);
+  const zero = new Float64Array(shape.inputs);
+  const steps = Math.round(seconds / dt);
+  const trace = new Float64Array(steps - Math.floor(steps / 2));
+  for (let t = 0; t < steps; t++) {
+    net.step(zero, dt);
+    if (t >= steps - trace.length) trace[t - (steps - trace.length)] = net.neuronOutputs[0];
+  }
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (const x of trace) {
+    lo = Math.min(lo, x);
+    hi = Math.max(hi, x);
+  }
+  const amplitude = hi - lo;
+  const mid = (hi + lo) / 2;
+  const crossings: number[] = [];
+  for (let t = 1; t < trace.length; t++) if (trace[t - 1] < mid && trace[t] >= mid) crossings.push(t);
+  const cycles = Math.max(0, crossings.length - 1);
+  const period = cycles > 0 ? ((crossings[crossings.length - 1] - crossings[0]) / cycles) * dt : NaN;
+  return { oscillates: amplitude >= minAmplitude && cycles >= 3, amplitude, period, cycles };
+}

@@ -1,0 +1,232 @@
+/**
+ * Every setting of a run, in one schema that the CLI flags, the sliders and the genome URL
+ * share: each numeric setting has a range and a description, and `validateSettings` refuses a
+ * value outside it with a message that names the setting and its allowed range.
+ */
+import { CPG_SIZES, type CpgSize } from './network.ts';
+import { COMMANDS, DEFAULT_FITNESS, type Command, type FitnessSettings, type StepRule } from './fitness.ts';
+
+export type InitMode = 'center-crossing' | 'random';
+export type StepSizeRule = 'bounded' | 'paper';
+
+export interface EpisodeSettings {
+  /** Episode length (s). */
+  seconds: number;
+  /** After the first fall, the episode goes on this long, then ends (s). */
+  fallGrace: number;
+}
+
+export interface ControllerSettings {
+  neurons: CpgSize;
+  init: InitMode;
+  /** Period (s) of the initial CPGs. */
+  cpgPeriod: number;
+  /** Skip the physics for genomes whose CPG does not oscillate (paper §5). */
+  eligibility: boolean;
+}
+
+export interface EvolutionSettings {
+  /** μ; 0 means the character's default (paper: 100 monoped and biped, 250 quadruped). */
+  populationSize: number;
+  tournamentSize: number;
+  childrenPerParent: number;
+  mutationProbability: number;
+  initialStepSize: number;
+  minStepSize: number;
+  maxStepSize: number;
+  stepSizeRule: StepSizeRule;
+  /** Re-expand σ to its initial value after this many generations without a new best (0 = never). */
+  restartAfter: number;
+  maxGenerations: number;
+  stallWindow: number;
+}
+
+export interface Settings {
+  character: string;
+  seed: number;
+  controller: ControllerSettings;
+  episode: EpisodeSettings;
+  fitness: FitnessSettings;
+  evolution: EvolutionSettings;
+}
+
+export const DEFAULT_SETTINGS: Settings = {
+  character: 'monoped',
+  seed: 1,
+  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true },
+  episode: { seconds: 10, fallGrace: 0.5 },
+  fitness: { ...DEFAULT_FITNESS },
+  evolution: {
+    populationSize: 0,
+    tournamentSize: 5,
+    childrenPerParent: 2,
+    mutationProbability: 0.1,
+    initialStepSize: 0.1,
+    minStepSize: 0.05,
+    maxStepSize: 1,
+    stepSizeRule: 'bounded',
+    restartAfter: 25,
+    maxGenerations: 100,
+    stallWindow: 20,
+  },
+};
+
+type Section = 'controller' | 'episode' | 'fitness' | 'evolution';
+
+interface NumberSpec {
+  kind: 'number';
+  section: Section | null;
+  key: string;
+  min: number;
+  max: number;
+  integer?: boolean;
+  /** Whether it changes what an episode computes (and so belongs in the genome URL). */
+  episode?: boolean;
+  help: string;
+}
+interface ChoiceSpec {
+  kind: 'choice';
+  section: Section | null;
+  key: string;
+  choices: readonly (string | number)[];
+  episode?: boolean;
+  help: string;
+}
+interface FlagSpec {
+  kind: 'flag';
+  section: Section;
+  key: string;
+  episode?: boolean;
+  help: string;
+}
+export type SettingSpec = NumberSpec | ChoiceSpec | FlagSpec;
+
+/** The schema, keyed by the name a person uses (a CLI flag without dashes, a slider label). */
+export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
+  seed: { kind: 'number', section: null, key: 'seed', min: 0, max: 2 ** 32 - 1, integer: true, help: 'seed of the evolution strategy' },
+  neurons: { kind: 'choice', section: 'controller', key: 'neurons', choices: CPG_SIZES, episode: true, help: 'CPG neurons (0 = reflexes only)' },
+  init: { kind: 'choice', section: 'controller', key: 'init', choices: ['center-crossing', 'random'], help: 'initial genomes' },
+  'cpg-period': { kind: 'number', section: 'controller', key: 'cpgPeriod', min: 0.1, max: 4, help: 'period of the initial CPGs (s)' },
+  eligibility: { kind: 'flag', section: 'controller', key: 'eligibility', help: 'skip genomes whose CPG does not oscillate' },
+  seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },
+  'fall-grace': { kind: 'number', section: 'episode', key: 'fallGrace', min: 0, max: 10, episode: true, help: 'time an episode goes on after a fall (s)' },
+  command: { kind: 'choice', section: 'fitness', key: 'command', choices: COMMANDS, episode: true, help: 'what the target does' },
+  speed: { kind: 'number', section: 'fitness', key: 'speed', min: 0, max: 5, episode: true, help: 'target speed v (m/s)' },
+  radius: { kind: 'number', section: 'fitness', key: 'radius', min: 0, max: 5, episode: true, help: 'target radius r (m)' },
+  eta: { kind: 'number', section: 'fitness', key: 'eta', min: 0, max: 10, episode: true, help: 'energy weight η' },
+  'max-steps': { kind: 'number', section: 'fitness', key: 'maxSteps', min: 1, max: 1000, integer: true, episode: true, help: 'step cap s_max' },
+  'turn-radius': { kind: 'number', section: 'fitness', key: 'turnRadius', min: 0.5, max: 100, episode: true, help: 'radius of the turning arc (m)' },
+  'step-rule': { kind: 'choice', section: 'fitness', key: 'stepRule', choices: ['debounced', 'paper'], episode: true, help: 'how steps are counted' },
+  'min-contact-time': { kind: 'number', section: 'fitness', key: 'minContactTime', min: 0, max: 1, episode: true, help: 'debounce time of foot contact (s)' },
+  'contact-threshold': { kind: 'number', section: 'fitness', key: 'contactThreshold', min: 0, max: 1, episode: true, help: 'foot contact force as a fraction of body weight' },
+  'fall-factor': { kind: 'number', section: 'fitness', key: 'fallFactor', min: 0, max: 1, episode: true, help: 'score multiplier after a fall (1 = paper)' },
+  population: { kind: 'number', section: 'evolution', key: 'populationSize', min: 0, max: 10000, integer: true, help: 'population size μ (0 = the character default)' },
+  'tournament-size': { kind: 'number', section: 'evolution', key: 'tournamentSize', min: 1, max: 100, integer: true, help: 'tournament size' },
+  'children-per-parent': { kind: 'number', section: 'evolution', key: 'childrenPerParent', min: 1, max: 20, integer: true, help: 'children per parent' },
+  'mutation-probability': { kind: 'number', section: 'evolution', key: 'mutationProbability', min: 0, max: 1, help: 'probability that a gene mutates' },
+  'step-size': { kind: 'number', section: 'evolution', key: 'initialStepSize', min: 1e-6, max: 10, help: 'initial mutation step size σ' },
+  'min-step-size': { kind: 'number', section: 'evolution', key: 'minStepSize', min: 0, max: 10, help: 'lower bound on σ' },
+  'max-step-size': { kind: 'number', section: 'evolution', key: 'maxStepSize', min: 1e-6, max: 100, help: 'upper bound on σ' },
+  'step-size-rule': { kind: 'choice', section: 'evolution', key: 'stepSizeRule', choices: ['bounded', 'paper'], help: '1/5 rule within bounds, or the literal rule' },
+  'restart-after': { kind: 'number', section: 'evolution', key: 'restartAfter', min: 0, max: 100000, integer: true, help: 'generations without progress before σ is re-expanded (0 = never)' },
+  generations: { kind: 'number', section: 'evolution', key: 'maxGenerations', min: 1, max: 1000000, integer: true, help: 'generation cap' },
+  'stall-window': { kind: 'number', section: 'evolution', key: 'stallWindow', min: 2, max: 10000, integer: true, help: 'window of the running mean that detects a stall' },
+};
+
+export type Result<T> = { ok: true; value: T } | { ok: false; error: string };
+
+function sectionOf(s: Settings, section: Section | null): Record<string, unknown> {
+  return (section ? s[section] : s) as unknown as Record<string, unknown>;
+}
+
+/** Reads a setting by its schema name. */
+export function getSetting(s: Settings, name: string): unknown {
+  const spec = SETTINGS_SCHEMA[name];
+  return sectionOf(s, spec.section)[spec.key];
+}
+
+/** Checks one value against its spec; returns the typed value or a readable reason. */
+export function checkSetting(name: string, value: unknown): Result<string | number | boolean> {
+  const spec = SETTINGS_SCHEMA[name];
+  if (!spec) return { ok: false, error: `unknown setting '${name}'` };
+  switch (spec.kind) {
+    case 'number': {
+      const v = typeof value === 'string' && value.trim() !== '' ? Number(value) : value;
+      const range = `${spec.integer ? 'an integer' : 'a number'} from ${spec.min} to ${spec.max}`;
+      if (typeof v !== 'number' || !Number.isFinite(v)) return { ok: false, error: `${name} must be ${range}; got ${JSON.stringify(value)}` };
+      if (spec.integer && !Number.isInteger(v)) return { ok: false, error: `${name} must be ${range}; got ${v}` };
+      if (v < spec.min || v > spec.max) return { ok: false, error: `${name} must be ${range}; got ${v}` };
+      return { ok: true, value: v };
+    }
+    case 'choice': {
+      const match = spec.choices.find((c) => c === value || String(c) === String(value));
+      if (match === undefined) return { ok: false, error: `${name} must be one of ${spec.choices.join(', ')}; got ${JSON.stringify(value)}` };
+      return { ok: true, value: match };
+    }
+    case 'flag': {
+      if (value === true || value === 'true' || value === 1 || value === '1') return { ok: true, value: true };
+      if (value === false || value === 'false' || value === 0 || value === '0') return { ok: true, value: false };
+      return { ok: false, error: `${name} must be true or false; got ${JSON.stringify(value)}` };
+    }
+  }
+}
+
+/** A copy of `base` with one setting changed, or the reason it cannot be. */
+export function withSetting(base: Settings, name: string, value: unknown): Result<Settings> {
+  const checked = checkSetting(name, value);
+  if (!checked.ok) return checked;
+  const spec = SETTINGS_SCHEMA[name];
+  const next = cloneSettings(base);
+  sectionOf(next, spec.section)[spec.key] = checked.value;
+  const whole = validateSettings(next);
+  return whole.ok ? { ok: true, value: next } : whole;
+}
+
+export function cloneSettings(s: Settings): Settings {
+  return {
+    character: s.character,
+    seed: s.seed,
+    controller: { ...s.controller },
+    episode: { ...s.episode },
+    fitness: { ...s.fitness },
+    evolution: { ...s.evolution },
+  };
+}
+
+/**
+ * Validates a whole settings object of unknown origin (a run file, the URL, a slider store):
+ * every field present, typed and in range, and the cross-field rules hold.
+ */
+export function validateSettings(input: unknown, knownCharacters?: readonly string[]): Result<Settings> {
+  if (typeof input !== 'object' || input === null) return { ok: false, error: 'settings must be an object' };
+  const raw = input as Record<string, unknown>;
+  if (typeof raw.character !== 'string') return { ok: false, error: 'character must be a string' };
+  if (knownCharacters && !knownCharacters.includes(raw.character)) {
+    return { ok: false, error: `character must be one of ${knownCharacters.join(', ')}; got ${JSON.stringify(raw.character)}` };
+  }
+  const out = cloneSettings(DEFAULT_SETTINGS);
+  out.character = raw.character;
+  for (const section of ['controller', 'episode', 'fitness', 'evolution'] as const) {
+    if (typeof raw[section] !== 'object' || raw[section] === null) return { ok: false, error: `settings.${section} must be an object` };
+  }
+  for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
+    const value = sectionOf(raw as unknown as Settings, spec.section)[spec.key];
+    if (value === undefined) return { ok: false, error: `setting ${name} is missing` };
+    const checked = checkSetting(name, value);
+    if (!checked.ok) return checked;
+    sectionOf(out, spec.section)[spec.key] = checked.value;
+  }
+  const e = out.evolution;
+  if (e.minStepSize > e.maxStepSize) return { ok: false, error: `min-step-size (${e.minStepSize}) must not exceed max-step-size (${e.maxStepSize})` };
+  if (e.initialStepSize < e.minStepSize || e.initialStepSize > e.maxStepSize) {
+    return { ok: false, error: `step-size must lie between min-step-size (${e.minStepSize}) and max-step-size (${e.maxStepSize}); got ${e.initialStepSize}` };
+  }
+  return { ok: true, value: out };
+}
+
+/** The names of the settings that change what an episode computes. */
+export const EPISODE_SETTING_NAMES: readonly string[] = Object.entries(SETTINGS_SCHEMA)
+  .filter(([, spec]) => spec.episode)
+  .map(([name]) => name);
+
+export type { Command, StepRule };

@@ -1,0 +1,135 @@
+/**
+ * The network's inputs, read from a Sim by addresses resolved once per model (paper §4.1):
+ * normalised joint angles, foot contact forces as fractions of the body weight, the head's
+ * velocity in its own frame, and the gravity direction in the head frame.
+ */
+import type { CharacterSpec } from '../characters/types.ts';
+import type { CpgSize, NetworkShape } from '../core/network.ts';
+import type { Sim } from './sim.ts';
+
+const GRAVITY = 9.81;
+
+export interface SensorMap {
+  /** Number of network inputs. */
+  inputs: number;
+  /** Number of actuators (network outputs). */
+  outputs: number;
+  /** Σ body masses (kg). */
+  totalMass: number;
+  /** Body id of the head. */
+  headBody: number;
+  jointAdr: Int32Array;
+  jointLo: Float64Array;
+  jointHi: Float64Array;
+  touchAdr: Int32Array;
+  headVelAdr: number;
+  floorContactAdr: Int32Array;
+  /** qacc/qvel address of the joint each actuator drives. */
+  actuatedDof: Int32Array;
+  ctrlLo: Float64Array;
+  ctrlHi: Float64Array;
+  /** Names of the inputs, in order, for the network view and the reports. */
+  inputNames: string[];
+}
+
+/** Resolves every name in `spec` against the model; throws naming what is missing. */
+export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
+  const model = sim.model;
+  const sensorAdr = model.sensor_adr as Int32Array;
+  const adrOf = (name: string): number => {
+    const id = sim.id('sensor', name);
+    if (id < 0) throw new Error(`${spec.id}: the model has no sensor '${name}'`);
+    return sensorAdr[id];
+  };
+  const headBody = sim.id('body', spec.headBody);
+  if (headBody < 0) throw new Error(`${spec.id}: the model has no body '${spec.headBody}'`);
+
+  const trnid = model.actuator_trnid as Int32Array;
+  const dofadr = model.jnt_dofadr as Int32Array;
+  const ctrlrange = model.actuator_ctrlrange as Float64Array;
+  const actuatedDof = new Int32Array(spec.actuators.length);
+  const ctrlLo = new Float64Array(spec.actuators.length);
+  const ctrlHi = new Float64Array(spec.actuators.length);
+  spec.actuators.forEach((name, k) => {
+    const id = sim.id('actuator', name);
+    if (id < 0) throw new Error(`${spec.id}: the model has no actuator '${name}'`);
+    if (id !== k) throw new Error(`${spec.id}: actuator '${name}' is number ${id} in the model but ${k} in the character`);
+    actuatedDof[k] = dofadr[trnid[2 * id]];
+    ctrlLo[k] = ctrlrange[2 * id];
+    ctrlHi[k] = ctrlrange[2 * id + 1];
+  });
+
+  let totalMass = 0;
+  for (const m of model.body_mass as Float64Array) totalMass += m;
+
+  const names = inputNames(spec);
+  return {
+    inputs: names.length,
+    outputs: spec.actuators.length,
+    totalMass,
+    headBody,
+    jointAdr: Int32Array.from(spec.joints, (j) => adrOf(j.sensor)),
+    jointLo: Float64Array.from(spec.joints, (j) => j.range[0]),
+    jointHi: Float64Array.from(spec.joints, (j) => j.range[1]),
+    touchAdr: Int32Array.from(spec.feet, (f) => adrOf(f.touchSensor)),
+    headVelAdr: adrOf(spec.headVelocitySensor),
+    floorContactAdr: Int32Array.from(spec.floorContactSensors, adrOf),
+    actuatedDof,
+    ctrlLo,
+    ctrlHi,
+    inputNames: names,
+  };
+}
+
+/** The network inputs of a character, in order; known from its spec alone, without MuJoCo. */
+export function inputNames(spec: CharacterSpec): string[] {
+  return [
+    ...spec.joints.map((j) => `angle ${j.sensor.replace(/^q_/, '')}`),
+    ...spec.feet.map((f) => `contact ${f.name}`),
+    'head vx', 'head vy', 'head vz',
+    'gravity x', 'gravity y', 'gravity z',
+  ];
+}
+
+/** The controller's shape for a character and a CPG size. */
+export function characterShape(spec: CharacterSpec, neurons: CpgSize): NetworkShape {
+  return { inputs: inputNames(spec).length, outputs: spec.actuators.length, neurons };
+}
+
+/** Fills `inputs` and `footForces` (fractions of body weight) from the current state. */
+export function readInputs(sim: Sim, map: SensorMap, inputs: Float64Array, footForces: Float64Array): void {
+  const { sensordata: sd, xquat } = sim.views;
+  let k = 0;
+  for (let j = 0; j < map.jointAdr.length; j++) {
+    const lo = map.jointLo[j];
+    const hi = map.jointHi[j];
+    inputs[k++] = (2 * (sd[map.jointAdr[j]] - lo)) / (hi - lo) - 1;
+  }
+  const weight = map.totalMass * GRAVITY;
+  for (let f = 0; f < map.touchAdr.length; f++) {
+    const force = sd[map.touchAdr[f]] / weight;
+    footForces[f] = force;
+    // Clipped: a landing spikes to many body weights and would swamp the other inputs.
+    inputs[k++] = force > 2 ? 2 : force;
+  }
+  const v = map.headVelAdr;
+  inputs[k++] = sd[v];
+  inputs[k++] = sd[v + 1];
+  inputs[k++] = sd[v + 2];
+  // Gravity (0, 0, −1) in the head frame is −(third row of the head's rotation matrix).
+  const q = 4 * map.headBody;
+  const w = xquat[q];
+  const x = xquat[q + 1];
+  const y = xquat[q + 2];
+  const z = xquat[q + 3];
+  inputs[k++] = -2 * (x * z - w * y);
+  inputs[k++] = -2 * (y * z + w * x);
+  inputs[k++] = -(1 - 2 * (x * x + y * y));
+}
+
+/** Whether any non-foot body touches the floor now. */
+export function floorContact(sim: Sim, map: SensorMap): boolean {
+  const sd = sim.views.sensordata;
+  for (let i = 0; i < map.floorContactAdr.length; i++) if (sd[map.floorContactAdr[i]] > 0) return true;
+  return false;
+}

@@ -1,0 +1,62 @@
+import { describe, expect, it } from 'vitest';
+import { MAX_FRAGMENT_LENGTH, checkGenome, crc32, decodeGenomeFragment, encodeGenomeFragment } from '../../src/core/genome-url.ts';
+import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
+
+const known = ['monoped', 'biped', 'quadruped'];
+const settings = { ...cloneSettings(DEFAULT_SETTINGS), character: 'biped' };
+settings.fitness.eta = 0.037;
+settings.controller.neurons = 2;
+const genome = Float32Array.from({ length: 93 }, (_, i) => Math.fround(Math.sin(i) * 3));
+
+describe('genome URL', () => {
+  it('round-trips the genome bit for bit, and the episode settings', () => {
+    const fragment = encodeGenomeFragment(settings, genome);
+    expect(fragment).toMatch(/^genome=[A-Za-z0-9_-]+$/);
+    const r = decodeGenomeFragment('#' + fragment, known);
+    if (!r.ok) throw new Error(r.error);
+    expect(Array.from(r.value.genome)).toEqual(Array.from(genome));
+    expect(r.value.settings.character).toBe('biped');
+    expect(r.value.settings.fitness).toEqual(settings.fitness);
+    expect(r.value.settings.controller.neurons).toBe(2);
+    expect(r.value.settings.episode).toEqual(settings.episode);
+  });
+
+  it('refuses truncation, tampering, a wrong version and junk with a reason', () => {
+    const fragment = encodeGenomeFragment(settings, genome);
+    const body = fragment.slice('genome='.length);
+    const cases: [string, RegExp][] = [
+      ['', /no genome/],
+      ['genome=' + body.slice(0, body.length - 7), /truncated|checksum/],
+      ['genome=' + body.slice(0, 3), /truncated/],
+      ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
+      ['genome=' + 'Ag' + body.slice(2), /format version 2/],
+      ['genome=<script>alert(1)</script>', /characters that base64url does not use/],
+      ['x'.repeat(MAX_FRAGMENT_LENGTH + 1), /too long/],
+    ];
+    for (const [input, reason] of cases) {
+      const r = decodeGenomeFragment(input, known);
+      expect(r.ok, input.slice(0, 40)).toBe(false);
+      if (!r.ok) expect(r.error).toMatch(reason);
+    }
+    expect(decodeGenomeFragment(42 as unknown)).toEqual({ ok: false, error: 'the genome link is not text' });
+  });
+
+  it('refuses an unknown character and non-finite genes', () => {
+    const alien = encodeGenomeFragment({ ...settings, character: 'hexapod' }, genome);
+    expect(decodeGenomeFragment(alien, known)).toMatchObject({ ok: false, error: expect.stringMatching(/unknown character 'hexapod'/) });
+    const bad = Float32Array.from(genome);
+    bad[5] = NaN;
+    expect(decodeGenomeFragment(encodeGenomeFragment(settings, bad), known)).toEqual({ ok: false, error: 'gene 5 of the genome link is not a finite number' });
+  });
+
+  it('checks a genome against the network shape and the gene bounds', () => {
+    const shape = { inputs: 2, outputs: 1, neurons: 0 as const };
+    expect(checkGenome(shape, [0, 0, 0])).toBeUndefined();
+    expect(checkGenome(shape, [0, 0])).toMatch(/has 2 genes; .* needs 3/);
+    expect(checkGenome(shape, [0, 0, 100])).toMatch(/gene 2 \(100\) lies outside/);
+  });
+
+  it('uses the standard CRC-32', () => {
+    expect(crc32(new TextEncoder().encode('123456789'))).toBe(0xcbf43926);
+  });
+});

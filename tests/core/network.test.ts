@@ -1,0 +1,92 @@
+import { describe, expect, it } from 'vitest';
+import { randomPopulation } from '../../src/core/es/index.ts';
+import { centerCrossingGenome } from '../../src/core/init.ts';
+import { createRng } from '../../src/core/random.ts';
+import { Network, centerCrossingBiases, geneBounds, geneLayout, measureOscillation, parameterCount, type NetworkShape } from '../../src/core/network.ts';
+
+/** A tiny LCG: these tests need reproducible numbers, not the ES's generator. */
+function lcg(seed: number) {
+  let s = seed >>> 0;
+  return { next: () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0), s / 2 ** 32) };
+}
+
+describe('network layout', () => {
+  it('counts parameters per variant', () => {
+    expect(parameterCount({ inputs: 10, outputs: 3, neurons: 3 })).toBe(9 + 3 + 3 + 30 + 9 + 3);
+    expect(parameterCount({ inputs: 10, outputs: 3, neurons: 0 })).toBe(30 + 3);
+    const layout = geneLayout({ inputs: 2, outputs: 1, neurons: 2 });
+    expect(layout.weights).toEqual({ offset: 0, length: 4 });
+    expect(layout.outputBiases).toEqual({ offset: layout.size - 1, length: 1 });
+  });
+
+  it('center-crossing biases are minus half the incoming weights', () => {
+    const w = [4, -2, 6, 1];
+    expect(Array.from(centerCrossingBiases(w, 2))).toEqual([-1, -3.5]);
+  });
+});
+
+describe('Network.step', () => {
+  it('gives exact outputs for fixed weights', () => {
+    const shape: NetworkShape = { inputs: 1, outputs: 1, neurons: 2 };
+    // W, θ, ln τ, U, V, b
+    const genome = [1, -1, 2, 0, /* θ */ 0.5, -0.5, /* ln τ */ 0, Math.log(0.5), /* U */ 1, 2, /* V */ 1, -1, /* b */ 0.25];
+    const net = new Network(shape, genome);
+    const sig = (x: number) => 1 / (1 + Math.exp(-x));
+    // By hand: y0 = (0.1, 0.2), one Euler step of dt = 0.01 with input 0.5.
+    const s0 = [sig(0.1 + 0.5), sig(0.2 - 0.5)];
+    const y1 = [0.1 + 0.01 * (-0.1 + 1 * s0[0] - 1 * s0[1] + 1 * 0.5), 0.2 + (0.01 / 0.5) * (-0.2 + 2 * s0[0] + 0 * s0[1] + 2 * 0.5)];
+    const s1 = [sig(y1[0] + 0.5), sig(y1[1] - 0.5)];
+    const out = net.step([0.5], 0.01);
+    expect(out[0]).toBe(Math.tanh(1 * s1[0] - 1 * s1[1] + 0.25));
+    expect(Array.from(net.neuronOutputs)).toEqual(s1);
+  });
+
+  it('with no CPG the inputs drive the outputs directly (reflexes)', () => {
+    const net = new Network({ inputs: 2, outputs: 1, neurons: 0 }, [0.5, -1, 0.1]);
+    expect(net.step([1, 2], 0.01)[0]).toBe(Math.tanh(0.5 - 2 + 0.1));
+  });
+
+  it('refuses a genome of the wrong length', () => {
+    expect(() => new Network({ inputs: 2, outputs: 1, neurons: 0 }, [1])).toThrow(/needs 3/);
+  });
+});
+
+describe('center-crossing initialisation', () => {
+  for (const neurons of [2, 3, 4] as const) {
+    it(`gives ${neurons}-neuron CPGs that oscillate at the target period`, () => {
+      const shape: NetworkShape = { inputs: 14, outputs: 6, neurons };
+      const rng = lcg(neurons);
+      for (let i = 0; i < 5; i++) {
+        const g = centerCrossingGenome(shape, rng, { targetPeriod: 0.8 });
+        const layout = geneLayout(shape);
+        const w = g.subarray(layout.weights.offset, layout.weights.offset + neurons * neurons);
+        const theta = centerCrossingBiases(w, neurons);
+        for (let k = 0; k < neurons; k++) expect(g[layout.biases.offset + k]).toBe(Math.fround(theta[k]));
+        const osc = measureOscillation(shape, g);
+        expect(osc.oscillates).toBe(true);
+        expect(osc.amplitude).toBeGreaterThan(0.1);
+        expect(Math.abs(osc.period - 0.8)).toBeLessThan(0.08);
+      }
+    });
+  }
+
+  it('random initialisation stays within the gene bounds and mostly does not oscillate', () => {
+    const shape: NetworkShape = { inputs: 14, outputs: 6, neurons: 3 };
+    const { lower, upper } = geneBounds(shape);
+    let oscillating = 0;
+    for (const g of randomPopulation(20, lower.length, lower, upper, createRng(7))) {
+      g.forEach((x, k) => {
+        expect(x).toBeGreaterThanOrEqual(lower[k]);
+        expect(x).toBeLessThanOrEqual(upper[k]);
+      });
+      if (measureOscillation(shape, g).oscillates) oscillating++;
+    }
+    expect(oscillating).toBeLessThan(10);
+  });
+
+  it('a CPG with no coupling does not oscillate', () => {
+    const shape: NetworkShape = { inputs: 1, outputs: 1, neurons: 2 };
+    const g = new Float32Array(geneLayout(shape).size);
+    expect(measureOscillation(shape, g).oscillates).toBe(false);
+  });
+});

@@ -1,0 +1,50 @@
+import { describe, expect, it } from 'vitest';
+import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, checkSetting, validateSettings, withSetting } from '../../src/core/settings.ts';
+
+describe('settings', () => {
+  it('accepts the defaults', () => {
+    const r = validateSettings(DEFAULT_SETTINGS, ['monoped', 'biped', 'quadruped']);
+    expect(r).toEqual({ ok: true, value: DEFAULT_SETTINGS });
+  });
+
+  it('names the setting and its range when a value is out of range', () => {
+    expect(checkSetting('eta', -1)).toEqual({ ok: false, error: 'eta must be a number from 0 to 10; got -1' });
+    expect(checkSetting('population', 2.5)).toEqual({ ok: false, error: 'population must be an integer from 0 to 10000; got 2.5' });
+    expect(checkSetting('neurons', 5)).toEqual({ ok: false, error: 'neurons must be one of 0, 2, 3, 4; got 5' });
+    expect(checkSetting('speed', 'fast')).toMatchObject({ ok: false, error: expect.stringMatching(/^speed must be a number from 0 to 5; got "fast"/) });
+    expect(checkSetting('nope', 1)).toEqual({ ok: false, error: "unknown setting 'nope'" });
+  });
+
+  it('parses strings from flags and URLs', () => {
+    expect(checkSetting('speed', '0.75')).toEqual({ ok: true, value: 0.75 });
+    expect(checkSetting('neurons', '2')).toEqual({ ok: true, value: 2 });
+    expect(checkSetting('eligibility', 'false')).toEqual({ ok: true, value: false });
+  });
+
+  it('refuses non-finite numbers', () => {
+    for (const v of [NaN, Infinity, -Infinity, '', null, undefined]) expect(checkSetting('radius', v).ok).toBe(false);
+  });
+
+  it('changes one setting in a copy and checks cross-field rules', () => {
+    const r = withSetting(DEFAULT_SETTINGS, 'speed', 1);
+    expect(r.ok && r.value.fitness.speed).toBe(1);
+    expect(DEFAULT_SETTINGS.fitness.speed).toBe(0.5);
+    expect(withSetting(DEFAULT_SETTINGS, 'min-step-size', 2)).toEqual({ ok: false, error: 'min-step-size (2) must not exceed max-step-size (1)' });
+  });
+
+  it('rejects malformed settings objects with a reason', () => {
+    expect(validateSettings(null)).toEqual({ ok: false, error: 'settings must be an object' });
+    expect(validateSettings({ ...DEFAULT_SETTINGS, character: 'hexapod' }, ['monoped'])).toEqual({ ok: false, error: 'character must be one of monoped; got "hexapod"' });
+    const { fitness: _f, ...noFitness } = DEFAULT_SETTINGS;
+    expect(validateSettings(noFitness)).toEqual({ ok: false, error: 'settings.fitness must be an object' });
+    const missing = { ...DEFAULT_SETTINGS, fitness: { ...DEFAULT_SETTINGS.fitness, eta: undefined } };
+    expect(validateSettings(missing)).toEqual({ ok: false, error: 'setting eta is missing' });
+  });
+
+  it('knows which settings change an episode', () => {
+    expect(EPISODE_SETTING_NAMES).toContain('eta');
+    expect(EPISODE_SETTING_NAMES).toContain('neurons');
+    expect(EPISODE_SETTING_NAMES).not.toContain('population');
+    expect(EPISODE_SETTING_NAMES).not.toContain('seed');
+  });
+});
