@@ -63,8 +63,8 @@ export function parameterCount(shape: NetworkShape): number {
 export const GENE_LIMITS = {
   weight: { bound: 16, scale: 2 },
   bias: { bound: 32, scale: 2 },
-  /** τ from 20 ms (≥ 4 physics steps of 5 ms, so Euler stays stable) to 2 s. */
-  tau: { min: 0.02, max: 2, logScale: 0.3 },
+  /** τ from 50 ms (≥ 5 physics steps of 10 ms, so forward Euler stays accurate) to 2 s. */
+  tau: { min: 0.05, max: 2, logScale: 0.3 },
   inputWeight: { bound: 8, scale: 1 },
   outputWeight: { bound: 8, scale: 1 },
   outputBias: { bound: 4, scale: 0.5 },

@@ -4,11 +4,11 @@
  * accumulates. An episode is a pure function of (genome, settings): same inputs, same terms,
  * bit for bit, in any thread.
  */
-import type { CharacterSpec } from '../characters/types.ts';
+import type { CharacterSpec } from '../core/character.ts';
 import { FitnessAccumulator, emptyTerms, score, type FitnessTerms } from '../core/fitness.ts';
 import { Network, measureOscillation, type NetworkShape } from '../core/network.ts';
 import type { Settings } from '../core/settings.ts';
-import { characterShape, floorContact, mapSensors, readInputs, type SensorMap } from './sensors.ts';
+import { characterShape, floorContact, mapSensors, readInputs, writeControls, type SensorMap } from './sensors.ts';
 import type { Sim } from './sim.ts';
 
 /** How often (in physics steps) MuJoCo's warning counters are read: a read costs about 16 µs. */
@@ -45,7 +45,7 @@ export class EpisodeRunner {
   run(genome: ArrayLike<number>, observe?: StepObserver): EpisodeResult {
     const { settings, sim, map, spec, inputs, footForces } = this;
     const network = new Network(this.shape, genome);
-    if (settings.controller.eligibility && this.shape.neurons > 0 && !measureOscillation(this.shape, genome).oscillates) {
+    if (settings.controller.eligibility && this.shape.neurons > 0 && !measureOscillation(this.shape, genome, { dt: sim.timestep }).oscillates) {
       const terms = emptyTerms({ ineligible: true });
       return { terms, fitness: score(terms, settings.fitness) };
     }
@@ -64,8 +64,7 @@ export class EpisodeRunner {
     let fallStep = -1;
     let unstable = '';
     for (let step = 0; step < steps; step++) {
-      const out = network.step(inputs, dt);
-      for (let k = 0; k < nu; k++) ctrl[k] = map.ctrlLo[k] + 0.5 * (out[k] + 1) * (map.ctrlHi[k] - map.ctrlLo[k]);
+      writeControls(map, network.step(inputs, dt), ctrl);
       sim.step();
 
       unstable = instability(qpos, qvel, spec.maxJointSpeed);

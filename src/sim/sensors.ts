@@ -3,7 +3,7 @@
  * normalised joint angles, foot contact forces as fractions of the body weight, the head's
  * velocity in its own frame, and the gravity direction in the head frame.
  */
-import type { CharacterSpec } from '../characters/types.ts';
+import type { CharacterSpec } from '../core/character.ts';
 import type { CpgSize, NetworkShape } from '../core/network.ts';
 import type { Sim } from './sim.ts';
 
@@ -28,6 +28,8 @@ export interface SensorMap {
   actuatedDof: Int32Array;
   ctrlLo: Float64Array;
   ctrlHi: Float64Array;
+  /** Target of an output of 0: the joint's initial position, so a silent network stands. */
+  ctrlMid: Float64Array;
   /** Names of the inputs, in order, for the network view and the reports. */
   inputNames: string[];
 }
@@ -50,13 +52,18 @@ export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
   const actuatedDof = new Int32Array(spec.actuators.length);
   const ctrlLo = new Float64Array(spec.actuators.length);
   const ctrlHi = new Float64Array(spec.actuators.length);
+  const ctrlMid = new Float64Array(spec.actuators.length);
+  const qpos0 = model.qpos0 as Float64Array;
+  const qposadr = model.jnt_qposadr as Int32Array;
   spec.actuators.forEach((name, k) => {
     const id = sim.id('actuator', name);
     if (id < 0) throw new Error(`${spec.id}: the model has no actuator '${name}'`);
     if (id !== k) throw new Error(`${spec.id}: actuator '${name}' is number ${id} in the model but ${k} in the character`);
-    actuatedDof[k] = dofadr[trnid[2 * id]];
+    const joint = trnid[2 * id];
+    actuatedDof[k] = dofadr[joint];
     ctrlLo[k] = ctrlrange[2 * id];
     ctrlHi[k] = ctrlrange[2 * id + 1];
+    ctrlMid[k] = Math.min(ctrlHi[k], Math.max(ctrlLo[k], qpos0[qposadr[joint]]));
   });
 
   let totalMass = 0;
@@ -77,6 +84,7 @@ export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
     actuatedDof,
     ctrlLo,
     ctrlHi,
+    ctrlMid,
     inputNames: names,
   };
 }
@@ -125,6 +133,19 @@ export function readInputs(sim: Sim, map: SensorMap, inputs: Float64Array, footF
   inputs[k++] = -2 * (x * z - w * y);
   inputs[k++] = -2 * (y * z + w * x);
   inputs[k++] = -(1 - 2 * (x * x + y * y));
+}
+
+/**
+ * Writes the network's outputs in [−1, 1] as actuator targets: 0 is the initial pose, ±1 the
+ * ends of the range. (The ranges are not centred on the standing pose: a plain linear map
+ * would send a silent network into a crouch.)
+ */
+export function writeControls(map: SensorMap, outputs: Float64Array, ctrl: Float64Array): void {
+  for (let k = 0; k < map.outputs; k++) {
+    const o = outputs[k];
+    const mid = map.ctrlMid[k];
+    ctrl[k] = o >= 0 ? mid + o * (map.ctrlHi[k] - mid) : mid + o * (mid - map.ctrlLo[k]);
+  }
 }
 
 /** Whether any non-foot body touches the floor now. */

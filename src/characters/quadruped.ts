@@ -1,0 +1,45 @@
+/**
+ * The quadruped (paper §4.1): a two-segment body (chest and rear joined by an actuated spine
+ * hinge) with a head, four legs with 2-DOF hips (pitch, roll) and 1-DOF knees.
+ * Model: public/models/quadruped.xml.
+ */
+import type { CharacterSpec } from './types.ts';
+
+const legs = ['fl', 'fr', 'rl', 'rr'] as const;
+const legJoints = ['hip_pitch', 'hip_roll', 'knee'] as const;
+const ranges: Record<(typeof legJoints)[number], [number, number]> = {
+  hip_pitch: [-0.8, 0.8],
+  hip_roll: [-0.25, 0.5],
+  knee: [-0.05, 1.8],
+};
+const jointNames = [...legs.flatMap((leg) => legJoints.map((j) => `${leg}_${j}`)), 'spine'];
+const jointRange = (name: string): [number, number] =>
+  name === 'spine' ? [-0.35, 0.35] : [...ranges[name.slice(3) as (typeof legJoints)[number]]];
+
+export const quadruped: CharacterSpec = {
+  id: 'quadruped',
+  label: 'Quadruped',
+  description: 'A dog-sized body in two segments with a flexible spine, a head and four legs: it can walk, trot or bound.',
+  modelFile: 'quadruped.xml',
+  headBody: 'head',
+  headVelocitySensor: 'head_vel',
+  joints: jointNames.map((name) => ({ sensor: `q_${name}`, range: jointRange(name) })),
+  feet: legs.map((leg) => ({ name: `${leg}_foot`, touchSensor: `touch_${leg}_foot` })),
+  actuators: jointNames,
+  floorContactSensors: [
+    'floor_chest',
+    'floor_head',
+    'floor_rear',
+    ...legs.flatMap((leg) => [`floor_${leg}_thigh`, `floor_${leg}_shank`]),
+  ],
+  /** Head centre standing on straight legs, settled (m). */
+  nominalHeadHeight: 0.649,
+  /**
+   * 54 % of standing: the chest is then about 0.23 m up, under half its standing height, far
+   * lower than a crouch on bent legs; lying down puts the head near 0.1-0.2 m.
+   */
+  fallHeight: 0.35,
+  /** Random and bang-bang control stay below 28 rad/s; instabilities reach hundreds. */
+  maxJointSpeed: 50,
+  defaultPopulation: 250,
+};

@@ -1,0 +1,21 @@
+/** The characters, by id. Tests iterate over this registry. */
+import { biped } from './biped.ts';
+import { monoped } from './monoped.ts';
+import { quadruped } from './quadruped.ts';
+import type { CharacterId, CharacterSpec } from './types.ts';
+
+export const characters: Readonly<Record<CharacterId, CharacterSpec>> = Object.freeze({ monoped, biped, quadruped });
+
+export const characterIds: readonly CharacterId[] = Object.freeze(['monoped', 'biped', 'quadruped'] as const);
+
+export function isCharacterId(x: unknown): x is CharacterId {
+  return typeof x === 'string' && (characterIds as readonly string[]).includes(x);
+}
+
+/** The character with this id; throws an Error naming the valid ids otherwise. */
+export function getCharacter(id: string): CharacterSpec {
+  if (!isCharacterId(id)) {
+    throw new Error(`Unknown character '${id}': valid ids are ${characterIds.join(', ')}`);
+  }
+  return characters[id];
+}

@@ -1,0 +1,124 @@
+#!/usr/bin/env node
+/**
+ * `evogait`, the headless command line: evolve a gait, replay a genome.
+ * From a checkout: `npm run evogait -- <command> …`, or `npm run evolve -- …`.
+ */
+import { writeFileSync } from 'node:fs';
+import os from 'node:os';
+import { Command, InvalidArgumentError, Option } from 'commander';
+import { characterIds, getCharacter } from '../characters/registry.ts';
+import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, withSetting, type Settings } from '../core/settings.ts';
+import { evolve } from '../evaluate/evolution.ts';
+import { NodeWorkerPool } from '../evaluate/node-pool.ts';
+import { InlineEvaluator } from '../evaluate/inline.ts';
+import { nodeCharacterSource } from '../characters/model-xml-node.ts';
+import { loadMujoco } from '../../wasm/mujoco.ts';
+import { progressReporter } from './progress.ts';
+import { formatTerms, readGenomeSource, replay, writeTrajectory } from './replay.ts';
+import { stringifyRunFile, toRunFile } from './run-file.ts';
+
+const program = new Command('evogait')
+  .description('Evolve locomotion for simulated characters (MuJoCo, CPG networks, an evolution strategy).')
+  .showHelpAfterError('(run with --help for usage)')
+  .configureOutput({ outputError: (text, write) => write(text) });
+
+const integer = (name: string, min: number) => (value: string) => {
+  const n = Number(value);
+  if (!Number.isInteger(n) || n < min) throw new InvalidArgumentError(`${name} must be an integer ≥ ${min}`);
+  return n;
+};
+
+const evolveCommand = program
+  .command('evolve')
+  .description('evolve a controller and write the run to a JSON file')
+  .addOption(new Option('--character <id>', 'character to evolve').choices(characterIds).default(DEFAULT_SETTINGS.character))
+  .option('--workers <n>', 'worker threads (0 = evaluate in this thread)', integer('--workers', 0), Math.max(1, os.availableParallelism()))
+  .option('--out <file>', 'where to write the run', 'run.json')
+  .option('--deadline <ms>', 'abandon and retry a batch that runs longer than this (0 = never)', integer('--deadline', 0), 0)
+  .option('--quiet', 'no progress output');
+for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
+  if (name === 'character') continue;
+  const flag = spec.kind === 'flag' ? `--${name} <true|false>` : `--${name} <value>`;
+  const option = new Option(flag, spec.help);
+  if (spec.kind === 'choice') option.choices(spec.choices.map(String));
+  evolveCommand.addOption(option);
+}
+
+evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
+  const settings = settingsFromFlags(opts, cmd);
+  const evaluator = opts.workers === 0
+    ? new InlineEvaluator(await loadMujoco(), nodeCharacterSource)
+    : new NodeWorkerPool({ workers: opts.workers as number, deadlineMs: opts.deadline as number });
+  const progress = progressReporter(settings.evolution.maxGenerations, !opts.quiet);
+  const abort = new AbortController();
+  process.once('SIGINT', () => abort.abort());
+  try {
+    const result = await evolve(settings, getCharacter(settings.character), evaluator, { onGeneration: progress.update, signal: abort.signal });
+    progress.stop();
+    const run = toRunFile(result, evaluator.workers);
+    writeFileSync(opts.out as string, stringifyRunFile(run));
+    const s = result.stats;
+    console.log(`${settings.character} · ${settings.fitness.command} · seed ${settings.seed}: best fitness ${result.best.fitness.toFixed(4)} after ${result.history.length - 1} generations`);
+    console.log(`stopped: ${result.stopReasons.map((r) => r.message).join('; ')}`);
+    console.log(`${s.evaluations} evaluations, ${s.physicsSteps} physics steps in ${s.wallSeconds.toFixed(1)} s (${(s.evaluations / s.wallSeconds).toFixed(1)} evaluations/s)`);
+    console.log(`best: travelled ${result.best.terms.distance.toFixed(2)} m, ${result.best.terms.fell ? 'fell' : 'did not fall'}, ${result.best.terms.steps} steps`);
+    console.log(`wrote ${opts.out}`);
+  } finally {
+    progress.stop();
+    await evaluator.close();
+  }
+});
+
+program
+  .command('replay')
+  .description('re-run a genome and print its fitness terms')
+  .argument('<source>', 'a run.json file, a genome URL, or a #genome=… fragment')
+  .option('--trajectory <file>', 'also write {timestep, model, qpos, ctrl} per step to this JSON file')
+  .action(async (source: string, opts: { trajectory?: string }) => {
+    const input = readGenomeSource(source);
+    if (!input.ok) fail(input.error);
+    const { settings, genome } = input.value;
+    let replayed;
+    try {
+      replayed = await replay(settings, genome, Boolean(opts.trajectory));
+    } catch (err) {
+      fail(`cannot replay this genome: ${err instanceof Error ? err.message : String(err)}`);
+    }
+    console.log(`${settings.character} · ${settings.fitness.command} · ${settings.controller.neurons} CPG neurons · ${genome.length} genes`);
+    console.log(formatTerms(replayed.result));
+    if (opts.trajectory && replayed.trajectory) {
+      writeTrajectory(opts.trajectory, replayed.trajectory);
+      console.log(`wrote ${opts.trajectory} (${replayed.trajectory.qpos.length} steps)`);
+    }
+  });
+
+/** Flags → settings, each value checked against the schema; errors name the flag and its range. */
+function settingsFromFlags(opts: Record<string, unknown>, cmd: Command): Settings {
+  let settings = cloneSettings(DEFAULT_SETTINGS);
+  settings.character = opts.character as string;
+  for (const name of Object.keys(SETTINGS_SCHEMA)) {
+    const value = opts[camel(name)];
+    if (value === undefined) continue;
+    const next = withSetting(settings, name, value);
+    if (!next.ok) cmd.error(`error: --${next.error}`, { exitCode: 2 });
+    settings = next.value;
+  }
+  const checked = validateSettings(settings, characterIds);
+  if (!checked.ok) cmd.error(`error: ${checked.error}`, { exitCode: 2 });
+  return checked.value;
+}
+
+/** A bad input, not a usage error: one line, exit code 2, no help text and no stack trace. */
+function fail(message: string): never {
+  process.stderr.write(`error: ${message}\n`);
+  process.exit(2);
+}
+
+function camel(name: string): string {
+  return name.replace(/-([a-z])/g, (_, c: string) => c.toUpperCase());
+}
+
+program.parseAsync(process.argv).catch((err: unknown) => {
+  console.error(`error: ${err instanceof Error ? err.message : String(err)}`);
+  process.exit(1);
+});

@@ -1,0 +1,83 @@
+/**
+ * `evogait replay`: re-runs a genome (from a run file, a genome URL or a bare fragment) in
+ * this thread and prints the fitness terms; optionally writes the trajectory.
+ */
+import { readFileSync, writeFileSync, existsSync } from 'node:fs';
+import { characterIds, getCharacter } from '../characters/registry.ts';
+import { createCharacterSim } from '../characters/model-xml-node.ts';
+import { checkGenome, decodeGenomeFragment } from '../core/genome-url.ts';
+import type { Result, Settings } from '../core/settings.ts';
+import { EpisodeRunner, type EpisodeResult } from '../sim/episode.ts';
+import { characterShape } from '../sim/sensors.ts';
+import { loadMujoco } from '../../wasm/mujoco.ts';
+import { parseRunFile } from './run-file.ts';
+
+export interface Trajectory {
+  timestep: number;
+  model: string;
+  qpos: number[][];
+  ctrl: number[][];
+}
+
+/** A run file path, a URL with a `#genome=` fragment, or the fragment itself. */
+export function readGenomeSource(source: string): Result<{ settings: Settings; genome: Float32Array }> {
+  const hash = source.indexOf('#');
+  if (hash >= 0 || source.startsWith('genome=')) {
+    return decodeGenomeFragment(hash >= 0 ? source.slice(hash) : source, characterIds);
+  }
+  if (!existsSync(source)) return { ok: false, error: `no such file: ${source} (give a run.json, a genome URL or a #genome=… fragment)` };
+  let text: string;
+  try {
+    text = readFileSync(source, 'utf8');
+  } catch (err) {
+    return { ok: false, error: `cannot read ${source}: ${err instanceof Error ? err.message : String(err)}` };
+  }
+  const run = parseRunFile(text, characterIds);
+  if (!run.ok) return { ok: false, error: `${source}: ${run.error}` };
+  return { ok: true, value: { settings: run.value.settings, genome: Float32Array.from(run.value.best.genome) } };
+}
+
+export async function replay(settings: Settings, genome: Float32Array, record: boolean): Promise<{ result: EpisodeResult; trajectory?: Trajectory }> {
+  const spec = getCharacter(settings.character);
+  const problem = checkGenome(characterShape(spec, settings.controller.neurons), genome);
+  if (problem) throw new Error(problem);
+  const sim = createCharacterSim(await loadMujoco(), spec);
+  try {
+    const runner = new EpisodeRunner(sim, spec, settings);
+    const trajectory: Trajectory | undefined = record ? { timestep: sim.timestep, model: spec.modelFile, qpos: [], ctrl: [] } : undefined;
+    const result = runner.run(genome, trajectory ? (s) => {
+      trajectory.qpos.push(Array.from(s.views.qpos));
+      trajectory.ctrl.push(Array.from(s.views.ctrl));
+    } : undefined);
+    return { result, trajectory };
+  } finally {
+    sim.dispose();
+  }
+}
+
+export function formatTerms({ fitness, terms }: EpisodeResult): string {
+  const rows: [string, string][] = [
+    ['fitness Z', fitness.toFixed(4)],
+    ['Σ Z(t)', terms.sumZ.toFixed(4)],
+    ['Σ d(t)', terms.sumD.toFixed(4)],
+    ['Σ e(t)', terms.sumE.toFixed(2)],
+    ['steps s', String(terms.steps)],
+    ['step period (s)', Number.isNaN(terms.stepPeriod) ? '—' : terms.stepPeriod.toFixed(3)],
+    ['penalty time (s)', terms.penaltyTime.toFixed(3)],
+    ['distance along target (m)', terms.distance.toFixed(3)],
+    ['heading error (°)', terms.headingError.toFixed(1)],
+    ['final distance to target (m)', terms.finalError.toFixed(3)],
+    ['fell', terms.fell ? 'yes' : 'no'],
+    ['non-foot floor contact', terms.floorContact ? 'yes' : 'no'],
+    ['unstable', terms.unstable || 'no'],
+    ['ineligible (CPG silent)', terms.ineligible ? 'yes' : 'no'],
+    ['duration (s)', terms.duration.toFixed(3)],
+    ['physics steps', String(terms.physicsSteps)],
+  ];
+  const width = Math.max(...rows.map(([k]) => k.length));
+  return rows.map(([k, v]) => `${k.padEnd(width)}  ${v}`).join('\n');
+}
+
+export function writeTrajectory(path: string, trajectory: Trajectory): void {
+  writeFileSync(path, JSON.stringify(trajectory) + '\n');
+}

@@ -1,0 +1,94 @@
+/**
+ * `run.json`, the file a CLI run writes and `replay`, the app and the gallery read: settings
+ * and seed, one history row per generation, the best genome with its terms and URL, totals.
+ */
+import { emptyTerms, type FitnessTerms } from '../core/fitness.ts';
+import { encodeGenomeFragment } from '../core/genome-url.ts';
+import { validateSettings, type Result, type Settings } from '../core/settings.ts';
+import type { EvolutionResult, GenerationRecord, RunStopReason } from '../evaluate/evolution.ts';
+import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
+
+export const RUN_FILE_FORMAT = 'evogait-run';
+export const RUN_FILE_VERSION = 1;
+
+export interface RunFile {
+  format: typeof RUN_FILE_FORMAT;
+  version: number;
+  mujoco: string;
+  settings: Settings;
+  seed: number;
+  /** Which operators ran where the paper's and ours differ. */
+  operators: { stepSizeRule: string; stepRule: string; fallFactor: number; init: string; restartAfter: number };
+  history: GenerationRecord[];
+  best: { genome: number[]; fitness: number; terms: FitnessTerms; url: string };
+  stats: { evaluations: number; steps: number; wallSeconds: number; workers: number };
+  stopReasons: RunStopReason[];
+}
+
+export function toRunFile(result: EvolutionResult, workers: number): RunFile {
+  const s = result.settings;
+  return {
+    format: RUN_FILE_FORMAT,
+    version: RUN_FILE_VERSION,
+    mujoco: MUJOCO_VERSION,
+    settings: s,
+    seed: s.seed,
+    operators: {
+      stepSizeRule: s.evolution.stepSizeRule,
+      stepRule: s.fitness.stepRule,
+      fallFactor: s.fitness.fallFactor,
+      init: s.controller.init,
+      restartAfter: s.evolution.restartAfter,
+    },
+    history: result.history,
+    best: {
+      genome: Array.from(result.best.genome),
+      fitness: result.best.fitness,
+      terms: result.best.terms,
+      url: '#' + encodeGenomeFragment(s, result.best.genome),
+    },
+    stats: { evaluations: result.stats.evaluations, steps: result.stats.physicsSteps, wallSeconds: result.stats.wallSeconds, workers },
+    stopReasons: result.stopReasons,
+  };
+}
+
+/** NaN and ±Infinity are not JSON: write them as strings so a run file round-trips. */
+export function stringifyRunFile(run: RunFile): string {
+  return JSON.stringify(run, (_k, v) => (typeof v === 'number' && !Number.isFinite(v) ? String(v) : v), 2) + '\n';
+}
+
+/** Reads a run file of unknown origin; never throws. */
+export function parseRunFile(text: string, knownCharacters: readonly string[]): Result<RunFile> {
+  let raw: unknown;
+  try {
+    raw = JSON.parse(text);
+  } catch (err) {
+    return { ok: false, error: `not a JSON file (${err instanceof Error ? err.message : String(err)})` };
+  }
+  if (typeof raw !== 'object' || raw === null) return { ok: false, error: 'a run file holds a JSON object' };
+  const r = raw as Record<string, unknown>;
+  if (r.format !== RUN_FILE_FORMAT) return { ok: false, error: `not an evogait run file (format is ${JSON.stringify(r.format)}, expected "${RUN_FILE_FORMAT}")` };
+  if (r.version !== RUN_FILE_VERSION) return { ok: false, error: `run file version ${JSON.stringify(r.version)} is not supported (this evogait reads ${RUN_FILE_VERSION})` };
+  const settings = validateSettings(r.settings, knownCharacters);
+  if (!settings.ok) return { ok: false, error: `bad settings in the run file: ${settings.error}` };
+  const best = r.best as Record<string, unknown> | undefined;
+  if (typeof best !== 'object' || best === null || !Array.isArray(best.genome)) return { ok: false, error: 'the run file has no best genome' };
+  if (best.genome.length > 4096 || !best.genome.every((g) => typeof g === 'number' && Number.isFinite(g))) {
+    return { ok: false, error: 'the best genome of the run file must be a list of at most 4096 finite numbers' };
+  }
+  const history = Array.isArray(r.history) ? (r.history as GenerationRecord[]) : [];
+  return {
+    ok: true,
+    value: {
+      ...(r as unknown as RunFile),
+      settings: settings.value,
+      history,
+      best: {
+        genome: best.genome as number[],
+        fitness: Number(best.fitness),
+        terms: { ...emptyTerms(), ...(typeof best.terms === 'object' && best.terms ? (best.terms as Partial<FitnessTerms>) : {}) },
+        url: typeof best.url === 'string' ? best.url : '',
+      },
+    },
+  };
+}

@@ -1,0 +1,51 @@
+/**
+ * What the controller, the fitness and the renderer need to know about a character, beside
+ * its MJCF in `public/models/<id>.xml`. Names refer to objects in that model; the tests check
+ * every one of them against the compiled model.
+ */
+export type CharacterId = 'monoped' | 'biped' | 'quadruped';
+
+export interface JointInput {
+  /** `jointpos` sensor name in the MJCF. */
+  sensor: string;
+  /** Joint range [min, max] (rad or m) used to normalise the reading to [-1, 1]. */
+  range: [number, number];
+}
+
+export interface Foot {
+  name: string;
+  /** `touch` sensor on a site that covers the foot's sole. */
+  touchSensor: string;
+}
+
+export interface CharacterSpec {
+  id: CharacterId;
+  label: string;
+  /** One sentence for the UI. */
+  description: string;
+  /** MJCF file under public/models/. */
+  modelFile: string;
+  /** Body whose centre is x_h of equation (1). */
+  headBody: string;
+  /** `velocimeter` sensor on a site in the head: head linear velocity, head frame (m/s). */
+  headVelocitySensor: string;
+  /** Joint-angle inputs, in network input order. */
+  joints: JointInput[];
+  /** Feet, in input order; contact forces are normalised by the total weight. */
+  feet: Foot[];
+  /** Actuator names, in network output order. */
+  actuators: string[];
+  /**
+   * `contact` sensors (data="found") between a non-foot body and the floor: any reading > 0
+   * is the penalty state "a body other than a foot touches the floor".
+   */
+  floorContactSensors: string[];
+  /** Head height (m) standing in the initial pose. */
+  nominalHeadHeight: number;
+  /** Head below this height (m) counts as fallen. */
+  fallHeight: number;
+  /** Any dof speed beyond this (m/s or rad/s) is taken as a physics instability. */
+  maxJointSpeed: number;
+  /** Default population size (paper Table 1: 100 monoped and biped, 250 quadruped). */
+  defaultPopulation: number;
+}

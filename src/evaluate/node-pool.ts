@@ -1,0 +1,78 @@
+/**
+ * Evaluation on Node worker threads, through workerpool (a task queue, so faster workers take
+ * more batches; a crashed or timed-out worker is replaced). A batch that fails is retried; an
+ * individual whose batch keeps failing comes back failed (NaN fitness, ranked last), and the
+ * run goes on.
+ */
+import os from 'node:os';
+import { fileURLToPath } from 'node:url';
+import workerpool from 'workerpool';
+import type { Settings } from '../core/settings.ts';
+import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
+import { collect } from './results.ts';
+import type { Evaluation, Evaluator, Individual } from './types.ts';
+
+export interface NodePoolOptions {
+  /** Worker threads; default: the core count. */
+  workers?: number;
+  /** Batches per worker per call: more balance load, fewer cut message overhead. */
+  batchesPerWorker?: number;
+  /** A batch running longer than this (ms) is abandoned and its worker replaced. 0 = none. */
+  deadlineMs?: number;
+  /** Attempts per batch beyond the first. */
+  retries?: number;
+}
+
+export class NodeWorkerPool implements Evaluator {
+  readonly workers: number;
+  private readonly pool: workerpool.Pool;
+  private readonly options: Required<NodePoolOptions>;
+  private closed = false;
+
+  constructor(options: NodePoolOptions = {}) {
+    this.workers = Math.max(1, options.workers ?? os.availableParallelism());
+    this.options = { workers: this.workers, batchesPerWorker: 4, deadlineMs: 0, retries: 2, ...options };
+    const script = fileURLToPath(new URL('./node-worker-entry.mjs', import.meta.url));
+    this.pool = workerpool.pool(script, {
+      maxWorkers: this.workers,
+      minWorkers: this.workers,
+      workerType: 'thread',
+    });
+  }
+
+  async evaluate(settings: Settings, individuals: readonly Individual[]): Promise<Evaluation[]> {
+    if (this.closed) throw new Error('the worker pool was closed');
+    const batches = splitBatches(individuals, this.workers * this.options.batchesPerWorker);
+    const failures = new Map<number, string>();
+    const results = await Promise.all(
+      batches.map(async (batch) => {
+        const outcome = await this.runWithRetries(settings, batch);
+        if ('error' in outcome) for (const ind of batch) failures.set(ind.id, outcome.error);
+        return 'error' in outcome ? undefined : outcome;
+      }),
+    );
+    const ok = results.filter((r): r is BatchResult => r !== undefined);
+    return collect(individuals, ok, failures);
+  }
+
+  async close(): Promise<void> {
+    if (this.closed) return;
+    this.closed = true;
+    await this.pool.terminate();
+  }
+
+  private async runWithRetries(settings: Settings, batch: readonly Individual[]): Promise<BatchResult | { error: string }> {
+    let lastError = '';
+    for (let attempt = 0; attempt <= this.options.retries; attempt++) {
+      const request = packBatch(settings, batch);
+      try {
+        let task = this.pool.exec('evaluate', [request], { transfer: [request.genes.buffer, request.ids.buffer] });
+        if (this.options.deadlineMs > 0) task = task.timeout(this.options.deadlineMs);
+        return (await task) as BatchResult;
+      } catch (err) {
+        lastError = err instanceof Error ? err.message : String(err);
+      }
+    }
+    return { error: `evaluation failed ${this.options.retries + 1} times: ${lastError}` };
+  }
+}

@@ -1,0 +1,45 @@
+/**
+ * What crosses to a worker and back: plain data only. Genomes travel concatenated in one
+ * Float32Array, transferred rather than copied.
+ */
+import type { FitnessTerms } from '../core/fitness.ts';
+import type { Settings } from '../core/settings.ts';
+import type { Individual } from './types.ts';
+
+export interface BatchRequest {
+  settings: Settings;
+  ids: Int32Array;
+  /** ids.length genomes of equal length, back to back. */
+  genes: Float32Array;
+}
+
+export interface BatchResult {
+  ids: Int32Array;
+  fitness: Float64Array;
+  terms: FitnessTerms[];
+}
+
+export function packBatch(settings: Settings, individuals: readonly Individual[]): BatchRequest {
+  const n = individuals.length;
+  const len = n ? individuals[0].genome.length : 0;
+  const genes = new Float32Array(n * len);
+  const ids = new Int32Array(n);
+  individuals.forEach((ind, i) => {
+    if (ind.genome.length !== len) throw new Error(`individual ${ind.id} has ${ind.genome.length} genes; the batch has ${len}`);
+    ids[i] = ind.id;
+    genes.set(ind.genome, i * len);
+  });
+  return { settings, ids, genes };
+}
+
+/** Splits `items` into at most `count` contiguous, nearly equal batches. */
+export function splitBatches<T>(items: readonly T[], count: number): T[][] {
+  const batches: T[][] = [];
+  const n = Math.max(1, Math.min(count, items.length));
+  for (let b = 0; b < n; b++) {
+    const from = Math.floor((b * items.length) / n);
+    const to = Math.floor(((b + 1) * items.length) / n);
+    if (to > from) batches.push(items.slice(from, to));
+  }
+  return batches;
+}

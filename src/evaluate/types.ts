@@ -1,0 +1,32 @@
+/**
+ * The `Evaluator` interface: a batch of genomes in, fitness terms keyed by individual out.
+ * Implementations: inline (this thread), Node worker threads, browser Web Workers; a later one
+ * could hand batches to other machines unchanged. Results never depend on which worker ran
+ * which individual, nor on arrival order.
+ */
+import type { FitnessTerms } from '../core/fitness.ts';
+import type { Settings } from '../core/settings.ts';
+
+export interface Individual {
+  /** Caller's key; results carry it back. */
+  id: number;
+  genome: Float32Array;
+}
+
+export interface Evaluation {
+  id: number;
+  /** NaN when the evaluation failed: the strategy ranks it last. */
+  fitness: number;
+  terms: FitnessTerms;
+  /** Why the evaluation failed (worker crash, deadline, exception), when it did. */
+  failed?: string;
+}
+
+export interface Evaluator {
+  /** Threads doing the work (0 for inline). */
+  readonly workers: number;
+  /** Evaluates every individual; resolves in the order given, whatever order work finished in. */
+  evaluate(settings: Settings, individuals: readonly Individual[]): Promise<Evaluation[]>;
+  /** Stops the workers; the evaluator cannot be used afterwards. A second call does nothing. */
+  close(): Promise<void>;
+}

@@ -1,0 +1,79 @@
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { describe, expect, it } from 'vitest';
+
+const root = new URL('../..', import.meta.url).pathname;
+const dir = mkdtempSync(join(tmpdir(), 'evogait-cli-'));
+
+function evogait(...args: string[]) {
+  const r = spawnSync(process.execPath, ['--import', 'tsx', 'src/cli/main.ts', ...args], { cwd: root, encoding: 'utf8', timeout: 120_000 });
+  return { code: r.status, out: r.stdout, err: r.stderr };
+}
+
+describe('evogait CLI', () => {
+  const out = join(dir, 'run.json');
+
+  it('evolves and writes a run file', () => {
+    const r = evogait('evolve', '--character', 'monoped', '--population', '8', '--generations', '2', '--seconds', '1', '--workers', '1', '--seed', '5', '--out', out);
+    expect(r.err).toMatch(/gen 2\/2 best/);
+    expect(r.code, r.err).toBe(0);
+    const run = JSON.parse(readFileSync(out, 'utf8'));
+    expect(run.format).toBe('evogait-run');
+    expect(run.seed).toBe(5);
+    expect(run.settings.character).toBe('monoped');
+    expect(run.history.map((h: { generation: number }) => h.generation)).toEqual([0, 1, 2]);
+    expect(Object.keys(run.history[0]).sort()).toEqual(['best', 'generation', 'mean', 'sigma']);
+    expect(run.best.url).toMatch(/^#genome=/);
+    expect(run.best.genome.length).toBeGreaterThan(10);
+    expect(run.stats.evaluations).toBe(24);
+    expect(run.stats.steps).toBeGreaterThan(0);
+    expect(run.operators.stepSizeRule).toBe('bounded');
+  });
+
+  it('replays a run file, its URL and a bare fragment to the same terms, and writes a trajectory', () => {
+    const run = JSON.parse(readFileSync(out, 'utf8'));
+    const traj = join(dir, 'traj.json');
+    const fromFile = evogait('replay', out, '--trajectory', traj);
+    expect(fromFile.code, fromFile.err).toBe(0);
+    expect(fromFile.out).toContain(`fitness Z`);
+    expect(fromFile.out).toContain(run.best.fitness.toFixed(4));
+    const fromUrl = evogait('replay', `https://example.org/evogait/${run.best.url}`);
+    const fromFragment = evogait('replay', run.best.url.slice(1));
+    expect(fromUrl.out).toBe(fromFile.out.split('\nwrote')[0] + '\n');
+    expect(fromFragment.out).toBe(fromUrl.out);
+    const t = JSON.parse(readFileSync(traj, 'utf8'));
+    expect(t.model).toBe('monoped.xml');
+    expect(t.qpos.length).toBe(run.best.terms.physicsSteps);
+    expect(t.ctrl.length).toBe(t.qpos.length);
+    expect(t.timestep).toBeGreaterThan(0);
+  });
+
+  it('refuses bad input with a one-line reason and a non-zero exit, never a stack trace', () => {
+    const bad = join(dir, 'bad.json');
+    writeFileSync(bad, '{"format": "something-else"}');
+    for (const args of [['replay', '#genome=AAAA'], ['replay', 'genome=%%%'], ['replay', bad], ['replay', join(dir, 'missing.json')]]) {
+      const r = evogait(...args);
+      expect(r.code, args.join(' ')).toBe(2);
+      expect(r.err.trim().split('\n')).toHaveLength(1);
+      expect(r.err).toMatch(/^error: /);
+      expect(r.err).not.toMatch(/\bat .*\.ts:\d+/);
+    }
+    const flag = evogait('evolve', '--eta', '-3', '--out', join(dir, 'x.json'));
+    expect(flag.code).not.toBe(0);
+    expect(flag.err).toMatch(/eta must be a number from 0 to 10; got -3/);
+    const unknown = evogait('evolve', '--bogus', '1');
+    expect(unknown.code).not.toBe(0);
+    expect(unknown.err).toMatch(/unknown option '--bogus'/);
+    const choice = evogait('evolve', '--character', 'hexapod');
+    expect(choice.err).toMatch(/Allowed choices are monoped, biped, quadruped/);
+  });
+
+  it('has --help', () => {
+    const r = evogait('evolve', '--help');
+    expect(r.code).toBe(0);
+    expect(r.out).toMatch(/--character <id>/);
+    expect(r.out).toMatch(/--generations <value>/);
+  });
+});
