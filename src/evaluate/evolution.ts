@@ -86,59 +86,91 @@ export function initialPopulation(settings: Settings, shape: NetworkShape, confi
   return Array.from({ length: config.populationSize }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod }));
 }
 
-/** Evolves a controller for `spec` (the character that `settings.character` names). */
-export async function evolve(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, options: EvolveOptions = {}): Promise<EvolutionResult> {
-  if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
-  const started = performance.now();
-  const shape = characterShape(spec, settings.controller.neurons);
-  const config = esConfigFor(settings, spec, shape);
-  let evaluations = 0;
-  let physicsSteps = 0;
-  const run = async (genomes: Float32Array[]) => {
-    const results = await evaluator.evaluate(settings, genomes.map((genome, id) => ({ id, genome })));
-    evaluations += results.length;
-    for (const r of results) physicsSteps += r.terms.physicsSteps;
-    return results;
-  };
+/**
+ * A run, one generation at a time, so a page can pause, step and resume it; `evolve` drives
+ * one to its end. The state is plain data (`state`, `history`, `best`, `stats`).
+ */
+export class EvolutionRun {
+  readonly shape: NetworkShape;
+  readonly config: EsConfig;
+  state!: EsState;
+  best!: Best;
+  readonly history: GenerationRecord[] = [];
+  readonly stats = { evaluations: 0, physicsSteps: 0, wallSeconds: 0 };
+  private lastFailed = 0;
 
-  const population = initialPopulation(settings, shape, config);
-  const first = await run(population);
-  let state = initState(config, population, first.map((r) => r.fitness), createRng(settings.seed).fork('es'));
-  let best = bestOf(population, first) ?? { genome: population[0], fitness: NaN, terms: first[0].terms };
-  const history: GenerationRecord[] = [record(state, first)];
-  const report = (results: Evaluation[]) =>
-    options.onGeneration?.({
-      ...history[history.length - 1],
-      evaluations,
-      physicsSteps,
-      wallSeconds: (performance.now() - started) / 1000,
-      failed: results.filter((r) => r.failed).length,
-      bestSoFar: best,
-    });
-  report(first);
+  private constructor(
+    readonly settings: Settings,
+    readonly spec: CharacterSpec,
+    private readonly evaluator: Evaluator,
+  ) {
+    if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
+    this.shape = characterShape(spec, settings.controller.neurons);
+    this.config = esConfigFor(settings, spec, this.shape);
+  }
 
-  let reasons: RunStopReason[] = stop(config, state);
-  while (reasons.length === 0 && !options.signal?.aborted) {
-    const asked = ask(config, state);
-    const results = await run(asked.offspring);
-    const told = tell(config, asked.state, asked.offspring, asked.parentIndex, results.map((r) => r.fitness));
-    state = told.state;
+  /** Creates and evaluates the initial population (generation 0). */
+  static async start(settings: Settings, spec: CharacterSpec, evaluator: Evaluator): Promise<EvolutionRun> {
+    const run = new EvolutionRun(settings, spec, evaluator);
+    const population = initialPopulation(settings, run.shape, run.config);
+    const results = await run.evaluate(population);
+    run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork('es'));
+    run.best = bestOf(population, results) ?? { genome: population[0], fitness: NaN, terms: results[0].terms };
+    run.history.push({ generation: 0, best: run.state.bestFitness, mean: meanOf(results), sigma: run.state.stepSize });
+    return run;
+  }
+
+  /** The strategy's reasons to stop now; empty while the run should go on. */
+  stopReasons(): StopReason[] {
+    return stop(this.config, this.state);
+  }
+
+  /** Runs one generation: ask, evaluate, tell. */
+  async next(): Promise<Progress> {
+    const asked = ask(this.config, this.state);
+    const results = await this.evaluate(asked.offspring);
+    const told = tell(this.config, asked.state, asked.offspring, asked.parentIndex, results.map((r) => r.fitness));
+    this.state = told.state;
     const challenger = bestOf(asked.offspring, results);
-    if (challenger && !(challenger.fitness <= best.fitness)) best = challenger;
-    history.push({ generation: told.metrics.generation, best: state.bestFitness, mean: told.metrics.mean, sigma: state.stepSize });
-    report(results);
-    reasons = stop(config, state);
+    if (challenger && !(challenger.fitness <= this.best.fitness)) this.best = challenger;
+    this.history.push({ generation: told.metrics.generation, best: this.state.bestFitness, mean: told.metrics.mean, sigma: this.state.stepSize });
+    return this.progress();
+  }
+
+  /** Where the run stands after its latest generation. */
+  progress(): Progress {
+    return { ...this.history[this.history.length - 1], ...this.stats, failed: this.lastFailed, bestSoFar: this.best };
+  }
+
+  result(stopReasons: RunStopReason[]): EvolutionResult {
+    const { settings, shape, history, best, state } = this;
+    return { settings, shape, history, best, stopReasons, stats: { ...this.stats }, state };
+  }
+
+  private async evaluate(genomes: Float32Array[]): Promise<Evaluation[]> {
+    const started = performance.now();
+    const results = await this.evaluator.evaluate(this.settings, genomes.map((genome, id) => ({ id, genome })));
+    this.stats.evaluations += results.length;
+    for (const r of results) this.stats.physicsSteps += r.terms.physicsSteps;
+    this.stats.wallSeconds += (performance.now() - started) / 1000;
+    this.lastFailed = results.filter((r) => r.failed).length;
+    return results;
+  }
+}
+
+/** Evolves a controller for `spec` (the character that `settings.character` names) until a stop reason holds. */
+export async function evolve(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, options: EvolveOptions = {}): Promise<EvolutionResult> {
+  const run = await EvolutionRun.start(settings, spec, evaluator);
+  options.onGeneration?.(run.progress());
+  let reasons: RunStopReason[] = run.stopReasons();
+  while (reasons.length === 0 && !options.signal?.aborted) {
+    // Not `onGeneration?.(await run.next())`: optional chaining would skip the generation itself.
+    const progress = await run.next();
+    options.onGeneration?.(progress);
+    reasons = run.stopReasons();
   }
   if (options.signal?.aborted) reasons = [...reasons, { reason: 'aborted', message: 'stopped by the user' }];
-  return {
-    settings,
-    shape,
-    history,
-    best,
-    stopReasons: reasons,
-    stats: { evaluations, physicsSteps, wallSeconds: (performance.now() - started) / 1000 },
-    state,
-  };
+  return run.result(reasons);
 }
 
 function bestOf(genomes: Float32Array[], results: Evaluation[]): Best | undefined {
@@ -150,8 +182,7 @@ function bestOf(genomes: Float32Array[], results: Evaluation[]): Best | undefine
   return at < 0 ? undefined : { genome: genomes[at], fitness: results[at].fitness, terms: results[at].terms };
 }
 
-function record(state: EsState, results: Evaluation[]): GenerationRecord {
+function meanOf(results: Evaluation[]): number {
   const finite = results.map((r) => r.fitness).filter(Number.isFinite);
-  const mean = finite.length ? finite.reduce((a, b) => a + b, 0) / finite.length : NaN;
-  return { generation: state.generation, best: state.bestFitness, mean, sigma: state.stepSize };
+  return finite.length ? finite.reduce((a, b) => a + b, 0) / finite.length : NaN;
 }
