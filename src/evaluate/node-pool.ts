@@ -21,6 +21,8 @@ export interface NodePoolOptions {
   deadlineMs?: number;
   /** Attempts per batch beyond the first. */
   retries?: number;
+  /** The worker's entry file; tests substitute one that fails on purpose. */
+  script?: string;
 }
 
 export class NodeWorkerPool implements Evaluator {
@@ -31,8 +33,8 @@ export class NodeWorkerPool implements Evaluator {
 
   constructor(options: NodePoolOptions = {}) {
     this.workers = Math.max(1, options.workers ?? os.availableParallelism());
-    this.options = { workers: this.workers, batchesPerWorker: 4, deadlineMs: 0, retries: 2, ...options };
-    const script = fileURLToPath(new URL('./node-worker-entry.mjs', import.meta.url));
+    const script = options.script ?? fileURLToPath(new URL('./node-worker-entry.mjs', import.meta.url));
+    this.options = { workers: this.workers, batchesPerWorker: 4, deadlineMs: 0, retries: 2, ...options, script };
     this.pool = workerpool.pool(script, {
       maxWorkers: this.workers,
       minWorkers: this.workers,
@@ -53,6 +55,11 @@ export class NodeWorkerPool implements Evaluator {
     );
     const ok = results.filter((r): r is BatchResult => r !== undefined);
     return collect(individuals, ok, failures);
+  }
+
+  /** Live worker threads (a crashed one is replaced before the next batch). */
+  get liveWorkers(): number {
+    return this.pool.stats().totalWorkers;
   }
 
   async close(): Promise<void> {

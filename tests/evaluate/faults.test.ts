@@ -1,0 +1,70 @@
+import { existsSync, mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
+import { getCharacter } from '../../src/characters/registry.ts';
+import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
+import { evolve, type EvolutionResult } from '../../src/evaluate/evolution.ts';
+import { InlineEvaluator } from '../../src/evaluate/inline.ts';
+import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
+import { loadMujoco } from '../../wasm/mujoco.ts';
+
+const settings = cloneSettings(DEFAULT_SETTINGS);
+settings.character = 'monoped';
+settings.seed = 4;
+settings.evolution.populationSize = 10;
+settings.evolution.maxGenerations = 2;
+settings.episode.seconds = 1;
+
+const fingerprint = (r: EvolutionResult) => ({
+  history: r.history,
+  population: r.state.population.map((g) => Array.from(g)),
+  fitness: Array.from(r.state.fitness),
+  best: r.best,
+});
+
+let reference: ReturnType<typeof fingerprint>;
+beforeAll(async () => {
+  const inline = new InlineEvaluator(await loadMujoco(), nodeCharacterSource);
+  reference = fingerprint(await evolve(settings, getCharacter('monoped'), inline));
+  await inline.close();
+});
+
+describe('worker faults', () => {
+  const dir = mkdtempSync(join(tmpdir(), 'evogait-faults-'));
+  const script = fileURLToPath(new URL('../fixtures/faulty-worker.mjs', import.meta.url));
+
+  for (const fault of ['exit', 'throw', 'hang'] as const) {
+    it(`a worker that ${fault === 'exit' ? 'dies' : fault === 'throw' ? 'throws' : 'hangs past its deadline'} mid-generation changes nothing`, async () => {
+      process.env.EVOGAIT_FAULT = fault;
+      process.env.EVOGAIT_FAULT_MARKER = join(dir, fault);
+      const pool = new NodeWorkerPool({ workers: 2, script, deadlineMs: fault === 'hang' ? 3000 : 0 });
+      try {
+        const failures: number[] = [];
+        const result = await evolve(settings, getCharacter('monoped'), pool, { onGeneration: (p) => failures.push(p.failed) });
+        expect(existsSync(join(dir, fault)), 'the fault was injected').toBe(true);
+        expect(failures.every((f) => f === 0)).toBe(true); // the retry recovered every individual
+        expect(fingerprint(result)).toEqual(reference);
+        expect(pool.liveWorkers).toBe(2);
+      } finally {
+        await pool.close();
+      }
+    });
+  }
+
+  it('an individual whose batch keeps failing comes back failed, ranked last, and the run goes on', async () => {
+    // A worker entry that does not exist: every attempt fails.
+    const pool = new NodeWorkerPool({ workers: 1, script: join(dir, 'missing-worker.mjs'), retries: 1 });
+    try {
+      const results = await pool.evaluate(settings, [{ id: 7, genome: new Float32Array(reference.population[0]) }]);
+      expect(results).toHaveLength(1);
+      expect(results[0].id).toBe(7);
+      expect(results[0].fitness).toBeNaN();
+      expect(results[0].failed).toMatch(/evaluation failed 2 times/);
+    } finally {
+      await pool.close();
+    }
+  });
+});
