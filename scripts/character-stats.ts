@@ -10,17 +10,12 @@ import { createCharacterSim } from '../src/characters/model-xml-node.ts';
 import { characterIds, characters } from '../src/characters/registry.ts';
 import type { Sim } from '../src/sim/sim.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
+import { createRng } from '../src/core/random.ts';
 
-/** mulberry32, so every run sees the same control sequence. */
+/** The project's seeded generator, so every run sees the same control sequence. */
 function prng(seed: number): () => number {
-  let s = seed >>> 0;
-  return () => {
-    s = (s + 0x6d2b79f5) >>> 0;
-    let t = s;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
+  const rng = createRng(seed);
+  return () => rng.next();
 }
 
 /** Random targets in the control range, a new set every 0.1 s; returns steps per second. */

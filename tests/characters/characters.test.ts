@@ -9,6 +9,7 @@ import { characterIds, characters, getCharacter, isCharacterId } from '../../src
 import type { CharacterSpec } from '../../src/characters/types.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { ModelError, loadMujoco, type Mujoco } from '../../wasm/mujoco.ts';
+import { createRng } from '../../src/core/random.ts';
 
 /** Plausible limit on any body's linear speed (m/s): falls from these heights reach ~5. */
 const MAX_BODY_SPEED = 20;
@@ -38,16 +39,10 @@ function enumValue(group: unknown, key: string): number {
   return entry.value;
 }
 
-/** mulberry32: a tiny seeded generator, so the random-control runs are reproducible. */
+/** The project's seeded generator, so every run sees the same control sequence. */
 function prng(seed: number): () => number {
-  let s = seed >>> 0;
-  return () => {
-    s = (s + 0x6d2b79f5) >>> 0;
-    let t = s;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
+  const rng = createRng(seed);
+  return () => rng.next();
 }
 
 /** Position-servo targets that hold every actuated joint at its initial (qpos0) angle. */

@@ -4,11 +4,6 @@ import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
 import { Network, centerCrossingBiases, geneBounds, geneLayout, measureOscillation, parameterCount, type NetworkShape } from '../../src/core/network.ts';
 
-/** A tiny LCG: these tests need reproducible numbers, not the ES's generator. */
-function lcg(seed: number) {
-  let s = seed >>> 0;
-  return { next: () => ((s = (Math.imul(s, 1664525) + 1013904223) >>> 0), s / 2 ** 32) };
-}
 
 describe('network layout', () => {
   it('counts parameters per variant', () => {
@@ -55,7 +50,7 @@ describe('center-crossing initialisation', () => {
   for (const neurons of [2, 3, 4] as const) {
     it(`gives ${neurons}-neuron CPGs that oscillate at the target period`, () => {
       const shape: NetworkShape = { inputs: 14, outputs: 6, neurons };
-      const rng = lcg(neurons);
+      const rng = createRng(neurons);
       for (let i = 0; i < 5; i++) {
         const g = centerCrossingGenome(shape, rng, { targetPeriod: 0.8 });
         const layout = geneLayout(shape);

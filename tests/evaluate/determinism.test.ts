@@ -1,19 +1,14 @@
 import { afterAll, describe, expect, it } from 'vitest';
 import { nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
-import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { evolve, type EvolutionResult } from '../../src/evaluate/evolution.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
 import type { Evaluator } from '../../src/evaluate/types.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
+import { testSettings } from '../fixtures/settings.ts';
 
-const settings = cloneSettings(DEFAULT_SETTINGS);
-settings.character = 'monoped';
-settings.seed = 11;
-settings.evolution.populationSize = 12;
-settings.evolution.maxGenerations = 3;
-settings.episode.seconds = 2;
+const settings = testSettings('monoped', { seed: 11, population: 12, generations: 3, seconds: 2 });
 
 const evaluators: Evaluator[] = [];
 afterAll(async () => {

@@ -1,21 +1,16 @@
 import { describe, expect, it } from 'vitest';
 import { createCharacterSim, nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
-import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { evolve } from '../../src/evaluate/evolution.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
+import { testSettings } from '../fixtures/settings.ts';
 
 describe('a short real evolution', () => {
   it('never loses its best, and the best replays to the same terms', async () => {
     const mj = await loadMujoco();
-    const settings = cloneSettings(DEFAULT_SETTINGS);
-    settings.character = 'biped';
-    settings.seed = 3;
-    settings.evolution.populationSize = 16;
-    settings.evolution.maxGenerations = 5;
-    settings.episode.seconds = 3;
+    const settings = testSettings('biped', { seed: 3, population: 16, generations: 5, seconds: 3 });
     const evaluator = new InlineEvaluator(mj, nodeCharacterSource);
     const generations: number[] = [];
     const result = await evolve(settings, getCharacter('biped'), evaluator, { onGeneration: (p) => generations.push(p.generation) });

@@ -5,18 +5,13 @@ import { fileURLToPath } from 'node:url';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
-import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { evolve, type EvolutionResult } from '../../src/evaluate/evolution.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
+import { testSettings } from '../fixtures/settings.ts';
 
-const settings = cloneSettings(DEFAULT_SETTINGS);
-settings.character = 'monoped';
-settings.seed = 4;
-settings.evolution.populationSize = 10;
-settings.evolution.maxGenerations = 2;
-settings.episode.seconds = 1;
+const settings = testSettings('monoped', { seed: 4, population: 10, generations: 2, seconds: 1 });
 
 const fingerprint = (r: EvolutionResult) => ({
   history: r.history,
