@@ -3,19 +3,19 @@
  * `evogait`, the headless command line: evolve a gait, replay a genome.
  * From a checkout: `npm run evogait -- <command> …`, or `npm run evolve -- …`.
  */
-import { writeFileSync } from 'node:fs';
+import { readFileSync, renameSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter } from '../characters/registry.ts';
 import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, withSetting, type Settings } from '../core/settings.ts';
-import { evolve } from '../evaluate/evolution.ts';
+import { EvolutionRun, continueRun, type RunStopReason, type SavedRun } from '../evaluate/evolution.ts';
 import { NodeWorkerPool } from '../evaluate/node-pool.ts';
 import { InlineEvaluator } from '../evaluate/inline.ts';
 import { nodeCharacterSource } from '../characters/model-xml-node.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { progressReporter } from './progress.ts';
 import { formatTerms, readGenomeSource, replay, writeTrajectory } from './replay.ts';
-import { stringifyRunFile, toRunFile } from './run-file.ts';
+import { parseRunFile, savedRun, stringifyRunFile, toRunFile } from './run-file.ts';
 
 const program = new Command('evogait')
   .description('Evolve locomotion for simulated characters (MuJoCo, CPG networks, an evolution strategy).')
@@ -33,7 +33,8 @@ const evolveCommand = program
   .description('evolve a controller and write the run to a JSON file')
   .addOption(new Option('--character <id>', 'character to evolve').choices(characterIds).default(DEFAULT_SETTINGS.character))
   .option('--workers <n>', 'worker threads (0 = evaluate in this thread)', integer('--workers', 0), Math.max(1, os.availableParallelism()))
-  .option('--out <file>', 'where to write the run', 'run.json')
+  .option('--out <file>', 'where to write the run (rewritten after every generation, so it can be resumed)')
+  .option('--resume <file>', 'continue the run saved in this file (its settings; --generations may raise the cap)')
   .option('--deadline <ms>', 'abandon and retry a batch that runs longer than this (0 = never)', integer('--deadline', 0), 0)
   .option('--quiet', 'no progress output');
 for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
@@ -45,7 +46,9 @@ for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
 }
 
 evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
-  const settings = settingsFromFlags(opts, cmd);
+  const resumed = opts.resume ? loadRun(opts.resume as string, opts, cmd) : undefined;
+  const settings = resumed?.settings ?? settingsFromFlags(opts, cmd);
+  const out = (opts.out as string | undefined) ?? (opts.resume as string | undefined) ?? 'run.json';
   const evaluator = opts.workers === 0
     ? new InlineEvaluator(await loadMujoco(), nodeCharacterSource)
     : new NodeWorkerPool({ workers: opts.workers as number, deadlineMs: opts.deadline as number });
@@ -53,16 +56,28 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   const abort = new AbortController();
   process.once('SIGINT', () => abort.abort());
   try {
-    const result = await evolve(settings, getCharacter(settings.character), evaluator, { onGeneration: progress.update, signal: abort.signal });
+    const spec = getCharacter(settings.character);
+    const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator);
+    // The file is rewritten after every generation (atomically), so an interrupted run resumes.
+    const save = (stopReasons: RunStopReason[]) => {
+      writeFileSync(`${out}.tmp`, stringifyRunFile(toRunFile(run.result(stopReasons), evaluator.workers)));
+      renameSync(`${out}.tmp`, out);
+    };
+    const result = await continueRun(run, {
+      signal: abort.signal,
+      onGeneration: (p) => {
+        progress.update(p);
+        save([]);
+      },
+    });
     progress.stop();
-    const run = toRunFile(result, evaluator.workers);
-    writeFileSync(opts.out as string, stringifyRunFile(run));
+    save(result.stopReasons);
     const s = result.stats;
     console.log(`${settings.character} · ${settings.fitness.command} · seed ${settings.seed}: best fitness ${result.best.fitness.toFixed(4)} after ${result.history.length - 1} generations`);
     console.log(`stopped: ${result.stopReasons.map((r) => r.message).join('; ')}`);
     console.log(`${s.evaluations} evaluations, ${s.physicsSteps} physics steps in ${s.wallSeconds.toFixed(1)} s (${(s.evaluations / s.wallSeconds).toFixed(1)} evaluations/s)`);
     console.log(`best: travelled ${result.best.terms.distance.toFixed(2)} m, ${result.best.terms.fell ? 'fell' : 'did not fall'}, ${result.best.terms.steps} steps`);
-    console.log(`wrote ${opts.out}`);
+    console.log(`wrote ${out}`);
   } finally {
     progress.stop();
     await evaluator.close();
@@ -112,6 +127,28 @@ function settingsFromFlags(opts: Record<string, unknown>, cmd: Command): Setting
 function fail(message: string): never {
   process.stderr.write(`error: ${message}\n`);
   process.exit(2);
+}
+
+/** A saved run to resume; only the generation cap may change. */
+function loadRun(path: string, opts: Record<string, unknown>, cmd: Command): SavedRun {
+  const fixed = Object.keys(SETTINGS_SCHEMA).filter((name) => name !== 'generations' && opts[camel(name)] !== undefined);
+  if (fixed.length) cmd.error(`error: a resumed run keeps its settings; drop --${fixed.join(', --')}`, { exitCode: 2 });
+  let text: string;
+  try {
+    text = readFileSync(path, 'utf8');
+  } catch (err) {
+    fail(`cannot read ${path}: ${err instanceof Error ? err.message : String(err)}`);
+  }
+  const parsed = parseRunFile(text, characterIds);
+  if (!parsed.ok) fail(`${path}: ${parsed.error}`);
+  if (!parsed.value.state) fail(`${path} holds no strategy state to resume from`);
+  const saved = savedRun(parsed.value);
+  if (opts.generations !== undefined) {
+    const next = withSetting(saved.settings, 'generations', opts.generations);
+    if (!next.ok) cmd.error(`error: --${next.error}`, { exitCode: 2 });
+    saved.settings = next.value;
+  }
+  return saved;
 }
 
 function camel(name: string): string {

@@ -5,7 +5,8 @@
 import { emptyTerms, type FitnessTerms } from '../core/fitness.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
 import { validateSettings, type Result, type Settings } from '../core/settings.ts';
-import type { EvolutionResult, GenerationRecord, RunStopReason } from '../evaluate/evolution.ts';
+import { esStateFromJSON, esStateToJSON, type EsStateJSON } from '../core/es/index.ts';
+import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun } from '../evaluate/evolution.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
 
 export const RUN_FILE_FORMAT = 'evogait-run';
@@ -23,6 +24,8 @@ export interface RunFile {
   best: { genome: number[]; fitness: number; terms: FitnessTerms; url: string };
   stats: { evaluations: number; steps: number; wallSeconds: number; workers: number };
   stopReasons: RunStopReason[];
+  /** The strategy's whole state, so `evolve --resume` continues exactly. */
+  state: EsStateJSON;
 }
 
 export function toRunFile(result: EvolutionResult, workers: number): RunFile {
@@ -49,12 +52,31 @@ export function toRunFile(result: EvolutionResult, workers: number): RunFile {
     },
     stats: { evaluations: result.stats.evaluations, steps: result.stats.physicsSteps, wallSeconds: result.stats.wallSeconds, workers },
     stopReasons: result.stopReasons,
+    state: esStateToJSON(result.state),
+  };
+}
+
+/** The run file as a run to resume. */
+export function savedRun(run: RunFile): SavedRun {
+  return {
+    settings: run.settings,
+    state: esStateFromJSON(run.state),
+    history: run.history,
+    best: { genome: Float32Array.from(run.best.genome), fitness: run.best.fitness, terms: run.best.terms },
+    stats: { evaluations: run.stats.evaluations, physicsSteps: run.stats.steps, wallSeconds: run.stats.wallSeconds },
   };
 }
 
 /** NaN and ±Infinity are not JSON: write them as strings so a run file round-trips. */
 export function stringifyRunFile(run: RunFile): string {
   return JSON.stringify(run, (_k, v) => (typeof v === 'number' && !Number.isFinite(v) ? String(v) : v), 2) + '\n';
+}
+
+/** Undoes `stringifyRunFile`'s strings for non-finite numbers in a flat record. */
+function revive(record: object): Record<string, unknown> {
+  const out: Record<string, unknown> = {};
+  for (const [k, v] of Object.entries(record)) out[k] = v === 'NaN' || v === 'Infinity' || v === '-Infinity' ? Number(v) : v;
+  return out;
 }
 
 /** Reads a run file of unknown origin; never throws. */
@@ -76,7 +98,14 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
   if (best.genome.length > 4096 || !best.genome.every((g) => typeof g === 'number' && Number.isFinite(g))) {
     return { ok: false, error: 'the best genome of the run file must be a list of at most 4096 finite numbers' };
   }
-  const history = Array.isArray(r.history) ? (r.history as GenerationRecord[]) : [];
+  const history = Array.isArray(r.history) ? (r.history as GenerationRecord[]).map((h) => revive(h) as unknown as GenerationRecord) : [];
+  if (r.state !== undefined) {
+    try {
+      esStateFromJSON(r.state);
+    } catch (err) {
+      return { ok: false, error: `the run file's strategy state is damaged: ${err instanceof Error ? err.message : String(err)}` };
+    }
+  }
   return {
     ok: true,
     value: {
@@ -86,7 +115,7 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
       best: {
         genome: best.genome as number[],
         fitness: Number(best.fitness),
-        terms: { ...emptyTerms(), ...(typeof best.terms === 'object' && best.terms ? (best.terms as Partial<FitnessTerms>) : {}) },
+        terms: { ...emptyTerms(), ...(typeof best.terms === 'object' && best.terms ? (revive(best.terms) as Partial<FitnessTerms>) : {}) },
         url: typeof best.url === 'string' ? best.url : '',
       },
     },

@@ -46,6 +46,9 @@ export interface EvolutionResult {
   state: EsState;
 }
 
+/** What `EvolutionRun.resume` needs: the parts of a result that a run file keeps. */
+export type SavedRun = Pick<EvolutionResult, 'settings' | 'state' | 'history' | 'best' | 'stats'>;
+
 /** Why a run ended: the strategy's reasons, or the user's. */
 export type RunStopReason = StopReason | { reason: 'aborted'; message: string };
 
@@ -120,6 +123,22 @@ export class EvolutionRun {
     return run;
   }
 
+  /**
+   * Continues a saved run exactly where it stopped: the strategy's state carries its generator,
+   * and evaluations are pure, so a resumed run ends as an uninterrupted one would.
+   */
+  static resume(saved: SavedRun, spec: CharacterSpec, evaluator: Evaluator): EvolutionRun {
+    const run = new EvolutionRun(saved.settings, spec, evaluator);
+    if (saved.state.population.length !== run.config.populationSize || saved.state.population[0].length !== run.config.numDims) {
+      throw new Error(`the saved population does not fit these settings (${run.config.populationSize} genomes of ${run.config.numDims} genes expected)`);
+    }
+    run.state = saved.state;
+    run.best = saved.best;
+    run.history.push(...saved.history);
+    Object.assign(run.stats, saved.stats);
+    return run;
+  }
+
   /** The strategy's reasons to stop now; empty while the run should go on. */
   stopReasons(): StopReason[] {
     return stop(this.config, this.state);
@@ -160,7 +179,11 @@ export class EvolutionRun {
 
 /** Evolves a controller for `spec` (the character that `settings.character` names) until a stop reason holds. */
 export async function evolve(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, options: EvolveOptions = {}): Promise<EvolutionResult> {
-  const run = await EvolutionRun.start(settings, spec, evaluator);
+  return continueRun(await EvolutionRun.start(settings, spec, evaluator), options);
+}
+
+/** Drives a started or resumed run until a stop reason holds. */
+export async function continueRun(run: EvolutionRun, options: EvolveOptions = {}): Promise<EvolutionResult> {
   options.onGeneration?.(run.progress());
   let reasons: RunStopReason[] = run.stopReasons();
   while (reasons.length === 0 && !options.signal?.aborted) {

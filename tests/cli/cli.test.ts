@@ -70,6 +70,24 @@ describe('evogait CLI', () => {
     expect(choice.err).toMatch(/Allowed choices are monoped, biped, quadruped/);
   });
 
+  it('resumes a saved run to the same result as an uninterrupted one', () => {
+    const common = ['--character', 'monoped', '--population', '8', '--seconds', '1', '--workers', '1', '--seed', '9', '--quiet'];
+    const straight = join(dir, 'straight.json');
+    const split = join(dir, 'split.json');
+    expect(evogait('evolve', ...common, '--generations', '4', '--out', straight).code).toBe(0);
+    expect(evogait('evolve', ...common, '--generations', '2', '--out', split).code).toBe(0);
+    const resumed = evogait('evolve', '--resume', split, '--generations', '4', '--workers', '2', '--quiet');
+    expect(resumed.code, resumed.err).toBe(0);
+    const a = JSON.parse(readFileSync(straight, 'utf8'));
+    const b = JSON.parse(readFileSync(split, 'utf8'));
+    for (const key of ['history', 'best', 'state', 'settings']) expect(b[key], key).toEqual(a[key]);
+    expect(b.stats.evaluations).toBe(a.stats.evaluations);
+    expect(b.stats.steps).toBe(a.stats.steps);
+    const refused = evogait('evolve', '--resume', split, '--eta', '0.5');
+    expect(refused.code).toBe(2);
+    expect(refused.err).toMatch(/a resumed run keeps its settings; drop --eta/);
+  });
+
   it('has --help', () => {
     const r = evogait('evolve', '--help');
     expect(r.code).toBe(0);
