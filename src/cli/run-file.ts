@@ -94,11 +94,23 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
   const settings = validateSettings(r.settings, knownCharacters);
   if (!settings.ok) return { ok: false, error: `bad settings in the run file: ${settings.error}` };
   const best = r.best as Record<string, unknown> | undefined;
+  const terms = typeof best?.terms === 'object' && best.terms !== null ? revive(best.terms) : {};
+  const blank = emptyTerms() as unknown as Record<string, unknown>;
+  const wrong = Object.keys(terms).find((k) => k in blank && typeof terms[k] !== typeof blank[k]);
+  if (wrong) return { ok: false, error: `the best's fitness term ${wrong} in the run file has the wrong type` };
   if (typeof best !== 'object' || best === null || !Array.isArray(best.genome)) return { ok: false, error: 'the run file has no best genome' };
   if (best.genome.length > 4096 || !best.genome.every((g) => typeof g === 'number' && Number.isFinite(g))) {
     return { ok: false, error: 'the best genome of the run file must be a list of at most 4096 finite numbers' };
   }
-  const history = Array.isArray(r.history) ? (r.history as GenerationRecord[]).map((h) => revive(h) as unknown as GenerationRecord) : [];
+  if (!Array.isArray(r.history)) return { ok: false, error: 'the run file has no history list' };
+  const history: GenerationRecord[] = [];
+  for (const [i, row] of r.history.entries()) {
+    const h = typeof row === 'object' && row !== null ? revive(row) : {};
+    if (!['generation', 'best', 'mean', 'sigma'].every((k) => typeof h[k] === 'number')) {
+      return { ok: false, error: `history row ${i} of the run file must hold the numbers generation, best, mean and sigma` };
+    }
+    history.push(h as unknown as GenerationRecord);
+  }
   if (r.state !== undefined) {
     try {
       esStateFromJSON(r.state);
@@ -115,7 +127,7 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
       best: {
         genome: best.genome as number[],
         fitness: Number(best.fitness),
-        terms: { ...emptyTerms(), ...(typeof best.terms === 'object' && best.terms ? (revive(best.terms) as Partial<FitnessTerms>) : {}) },
+        terms: { ...emptyTerms(), ...(terms as Partial<FitnessTerms>) },
         url: typeof best.url === 'string' ? best.url : '',
       },
     },
