@@ -1,0 +1,105 @@
+import { afterEach, describe, expect, it } from 'vitest';
+import { createCharacterSim, readModelXml } from '../../src/characters/model-xml-node.ts';
+import { getCharacter } from '../../src/characters/registry.ts';
+import { centerCrossingGenome } from '../../src/core/init.ts';
+import { geneLayout } from '../../src/core/network.ts';
+import { createRng } from '../../src/core/random.ts';
+import { EpisodeRunner } from '../../src/sim/episode.ts';
+import { characterShape } from '../../src/sim/sensors.ts';
+import type { Sim } from '../../src/sim/sim.ts';
+import { loadMujoco } from '../../wasm/mujoco.ts';
+import { testSettings } from '../fixtures/settings.ts';
+
+const biped = getCharacter('biped');
+const sims: Sim[] = [];
+afterEach(() => {
+  for (const s of sims.splice(0)) s.dispose();
+});
+async function runner(settings = testSettings('biped', { seconds: 3 }), xml?: string) {
+  const sim = createCharacterSim(await loadMujoco(), biped, xml);
+  sims.push(sim);
+  return new EpisodeRunner(sim, biped, settings);
+}
+const oscillating = (settings = testSettings('biped')) =>
+  centerCrossingGenome(characterShape(biped, settings.controller.neurons), createRng(1), { targetPeriod: settings.controller.cpgPeriod });
+
+/** Reflexes only, with huge weights: outputs slam between the joint limits as the body moves. */
+function bangBang(settings = testSettings('biped')) {
+  settings.controller.neurons = 0;
+  const shape = characterShape(biped, 0);
+  const g = new Float32Array(geneLayout(shape).size);
+  const rng = createRng(2);
+  for (let i = 0; i < g.length; i++) g[i] = rng.next() < 0.5 ? -8 : 8;
+  return { settings, genome: g };
+}
+
+describe('EpisodeRunner', () => {
+  it('is deterministic: the same genome gives the same terms, bit for bit', async () => {
+    const r = await runner();
+    const g = oscillating();
+    const a = r.run(g);
+    const b = r.run(g);
+    expect(b).toEqual(a);
+    expect(a.terms.physicsSteps).toBeGreaterThan(0);
+    expect(Number.isFinite(a.fitness)).toBe(true);
+  });
+
+  it('skips the physics for a genome whose CPG is silent, when eligibility is on', async () => {
+    const silent = new Float32Array(geneLayout(characterShape(biped, 3)).size);
+    const r = await runner();
+    expect(r.run(silent).terms).toMatchObject({ ineligible: true, physicsSteps: 0 });
+    const off = testSettings('biped', { seconds: 1 });
+    off.controller.eligibility = false;
+    expect((await runner(off)).run(silent).terms).toMatchObject({ ineligible: false, physicsSteps: 100 });
+  });
+
+  it('a bang-bang genome at the actuator limits stays finite and physical', async () => {
+    const { settings, genome } = bangBang(testSettings('biped', { seconds: 10 }));
+    const { terms, fitness } = (await runner(settings)).run(genome);
+    expect(Number.isFinite(fitness)).toBe(true);
+    expect(terms.unstable).toBe('');
+    // stepPeriod alone is NaN by definition when fewer than two steps were made.
+    for (const [k, v] of Object.entries(terms)) if (k !== 'stepPeriod' && typeof v === 'number') expect(Number.isFinite(v), k).toBe(true);
+  });
+
+  it('a model with deliberately bad settings ends unstable, in the penalty state, with MuJoCo’s warning, never NaN', async () => {
+    // A huge time step with no damping and no armature: the integrator blows up.
+    const xml = readModelXml(biped)
+      .replace(/timestep="[^"]*"/, 'timestep="0.2"')
+      .replace(/integrator="[^"]*"/, 'integrator="Euler"')
+      .replace(/armature="[^"]*"/g, 'armature="0"')
+      .replace(/damping="[^"]*"/g, 'damping="0"');
+    const { settings, genome } = bangBang(testSettings('biped', { seconds: 10 }));
+    const { terms, fitness } = (await runner(settings, xml)).run(genome);
+    expect(terms.unstable).not.toBe('');
+    expect(fitness).toBe(0);
+    expect(terms.penaltyTime).toBeGreaterThan(0);
+    expect(terms.duration).toBeLessThan(10);
+  });
+
+  it('reports MuJoCo’s own warning when MuJoCo itself catches the instability', async () => {
+    // With the speed guard lifted, the blow-up reaches MuJoCo, which warns and resets the state.
+    const xml = readModelXml(biped).replace(/timestep="[^"]*"/, 'timestep="0.2"').replace(/integrator="[^"]*"/, 'integrator="Euler"').replace(/armature="[^"]*"/g, 'armature="0"').replace(/damping="[^"]*"/g, 'damping="0"');
+    const { settings, genome } = bangBang(testSettings('biped', { seconds: 10 }));
+    const sim = createCharacterSim(await loadMujoco(), biped, xml);
+    sims.push(sim);
+    const { terms, fitness } = new EpisodeRunner(sim, { ...biped, maxJointSpeed: Number.MAX_VALUE }, settings).run(genome);
+    expect(terms.unstable).toMatch(/^MuJoCo warning BAD|^non-finite/);
+    expect(fitness).toBe(0);
+  });
+
+  it('ends a fallen episode after the grace period', async () => {
+    const settings = testSettings('biped', { seconds: 10 });
+    settings.controller.eligibility = false;
+    settings.episode.fallGrace = 0.5;
+    // All outputs at −1 folds the legs: the biped drops.
+    const shape = characterShape(biped, 0);
+    settings.controller.neurons = 0;
+    const layout = geneLayout(shape);
+    const g = new Float32Array(layout.size);
+    g.fill(-4, layout.outputBiases.offset);
+    const { terms } = (await runner(settings)).run(g);
+    expect(terms.fell).toBe(true);
+    expect(terms.duration).toBeLessThan(5);
+  });
+});
