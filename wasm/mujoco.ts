@@ -51,18 +51,36 @@ export class ModelError extends Error {
   }
 }
 
-/** Compiles an MJCF string. The caller owns the returned model and must `delete()` it once. */
+/** MjModel and MjData handles made and freed through this door in this thread, for leak checks. */
+const handles = { created: 0, deleted: 0 };
+
+export function handleCounts(): { created: number; deleted: number; live: number } {
+  return { ...handles, live: handles.created - handles.deleted };
+}
+
+/** Compiles an MJCF string. The caller owns the model and frees it once with `deleteHandle`. */
 export function compileModel(mj: Mujoco, xml: string, modelName: string): MjModel {
+  let model: MjModel;
   try {
-    return mj.MjModel.from_xml_string(xml);
+    model = mj.MjModel.from_xml_string(xml);
   } catch (err) {
     throw new ModelError(modelName, messageOf(err).trim());
   }
+  handles.created++;
+  return model;
 }
 
-/** Allocates an MjData for a model. The caller owns it and must `delete()` it once. */
+/** Allocates an MjData for a model. The caller owns it and frees it once with `deleteHandle`. */
 export function makeData(mj: Mujoco, model: MjModel): MjData {
-  return new mj.MjData(model);
+  const data = new mj.MjData(model);
+  handles.created++;
+  return data;
+}
+
+/** Frees a model or data made by this door (embind refuses a second delete of the same handle). */
+export function deleteHandle(handle: MjModel | MjData): void {
+  handle.delete();
+  handles.deleted++;
 }
 
 /**

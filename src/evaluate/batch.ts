@@ -6,7 +6,7 @@ import type { CharacterSpec } from '../core/character.ts';
 import type { Settings } from '../core/settings.ts';
 import { EpisodeRunner } from '../sim/episode.ts';
 import { Sim } from '../sim/sim.ts';
-import type { Mujoco } from '../../wasm/mujoco.ts';
+import { heapBytes, type Mujoco } from '../../wasm/mujoco.ts';
 import type { BatchRequest, BatchResult } from './protocol.ts';
 
 /** Where a thread finds a character's spec and MJCF (the registry and fs in Node, fetch in a page). */
@@ -33,6 +33,12 @@ export class BatchRunner {
       terms.push(result.terms);
     }
     return { ids: request.ids, fitness, terms };
+  }
+
+  /** Bytes of this thread's WebAssembly heap (0 before the first model is loaded). */
+  heapBytes(): number {
+    const sim = this.sims.values().next().value;
+    return sim ? heapBytes(sim.data) : 0;
   }
 
   /** Frees every Sim. A second call does nothing. */

@@ -57,6 +57,11 @@ export class NodeWorkerPool implements Evaluator {
     return collect(individuals, ok, failures);
   }
 
+  /** Memory of one worker (whichever is free first), after a full garbage collection. */
+  async memory(): Promise<{ wasmHeapBytes: number; jsHeapUsed: number; handles: { created: number; deleted: number; live: number } }> {
+    return this.pool.exec('memory', []);
+  }
+
   /** Live worker threads (a crashed one is replaced before the next batch). */
   get liveWorkers(): number {
     return this.pool.stats().totalWorkers;

@@ -3,13 +3,16 @@
  * length (or until a fall's grace period or an instability ends it) while the fitness
  * accumulates. An episode is a pure function of (genome, settings): same inputs, same terms,
  * bit for bit, in any thread.
+ *
+ * `Episode` steps it one physics step at a time (the page's real-time replay); `run` is that
+ * loop to the end, so evaluation and replay share one implementation.
  */
 import type { CharacterSpec } from '../core/character.ts';
 import { FitnessAccumulator, emptyTerms, score, type FitnessTerms } from '../core/fitness.ts';
 import { Network, measureOscillation, type NetworkShape } from '../core/network.ts';
 import type { Settings } from '../core/settings.ts';
 import { characterShape, floorContact, mapSensors, readInputs, writeControls, type SensorMap } from './sensors.ts';
-import type { Sim } from './sim.ts';
+import type { Sim, SimViews } from './sim.ts';
 
 /** How often (in physics steps) MuJoCo's warning counters are read: a read costs about 16 µs. */
 const WARNING_CHECK_INTERVAL = 250;
@@ -28,8 +31,6 @@ export type StepObserver = (sim: Sim, network: Network, inputs: Float64Array) =>
 export class EpisodeRunner {
   readonly map: SensorMap;
   readonly shape: NetworkShape;
-  private readonly inputs: Float64Array;
-  private readonly footForces: Float64Array;
 
   constructor(
     readonly sim: Sim,
@@ -38,60 +39,140 @@ export class EpisodeRunner {
   ) {
     this.map = mapSensors(sim, spec);
     this.shape = characterShape(spec, settings.controller.neurons);
-    this.inputs = new Float64Array(this.map.inputs);
-    this.footForces = new Float64Array(this.map.touchAdr.length);
   }
 
   run(genome: ArrayLike<number>, observe?: StepObserver): EpisodeResult {
-    const { settings, sim, map, spec, inputs, footForces } = this;
-    const network = new Network(this.shape, genome);
-    if (settings.controller.eligibility && this.shape.neurons > 0 && !measureOscillation(this.shape, genome, { dt: sim.timestep }).oscillates) {
+    const episode = this.start(genome);
+    while (!episode.done) {
+      episode.step();
+      observe?.(this.sim, episode.network, episode.inputs);
+    }
+    return episode.result();
+  }
+
+  /**
+   * Starts an episode to be advanced by `step()`. It resets the runner's Sim: one episode at a
+   * time per runner, and the previous one is void.
+   */
+  start(genome: ArrayLike<number>): Episode {
+    return new Episode(this, genome);
+  }
+}
+
+/** An episode in progress. `result()` once `done`, before the Sim is used for anything else. */
+export class Episode {
+  readonly network: Network;
+  /** The network inputs after the latest step. */
+  readonly inputs: Float64Array;
+  /** Foot contact forces after the latest step, as fractions of the body weight. */
+  readonly footForces: Float64Array;
+  /** Head position at the start (m): where the target starts. */
+  readonly headStart = new Float64Array(3);
+  /** Physics steps the episode lasts unless it ends early. */
+  readonly maxSteps: number;
+  /** Physics steps taken. */
+  stepsTaken = 0;
+  done = false;
+
+  private readonly runner: EpisodeRunner;
+  private readonly views: SimViews | undefined;
+  private readonly fitness: FitnessAccumulator | undefined;
+  private readonly graceSteps: number;
+  private readonly sample = { hx: 0, hy: 0, hz: 0, sumSqAcc: 0, fallen: false, floorContact: false };
+  private fallStep = -1;
+  private unstable = '';
+  private final: EpisodeResult | undefined;
+
+  constructor(runner: EpisodeRunner, genome: ArrayLike<number>) {
+    const { settings, sim, map, shape } = runner;
+    this.runner = runner;
+    this.network = new Network(shape, genome);
+    this.inputs = new Float64Array(map.inputs);
+    this.footForces = new Float64Array(map.touchAdr.length);
+    this.maxSteps = Math.round(settings.episode.seconds / sim.timestep);
+    this.graceSteps = Math.round(settings.episode.fallGrace / sim.timestep);
+    if (settings.controller.eligibility && shape.neurons > 0 && !measureOscillation(shape, genome, { dt: sim.timestep }).oscillates) {
+      // Never simulated: the Sim is left as it was.
       const terms = emptyTerms({ ineligible: true });
-      return { terms, fitness: score(terms, settings.fitness) };
+      this.final = { terms, fitness: score(terms, settings.fitness) };
+      this.done = true;
+      return;
     }
     sim.reset();
-    const dt = sim.timestep;
-    const { qpos, qvel, qacc, ctrl, xpos } = sim.views;
+    this.views = sim.views;
+    const { xpos } = this.views;
     const head = 3 * map.headBody;
-    const fitness = new FitnessAccumulator(settings.fitness, footForces.length);
+    this.fitness = new FitnessAccumulator(settings.fitness, this.footForces.length);
+    readInputs(sim, map, this.inputs, this.footForces);
+    this.fitness.begin(xpos[head], xpos[head + 1], xpos[head + 2], this.footForces);
+    this.headStart.set(xpos.subarray(head, head + 3));
+    if (this.maxSteps <= 0) this.done = true;
+  }
+
+  /** Simulated seconds since the start. */
+  get time(): number {
+    return this.stepsTaken * this.runner.sim.timestep;
+  }
+
+  /** Advances one physics step; does nothing once `done`. */
+  step(): void {
+    if (this.done || !this.views || !this.fitness) return;
+    const { sim, map, spec } = this.runner;
+    const { qpos, qvel, qacc, ctrl, xpos } = this.views;
+    const { inputs, footForces, sample } = this;
+    const dt = sim.timestep;
+    const step = this.stepsTaken;
+
+    writeControls(map, this.network.step(inputs, dt), ctrl);
+    sim.step();
+
+    let unstable = instability(qpos, qvel, spec.maxJointSpeed);
+    if (!unstable && (step + 1) % WARNING_CHECK_INTERVAL === 0) unstable = warningText(sim);
+    this.unstable = unstable;
     readInputs(sim, map, inputs, footForces);
-    fitness.begin(xpos[head], xpos[head + 1], xpos[head + 2], footForces);
-
-    const sample = { hx: 0, hy: 0, hz: 0, sumSqAcc: 0, fallen: false, floorContact: false };
-    const steps = Math.round(settings.episode.seconds / dt);
-    const graceSteps = Math.round(settings.episode.fallGrace / dt);
-    const nu = map.outputs;
-    let fallStep = -1;
-    let unstable = '';
-    for (let step = 0; step < steps; step++) {
-      writeControls(map, network.step(inputs, dt), ctrl);
-      sim.step();
-
-      unstable = instability(qpos, qvel, spec.maxJointSpeed);
-      if (!unstable && (step + 1) % WARNING_CHECK_INTERVAL === 0) unstable = warningText(sim);
-      readInputs(sim, map, inputs, footForces);
-      let sumSq = 0;
-      for (let k = 0; k < nu; k++) {
-        const a = qacc[map.actuatedDof[k]];
-        sumSq += a * a;
-      }
-      sample.hx = xpos[head];
-      sample.hy = xpos[head + 1];
-      sample.hz = xpos[head + 2];
-      sample.sumSqAcc = sumSq;
-      sample.fallen = sample.hz < spec.fallHeight;
-      sample.floorContact = floorContact(sim, map);
-      const penalty = sample.fallen || sample.floorContact || unstable !== '';
-      fitness.addStep(dt, sample, footForces, penalty);
-      observe?.(sim, network, inputs);
-      if (unstable) break;
-      if (sample.fallen && fallStep < 0) fallStep = step;
-      if (fallStep >= 0 && step - fallStep >= graceSteps) break;
+    let sumSq = 0;
+    for (let k = 0; k < map.outputs; k++) {
+      const a = qacc[map.actuatedDof[k]];
+      sumSq += a * a;
     }
+    const head = 3 * map.headBody;
+    sample.hx = xpos[head];
+    sample.hy = xpos[head + 1];
+    sample.hz = xpos[head + 2];
+    sample.sumSqAcc = sumSq;
+    sample.fallen = sample.hz < spec.fallHeight;
+    sample.floorContact = floorContact(sim, map);
+    const penalty = sample.fallen || sample.floorContact || unstable !== '';
+    this.fitness.addStep(dt, sample, footForces, penalty);
+
+    this.stepsTaken = step + 1;
+    if (sample.fallen && this.fallStep < 0) this.fallStep = step;
+    if (unstable || (this.fallStep >= 0 && step - this.fallStep >= this.graceSteps) || this.stepsTaken >= this.maxSteps) this.done = true;
+  }
+
+  /** The terms so far, as if the episode ended now (for a live display); the episode goes on unchanged. */
+  liveTerms(): FitnessTerms {
+    if (this.final || !this.fitness || !this.views) return this.result().terms;
+    const head = 3 * this.runner.map.headBody;
+    const xpos = this.views.xpos;
+    const terms = this.fitness.finish(xpos[head], xpos[head + 1], xpos[head + 2]);
+    terms.unstable = this.unstable;
+    return terms;
+  }
+
+  /** The episode's terms and fitness; call once `done` (earlier, it ends the episode where it stands). */
+  result(): EpisodeResult {
+    if (this.final) return this.final;
+    this.done = true;
+    const { sim, map, settings } = this.runner;
+    let unstable = this.unstable;
     if (!unstable) unstable = warningText(sim);
-    const terms = fitness.finish(xpos[head], xpos[head + 1], xpos[head + 2]);
+    const head = 3 * map.headBody;
+    const xpos = this.views!.xpos;
+    const terms = this.fitness!.finish(xpos[head], xpos[head + 1], xpos[head + 2]);
     terms.unstable = unstable;
-    return { terms, fitness: score(terms, settings.fitness) };
+    this.final = { terms, fitness: score(terms, settings.fitness) };
+    return this.final;
   }
 }
 

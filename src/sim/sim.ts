@@ -6,7 +6,7 @@
  * WebAssembly heap and become detached when the heap grows (another model or data allocated
  * in this thread), so `reset()` re-reads them: nothing allocates during an episode.
  */
-import { compileModel, makeData, readWarnings, type MjData, type MjModel, type Mujoco } from '../../wasm/mujoco.ts';
+import { compileModel, deleteHandle, makeData, readWarnings, type MjData, type MjModel, type Mujoco } from '../../wasm/mujoco.ts';
 
 export type ObjType = 'body' | 'joint' | 'geom' | 'site' | 'actuator' | 'sensor';
 
@@ -40,7 +40,7 @@ export class Sim {
     try {
       this.data = makeData(mj, model);
     } catch (err) {
-      model.delete();
+      deleteHandle(model);
       throw err;
     }
     const opt = model.opt;
@@ -111,8 +111,8 @@ export class Sim {
   dispose(): void {
     if (this.disposed) return;
     this.disposed = true;
-    this.data.delete();
-    this.model.delete();
+    deleteHandle(this.data);
+    deleteHandle(this.model);
   }
 
   private readViews(): SimViews {

@@ -1,0 +1,103 @@
+/**
+ * Evaluation in browser Web Workers, through workerpool in its browser mode: module workers
+ * (`type: 'module'`), one single-threaded MuJoCo each, no SharedArrayBuffer, so no
+ * cross-origin-isolation headers. Same structure as the Node pool: batches go through a task
+ * queue (faster workers take more), a failed batch is retried, a crashed or timed-out worker is
+ * replaced, and an individual whose batch keeps failing comes back failed (NaN fitness).
+ */
+import workerpool from 'workerpool';
+import workerUrl from './web-worker.ts?worker&url';
+import type { Settings } from '../core/settings.ts';
+import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
+import { collect } from './results.ts';
+import type { Evaluation, Evaluator, Individual } from './types.ts';
+
+export interface WebPoolOptions {
+  /** Where the workers fetch the MJCF files: the page's `models/` folder as an absolute URL. */
+  modelsBase: string;
+  /** Web Workers; default: hardware concurrency − 1 (the page keeps a core), at least 1. */
+  workers?: number;
+  /** Batches per worker per call: more balance load, fewer cut message overhead. */
+  batchesPerWorker?: number;
+  /** A batch running longer than this (ms) is abandoned and its worker replaced. 0 = none. */
+  deadlineMs?: number;
+  /** Attempts per batch beyond the first. */
+  retries?: number;
+  /** Called as batches finish, with the individuals done and in all, for a progress bar. */
+  onProgress?: (done: number, total: number) => void;
+}
+
+/** Workers to use by default on this machine. */
+export function defaultWorkerCount(): number {
+  return Math.max(1, (globalThis.navigator?.hardwareConcurrency ?? 2) - 1);
+}
+
+export class WebWorkerPool implements Evaluator {
+  readonly workers: number;
+  private readonly pool: workerpool.Pool;
+  private readonly options: Required<WebPoolOptions>;
+  private closed = false;
+
+  constructor(options: WebPoolOptions) {
+    this.workers = Math.max(1, Math.floor(options.workers ?? defaultWorkerCount()));
+    this.options = { batchesPerWorker: 4, deadlineMs: 120_000, retries: 2, onProgress: () => {}, ...options, workers: this.workers };
+    this.pool = workerpool.pool(workerUrl, {
+      maxWorkers: this.workers,
+      minWorkers: this.workers, // started now, so MuJoCo loads before the first generation
+      workerType: 'web',
+      workerOpts: { type: 'module' },
+    });
+  }
+
+  async evaluate(settings: Settings, individuals: readonly Individual[]): Promise<Evaluation[]> {
+    if (this.closed) throw new Error('the worker pool was closed');
+    const batches = splitBatches(individuals, this.workers * this.options.batchesPerWorker);
+    const failures = new Map<number, string>();
+    let done = 0;
+    this.options.onProgress(0, individuals.length);
+    const results = await Promise.all(
+      batches.map(async (batch) => {
+        const outcome = await this.runWithRetries(settings, batch);
+        if ('error' in outcome) for (const ind of batch) failures.set(ind.id, outcome.error);
+        done += batch.length;
+        if (!this.closed) this.options.onProgress(done, individuals.length);
+        return 'error' in outcome ? undefined : outcome;
+      }),
+    );
+    const ok = results.filter((r): r is BatchResult => r !== undefined);
+    return collect(individuals, ok, failures);
+  }
+
+  /** Live workers (a crashed one is replaced before the next batch). */
+  get liveWorkers(): number {
+    return this.pool.stats().totalWorkers;
+  }
+
+  /** Terminates the workers at once; batches in flight fail. A second call does nothing. */
+  async close(): Promise<void> {
+    if (this.closed) return;
+    this.closed = true;
+    await this.pool.terminate(true);
+  }
+
+  private async runWithRetries(settings: Settings, batch: readonly Individual[]): Promise<BatchResult | { error: string }> {
+    let lastError = '';
+    for (let attempt = 0; attempt <= this.options.retries && !this.closed; attempt++) {
+      const request = packBatch(settings, batch);
+      try {
+        let task = this.pool.exec('evaluate', [request, this.options.modelsBase], { transfer: [request.genes.buffer, request.ids.buffer] });
+        if (this.options.deadlineMs > 0) task = task.timeout(this.options.deadlineMs);
+        return (await task) as BatchResult;
+      } catch (err) {
+        lastError = cleanMessage(err);
+      }
+    }
+    return { error: this.closed ? 'the worker pool was closed' : `evaluation failed ${this.options.retries + 1} times: ${lastError}` };
+  }
+}
+
+/** workerpool wraps a worker's uncaught error as "Workerpool Worker error: Uncaught Error: …"; keep the words that say why. */
+function cleanMessage(err: unknown): string {
+  const text = err instanceof Error ? err.message : String(err);
+  return text.replace(/^Workerpool Worker error:\s*/, '').replace(/^Uncaught (\w*Error: )?/, '');
+}
