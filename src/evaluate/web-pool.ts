@@ -8,6 +8,7 @@
 import workerpool from 'workerpool';
 import workerUrl from './web-worker.ts?worker&url';
 import type { Settings } from '../core/settings.ts';
+import type { LoadFailureEvent } from './web-worker.ts';
 import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
 import { collect } from './results.ts';
 import type { Evaluation, Evaluator, Individual } from './types.ts';
@@ -17,8 +18,14 @@ export interface WebPoolOptions {
   modelsBase: string;
   /** Web Workers; default: hardware concurrency − 1 (the page keeps a core), at least 1. */
   workers?: number;
-  /** Batches per worker per call: more balance load, fewer cut message overhead. */
+  /** Batches per worker per call, at most: more balance load, fewer cut message overhead. */
   batchesPerWorker?: number;
+  /**
+   * Fewest individuals per batch while every worker still gets one. A worker takes its next
+   * batch only when the page has handled the previous result, which a busy page (a slow
+   * software-rendered frame) delays: small populations go in a few large batches.
+   */
+  minBatchSize?: number;
   /** A batch running longer than this (ms) is abandoned and its worker replaced. 0 = none. */
   deadlineMs?: number;
   /** Attempts per batch beyond the first. */
@@ -40,7 +47,7 @@ export class WebWorkerPool implements Evaluator {
 
   constructor(options: WebPoolOptions) {
     this.workers = Math.max(1, Math.floor(options.workers ?? defaultWorkerCount()));
-    this.options = { batchesPerWorker: 4, deadlineMs: 120_000, retries: 2, onProgress: () => {}, ...options, workers: this.workers };
+    this.options = { batchesPerWorker: 4, minBatchSize: 8, deadlineMs: 120_000, retries: 2, onProgress: () => {}, ...options, workers: this.workers };
     this.pool = workerpool.pool(workerUrl, {
       maxWorkers: this.workers,
       minWorkers: this.workers, // started now, so MuJoCo loads before the first generation
@@ -51,7 +58,9 @@ export class WebWorkerPool implements Evaluator {
 
   async evaluate(settings: Settings, individuals: readonly Individual[]): Promise<Evaluation[]> {
     if (this.closed) throw new Error('the worker pool was closed');
-    const batches = splitBatches(individuals, this.workers * this.options.batchesPerWorker);
+    const { batchesPerWorker, minBatchSize } = this.options;
+    const count = Math.max(this.workers, Math.min(this.workers * batchesPerWorker, Math.ceil(individuals.length / minBatchSize)));
+    const batches = splitBatches(individuals, count);
     const failures = new Map<number, string>();
     let done = 0;
     this.options.onProgress(0, individuals.length);
@@ -84,12 +93,14 @@ export class WebWorkerPool implements Evaluator {
     let lastError = '';
     for (let attempt = 0; attempt <= this.options.retries && !this.closed; attempt++) {
       const request = packBatch(settings, batch);
+      let loadFailure = '';
+      const on = (event: Partial<LoadFailureEvent>) => (loadFailure = event.loadFailure ?? loadFailure);
       try {
-        let task = this.pool.exec('evaluate', [request, this.options.modelsBase], { transfer: [request.genes.buffer, request.ids.buffer] });
+        let task = this.pool.exec('evaluate', [request, this.options.modelsBase], { transfer: [request.genes.buffer, request.ids.buffer], on });
         if (this.options.deadlineMs > 0) task = task.timeout(this.options.deadlineMs);
         return (await task) as BatchResult;
       } catch (err) {
-        lastError = cleanMessage(err);
+        lastError = loadFailure || cleanMessage(err);
       }
     }
     return { error: this.closed ? 'the worker pool was closed' : `evaluation failed ${this.options.retries + 1} times: ${lastError}` };

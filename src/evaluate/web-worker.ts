@@ -3,8 +3,9 @@
  * single-threaded MuJoCo, one BatchRunner, one operation. MuJoCo starts loading as soon as
  * the worker starts, so the first batch does not wait for it.
  *
- * A worker whose MuJoCo fails to load is of no use: it raises an uncaught error, which
- * workerpool sees as a crashed worker, so the batch is retried and the worker replaced.
+ * A worker whose MuJoCo fails to load is of no use: it tells the pool why (an event: the
+ * browser does not pass an uncaught error's message to the page), then raises an uncaught
+ * error, which workerpool takes as a crashed worker, so the batch is retried on a fresh one.
  */
 import workerpool from 'workerpool';
 import { browserCharacterSource } from '../characters/model-xml-browser.ts';
@@ -13,8 +14,13 @@ import type { Mujoco } from '../../wasm/mujoco.ts';
 import { BatchRunner } from './batch.ts';
 import type { BatchRequest } from './protocol.ts';
 
-/** Starts the error a worker dies with when MuJoCo does not load. */
+/** Starts the message of a worker that dies because MuJoCo did not load. */
 const LOAD_FAILURE = 'A worker could not load MuJoCo';
+
+/** What a worker emits before it dies of a failed load (see WebWorkerPool). */
+export interface LoadFailureEvent {
+  loadFailure: string;
+}
 
 const mujoco: Promise<Mujoco> = loadMujocoInBrowser();
 mujoco.catch(() => {}); // reported when a batch needs it, not as an unhandled rejection
@@ -26,6 +32,7 @@ async function runnerFor(modelsBase: string): Promise<BatchRunner> {
     mj = await mujoco;
   } catch (err) {
     const message = `${LOAD_FAILURE}: ${err instanceof Error ? err.message : String(err)}`;
+    workerpool.workerEmit({ loadFailure: message } satisfies LoadFailureEvent);
     setTimeout(() => {
       throw new Error(message);
     });

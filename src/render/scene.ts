@@ -9,38 +9,17 @@
  */
 import * as THREE from 'three';
 import type { MjModel, Mujoco } from '../../wasm/mujoco.ts';
+import { geomTypes, shapeGeometry, type GeomTypes } from './geometry.ts';
 
-/** An infinite MuJoCo plane (size 0) is drawn this many metres from its centre each way. */
-const INFINITE_PLANE_HALF_EXTENT = 25;
 /** Ground grid: cell size and how far it reaches (m). */
 const GRID_CELL = 0.5;
 const GRID_HALF_EXTENT = 10;
 /** MuJoCo's viewers hide geom groups 3 and above by default; so do we. */
 const FIRST_HIDDEN_GROUP = 3;
-/** Half-width (m) of the square the sun's shadow camera covers around the origin. */
+/** Half-width (m) of the square the sun's shadow camera covers around its target. */
 const SHADOW_HALF_EXTENT = 4;
-
-/** Geom types this scene can draw, read once from a loaded module. */
-interface GeomTypes {
-  plane: number;
-  sphere: number;
-  capsule: number;
-  box: number;
-  cylinder: number;
-  ellipsoid: number;
-}
-
-function geomTypes(mj: Mujoco): GeomTypes {
-  const g = mj.mjtGeom;
-  return {
-    plane: g.mjGEOM_PLANE.value,
-    sphere: g.mjGEOM_SPHERE.value,
-    capsule: g.mjGEOM_CAPSULE.value,
-    box: g.mjGEOM_BOX.value,
-    cylinder: g.mjGEOM_CYLINDER.value,
-    ellipsoid: g.mjGEOM_ELLIPSOID.value,
-  };
-}
+/** The sun's place relative to the point it shines at: high, to the front-left. */
+const SUN_OFFSET = new THREE.Vector3(3, -4, 8);
 
 export class CharacterScene {
   readonly scene = new THREE.Scene();
@@ -55,6 +34,7 @@ export class CharacterScene {
   private readonly geometries: THREE.BufferGeometry[] = [];
   private readonly materials: THREE.Material[] = [];
   private readonly sun = new THREE.DirectionalLight(0xffffff, 2.2);
+  private readonly grids: THREE.LineSegments[] = [];
   private disposed = false;
 
   constructor(mj: Mujoco, model: MjModel) {
@@ -78,6 +58,21 @@ export class CharacterScene {
       group.position.set(xpos[3 * b], xpos[3 * b + 1], xpos[3 * b + 2]);
       group.quaternion.set(xquat[4 * b + 1], xquat[4 * b + 2], xquat[4 * b + 3], xquat[4 * b]);
     }
+  }
+
+  /** The group of body `b`, for markers that move with it. */
+  bodyGroup(b: number): THREE.Group {
+    return this.bodies[b];
+  }
+
+  /**
+   * Centres the sun's shadow and the ground grid on (x, y), so both stay around a character
+   * that walks away from the origin. The grid moves by whole cells, so it does not slide.
+   */
+  setFocus(x: number, y: number): void {
+    this.sun.position.set(x + SUN_OFFSET.x, y + SUN_OFFSET.y, SUN_OFFSET.z);
+    this.sun.target.position.set(x, y, 0);
+    for (const grid of this.grids) grid.position.set(Math.round(x / GRID_CELL) * GRID_CELL, Math.round(y / GRID_CELL) * GRID_CELL, grid.position.z);
   }
 
   /**
@@ -123,14 +118,14 @@ export class CharacterScene {
     this.scene.add(fill);
 
     // The sun, high and to the front-left, so shadows fall behind the character on the floor.
-    this.sun.position.set(3, -4, 8);
+    this.sun.position.copy(SUN_OFFSET);
     this.sun.castShadow = true;
     const cam = this.sun.shadow.camera;
     cam.left = cam.bottom = -SHADOW_HALF_EXTENT;
     cam.right = cam.top = SHADOW_HALF_EXTENT;
     cam.near = 0.5;
     cam.far = 20;
-    this.sun.shadow.mapSize.set(2048, 2048);
+    this.sun.shadow.mapSize.set(1024, 1024); // 8 mm per texel over the 8 m square; 2048² halves the frame rate of software rendering
     this.sun.shadow.bias = -0.0005;
     this.sun.shadow.normalBias = 0.01; // no self-shadow speckle where light grazes curved geoms
     this.sun.shadow.radius = 3; // PCF filter width: softer shadow edges
@@ -151,7 +146,8 @@ export class CharacterScene {
       const alpha = rgba[4 * i + 3];
       if (group[i] >= FIRST_HIDDEN_GROUP || alpha === 0) continue;
       const s: [number, number, number] = [size[3 * i], size[3 * i + 1], size[3 * i + 2]];
-      const geometry = this.makeGeometry(types, type[i], s);
+      const made = shapeGeometry(types, type[i], s);
+      const geometry = made && this.own(made);
       if (!geometry) {
         this.skippedGeoms.push(i);
         continue;
@@ -195,33 +191,6 @@ export class CharacterScene {
   }
 
   /**
-   * A three.js geometry in MuJoCo's geom frame, or undefined for types not drawn. MuJoCo's
-   * capsules and cylinders run along local z (size = radius, half-length); three.js's run
-   * along y, hence the quarter turn about x.
-   */
-  private makeGeometry(t: GeomTypes, type: number, [s0, s1, s2]: [number, number, number]): THREE.BufferGeometry | undefined {
-    let g: THREE.BufferGeometry;
-    if (type === t.plane) {
-      const hx = s0 > 0 ? s0 : INFINITE_PLANE_HALF_EXTENT;
-      const hy = s1 > 0 ? s1 : INFINITE_PLANE_HALF_EXTENT;
-      g = new THREE.PlaneGeometry(2 * hx, 2 * hy);
-    } else if (type === t.sphere) {
-      g = new THREE.SphereGeometry(s0, 32, 16);
-    } else if (type === t.ellipsoid) {
-      g = new THREE.SphereGeometry(1, 32, 16).scale(s0, s1, s2);
-    } else if (type === t.capsule) {
-      g = new THREE.CapsuleGeometry(s0, 2 * s1, 8, 24).rotateX(Math.PI / 2);
-    } else if (type === t.cylinder) {
-      g = new THREE.CylinderGeometry(s0, s0, 2 * s1, 32).rotateX(Math.PI / 2);
-    } else if (type === t.box) {
-      g = new THREE.BoxGeometry(2 * s0, 2 * s1, 2 * s2);
-    } else {
-      return undefined;
-    }
-    return this.own(g);
-  }
-
-  /**
    * Grid lines on a plane, a millimetre above it so they do not flicker against it. Each line
    * is cut into cell-long segments: SwiftShader (headless Chromium) drops a whole line that
    * crosses the camera's near plane, which long lines running past the camera do.
@@ -244,6 +213,7 @@ export class CharacterScene {
     const material = this.own(new THREE.LineBasicMaterial({ color: 0x9aa0a8 }));
     const grid = new THREE.LineSegments(geometry, material);
     grid.position.z = 0.001;
+    this.grids.push(grid);
     return grid;
   }
 

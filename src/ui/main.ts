@@ -1,18 +1,29 @@
 /**
- * The page: a character picker over a full-window view of that character simulated with
- * zero control. MuJoCo runs in the main thread here (the evaluation workers keep their own).
+ * The page: evolution in Web Workers, the best replayed in real time on the page's own MuJoCo,
+ * settings panel, HUD, fitness chart, share links. This file only wires the parts together.
  *
- * For tests it sets, and exposes nothing else: `body[data-ready="true"]` once the first
- * frame is drawn, `body[data-character]` to the character last drawn, and a performance mark
- * `evogait:first-frame`. Load failures are shown in `#error` (role="alert").
+ * For tests: `body[data-ready="true"]` once the first frame is drawn (and a performance mark
+ * `evogait:first-frame`), `body[data-character]`, `body[data-fps]`; see hud.ts for the terms.
+ * Errors are shown as text in `#error` (role="alert").
  */
 import { loadMujocoInBrowser } from '../../wasm/browser.ts';
-import type { Mujoco } from '../../wasm/mujoco.ts';
-import { characterIds, characters } from '../characters/registry.ts';
-import { Sim } from '../sim/sim.ts';
+import { browserCharacterSource, modelsBaseOf } from '../characters/model-xml-browser.ts';
+import { getCharacter } from '../characters/registry.ts';
+import { checkGenome } from '../core/genome-url.ts';
+import { DEFAULT_SETTINGS, type Result } from '../core/settings.ts';
+import { WebWorkerPool, defaultWorkerCount } from '../evaluate/web-pool.ts';
+import { characterShape } from '../sim/sensors.ts';
+import { FitnessChart } from './chart.ts';
+import { Controls } from './controls.ts';
+import { Hud } from './hud.ts';
+import { installKeys } from './keys.ts';
+import { settingsFromQuery } from './query.ts';
+import { Replay } from './replay.ts';
+import { EvolutionSession } from './session.ts';
+import { copyText, readLink, shareLink } from './share.ts';
+import { initialState, type AppState } from './state.ts';
+import { createStore } from './store.ts';
 import { Viewer } from './viewer.ts';
-
-type CharacterId = (typeof characterIds)[number];
 
 function byId<T extends HTMLElement>(id: string, type: new () => T): T {
   const el = document.getElementById(id);
@@ -20,68 +31,153 @@ function byId<T extends HTMLElement>(id: string, type: new () => T): T {
   return el;
 }
 
-const canvas = byId('view', HTMLCanvasElement);
-const picker = byId('character', HTMLSelectElement);
-const errorBox = byId('error', HTMLElement);
-
-function showError(message: string): void {
-  errorBox.textContent = message; // text, never markup: messages carry MuJoCo's and the server's words
-}
-
 function messageOf(err: unknown): string {
   return err instanceof Error ? err.message : String(err);
 }
 
-/** Fetches the character's MJCF from `public/models/`, relative to the page, so the built site works from any folder. */
-async function fetchModel(id: CharacterId): Promise<string> {
-  const url = new URL(`models/${characters[id].modelFile}`, document.baseURI);
-  const res = await fetch(url);
-  if (!res.ok) throw new Error(`Could not fetch the ${id} model (${url.pathname}): HTTP ${res.status}`);
-  return res.text();
-}
+const errorBox = byId('error', HTMLElement);
+const buttons = {
+  start: byId('start', HTMLButtonElement),
+  step: byId('step', HTMLButtonElement),
+  reset: byId('reset', HTMLButtonElement),
+  share: byId('share', HTMLButtonElement),
+  evolveHere: byId('evolve-here', HTMLButtonElement),
+};
+const shareBox = byId('share-box', HTMLElement);
+const shareUrl = byId('share-url', HTMLInputElement);
 
 async function main(): Promise<void> {
-  for (const id of characterIds) picker.add(new Option(characters[id].label, id));
-  picker.disabled = true;
+  const query = settingsFromQuery(location.search, DEFAULT_SETTINGS);
+  const store = createStore<AppState>(initialState(query.settings, query.workers ?? defaultWorkerCount()));
+  // Text, never markup: messages carry words from the address, MuJoCo and the server.
+  store.subscribe((s) => (errorBox.textContent = s.error));
+  if (query.errors.length) store.set({ error: `Some settings in the address were left out:\n${query.errors.join('\n')}` });
 
-  let mj: Mujoco;
-  let viewer: Viewer;
+  const modelsBase = modelsBaseOf(document.baseURI);
+  const session = new EvolutionSession({
+    store,
+    createEvaluator: (workers, onProgress) => new WebWorkerPool({ modelsBase, workers, onProgress }),
+  });
+
+  let replay: Replay;
   try {
-    mj = await loadMujocoInBrowser();
-    viewer = new Viewer(canvas, (simName) => {
-      if (document.body.dataset.ready !== 'true') {
-        performance.mark('evogait:first-frame');
-        document.body.dataset.ready = 'true';
-      }
-      document.body.dataset.character = simName;
-    });
+    replay = new Replay(await loadMujocoInBrowser(), browserCharacterSource(modelsBase));
   } catch (err) {
-    showError(messageOf(err));
+    store.set({ error: messageOf(err) });
     throw err;
   }
 
-  // A later pick supersedes an earlier one still loading; the stale sim is freed unseen.
-  let latest = 0;
-  const load = async (id: CharacterId): Promise<void> => {
-    const request = ++latest;
+  const hud = new Hud();
+  const chart = new FitnessChart(byId('chart', HTMLElement));
+  const viewer = new Viewer(byId('view', HTMLCanvasElement), replay, (frame) => {
+    const body = document.body;
+    if (body.dataset.ready !== 'true') {
+      const mark = performance.mark('evogait:first-frame');
+      body.dataset.ready = 'true';
+      byId('subtitle', HTMLElement).textContent = `first frame after ${Math.round(mark.startTime)} ms`;
+    }
+    body.dataset.character = frame.character;
+    if (Number.isFinite(frame.fps)) body.dataset.fps = frame.fps.toFixed(1);
+    hud.renderReplay(replay, performance.now(), store.get().best);
+  });
+
+  const report = (r: Result<string>): void => {
+    if (r.ok) store.set({ error: '', ...(r.value ? { notice: r.value } : {}) });
+    else store.set({ error: r.error });
+  };
+  new Controls(byId('gui', HTMLElement), store, session, report, viewer.options, () => viewer.reframe());
+
+  /** The error of the latest character load, cleared once a character loads. */
+  let loadError = '';
+  /** Shows the store's character; plays its best once loaded. */
+  const showCharacter = async (id: string): Promise<void> => {
     try {
-      const xml = await fetchModel(id);
-      if (request !== latest) return;
-      const sim = Sim.fromXml(mj, xml, id);
-      showError('');
-      viewer.show(sim);
+      if (!(await replay.showCharacter(id))) return;
+      if (loadError && store.get().error === loadError) store.set({ error: '' });
+      loadError = '';
+      feedReplay(store.get(), true);
     } catch (err) {
-      if (request !== latest) return;
-      viewer.clear();
-      delete document.body.dataset.character;
-      showError(messageOf(err));
+      loadError = messageOf(err);
+      store.set({ error: loadError });
       console.warn(err);
     }
   };
 
-  picker.addEventListener('change', () => void load(picker.value as CharacterId));
-  picker.disabled = false;
-  await load(picker.value as CharacterId);
+  /** Hands the best to the replay: at once when it is new to it, else from its next episode. */
+  const feedReplay = (s: AppState, now: boolean): void => {
+    if (!s.best || !s.bestSettings || !Number.isFinite(s.best.fitness)) {
+      replay.stop();
+      return;
+    }
+    if (s.bestSettings.character !== replay.spec?.id) return;
+    replay.play({ genome: s.best.genome, settings: s.bestSettings, expected: s.best.fitness }, now);
+  };
+
+  store.subscribe((s, prev) => {
+    hud.render(s, prev);
+    chart.update(s.history);
+    renderButtons(s);
+    if (s.settings.character !== prev.settings.character) void showCharacter(s.settings.character);
+    else if (s.best !== prev.best || s.bestSettings !== prev.bestSettings) feedReplay(s, s.bestSource === 'link' || !replay.item);
+  });
+
+  const openLink = async (hash: string): Promise<void> => {
+    if (hash === '' || hash === '#') return;
+    const link = readLink(hash);
+    if (!link.ok) {
+      store.set({ error: `This link's genome cannot be replayed: ${link.error}. You can still evolve your own.` });
+      return;
+    }
+    const { settings, genome } = link.value;
+    try {
+      if (!(await replay.showCharacter(settings.character))) return;
+      const result = replay.evaluate(genome, settings);
+      session.showShared({ genome, fitness: result.fitness, terms: result.terms }, settings);
+      store.set({ shared: link.value, error: '' });
+    } catch (err) {
+      store.set({ error: `This link's genome cannot be replayed: ${messageOf(err)}` });
+    }
+  };
+
+  buttons.start.addEventListener('click', () => session.toggle());
+  buttons.step.addEventListener('click', () => session.step());
+  buttons.reset.addEventListener('click', () => session.reset());
+  buttons.evolveHere.addEventListener('click', () => {
+    const { shared, settings } = store.get();
+    if (!shared) return;
+    const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons), shared.genome);
+    if (problem) store.set({ error: `Cannot evolve from the link's genome with these settings: ${problem}` });
+    else session.evolveFrom(shared.genome);
+  });
+  buttons.share.addEventListener('click', () => void share());
+  const share = async (): Promise<void> => {
+    const { best, bestSettings } = store.get();
+    if (!best || !bestSettings) return;
+    const link = shareLink(location.href, bestSettings, best.genome);
+    shareUrl.value = link;
+    shareBox.hidden = false;
+    const copied = await copyText(link);
+    store.set({ notice: copied ? 'Link copied: it replays this genome exactly.' : 'Copy the link below: it replays this genome exactly.' });
+    if (!copied) shareUrl.select();
+  };
+  installKeys({ toggle: () => session.toggle(), reset: () => session.reset() });
+
+  await showCharacter(store.get().settings.character);
+  await openLink(location.hash);
+  window.addEventListener('hashchange', () => void openLink(location.hash));
+  store.set({ phase: 'idle' });
+}
+
+function renderButtons(s: AppState): void {
+  const loading = s.phase === 'loading';
+  const running = s.phase === 'running' || s.phase === 'pausing';
+  buttons.start.disabled = loading || s.phase === 'pausing';
+  buttons.start.textContent = s.phase === 'running' ? 'Pause' : s.phase === 'pausing' ? 'Pausing…' : s.generation >= 0 ? 'Resume' : 'Start';
+  buttons.step.disabled = loading || running;
+  buttons.reset.disabled = loading;
+  buttons.share.disabled = !s.best || !s.bestSettings || !Number.isFinite(s.best.fitness);
+  buttons.evolveHere.hidden = !(s.shared && s.bestSource === 'link');
+  buttons.evolveHere.disabled = running;
 }
 
 void main().catch((err: unknown) => console.error(err));

@@ -1,105 +1,178 @@
 /**
- * `Viewer`: plays one `Sim` in real time on a canvas with zero control, restarting the
- * episode every few seconds. It owns the sim it is shown, the scene built from it and the
- * orbit controls, and frees all three when the next sim is shown or in `dispose()`; the
- * renderer lives as long as the viewer.
+ * `Viewer`: draws the replay every animation frame. For each Sim the replay shows it builds a
+ * scene once (bodies, geoms, foot lights, target marker) and afterwards only moves them; orbit
+ * controls and a follow camera steer the view; the canvas's CSS size sets the drawing size.
+ * It owns the renderer and what it built, and frees them in `dispose()`.
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
-import type { Sim } from '../sim/sim.ts';
+import { targetAt } from '../core/fitness.ts';
+import { FootLights } from '../render/feet.ts';
+import { FollowCamera } from '../render/follow.ts';
 import { createRenderer } from '../render/renderer.ts';
 import { CharacterScene } from '../render/scene.ts';
+import { TargetMarker } from '../render/target.ts';
+import type { Sim } from '../sim/sim.ts';
+import type { Replay } from './replay.ts';
 
-/** Simulated seconds before the episode restarts from the initial pose. */
-const EPISODE_SECONDS = 5;
-/**
- * Most simulated time caught up in one frame. When the page falls further behind (a slow
- * machine, a background tab), the backlog is dropped and playback slows instead of stalling.
- */
-const MAX_CATCH_UP_SECONDS = 0.25;
+/** Points per simulated second on the drawn target path. */
+const PATH_SAMPLES_PER_SECOND = 10;
 
-interface Shown {
+interface Built {
   sim: Sim;
   scene: CharacterScene;
   controls: OrbitControls;
-  /** Wall-clock time (ms, rAF clock) at which the sim's time was 0. */
-  startMs: number | undefined;
-  maxStepsPerFrame: number;
+  follow: FollowCamera;
+  target: TargetMarker;
+  feet: FootLights;
+  headBody: number;
+  /** The replay's episode number whose target path is drawn. */
+  pathOf: number;
+}
+
+export interface FrameInfo {
+  /** Frames drawn per second, over the last second. */
+  fps: number;
+  /** Character drawn. */
+  character: string;
+}
+
+export interface ViewOptions {
+  followCamera: boolean;
+  showTarget: boolean;
 }
 
 export class Viewer {
+  /** Read every frame; the settings panel toggles them. */
+  readonly options: ViewOptions = { followCamera: true, showTarget: true };
   private readonly renderer: THREE.WebGLRenderer;
-  private shown: Shown | undefined;
+  private built: Built | undefined;
   private frameRequest = 0;
   private width = 0;
   private height = 0;
+  private lastMs: number | undefined;
+  private fpsWindow = { startMs: 0, frames: 0, fps: NaN };
+  private readonly targetPoint = new Float64Array(3);
   private disposed = false;
 
-  /** `onFrame` is called after each frame is drawn, with the name of the sim shown. */
   constructor(
     private readonly canvas: HTMLCanvasElement,
-    private readonly onFrame: (simName: string) => void = () => {},
+    private readonly replay: Replay,
+    private readonly onFrame: (info: FrameInfo) => void = () => {},
   ) {
     this.renderer = createRenderer(canvas);
+    this.frameRequest = requestAnimationFrame(this.tick);
   }
 
-  /** Shows `sim` from its initial state, taking ownership of it. */
-  show(sim: Sim): void {
-    this.clear();
-    sim.reset(); // also re-reads the views, which allocating this sim may have detached
-    sim.views.ctrl.fill(0);
+  /** Points the camera at the character again. */
+  reframe(): void {
+    const b = this.built;
+    if (!b) return;
+    b.controls.target.copy(b.scene.frame());
+    b.controls.update();
+  }
+
+  /** Stops drawing and frees the scene and the renderer. A second call does nothing. */
+  dispose(): void {
+    if (this.disposed) return;
+    this.disposed = true;
+    cancelAnimationFrame(this.frameRequest);
+    this.teardown();
+    this.renderer.dispose();
+  }
+
+  private readonly tick = (nowMs: number): void => {
+    this.frameRequest = requestAnimationFrame(this.tick);
+    const dt = this.lastMs === undefined ? 0 : (nowMs - this.lastMs) / 1000;
+    this.lastMs = nowMs;
+    this.replay.advance(nowMs);
+    const sim = this.replay.sim;
+    if (!sim) return;
+    if (this.built?.sim !== sim) this.build(sim);
+    const b = this.built!;
+
+    const { xpos, xquat } = sim.views;
+    b.scene.update(xpos, xquat);
+    this.drawMarkers(b);
+    const head = 3 * b.headBody;
+    b.follow.enabled = this.options.followCamera;
+    b.follow.update(xpos[head], xpos[head + 1], dt);
+    b.scene.setFocus(b.follow.point.x, b.follow.point.y);
+    b.controls.update();
+    this.fitToCanvas(b.scene);
+    b.scene.render(this.renderer);
+    this.countFrame(nowMs);
+    this.onFrame({ fps: this.fpsWindow.fps, character: sim.name });
+  };
+
+  private drawMarkers(b: Built): void {
+    const { episode, item, spec } = this.replay;
+    if (!episode || !item || !spec) {
+      b.target.visible = false;
+      b.feet.clear();
+      return;
+    }
+    const fitness = item.settings.fitness;
+    const [x0, y0, z0] = episode.headStart;
+    b.target.visible = this.options.showTarget;
+    b.target.setRadius(fitness.radius);
+    if (b.pathOf !== this.replay.episodeNumber) {
+      b.pathOf = this.replay.episodeNumber;
+      const seconds = item.settings.episode.seconds;
+      const n = Math.max(2, Math.ceil(seconds * PATH_SAMPLES_PER_SECOND) + 1);
+      const xy = new Float64Array(2 * n);
+      for (let i = 0; i < n; i++) {
+        targetAt(fitness, (i / (n - 1)) * seconds, x0, y0, z0, this.targetPoint);
+        xy[2 * i] = this.targetPoint[0];
+        xy[2 * i + 1] = this.targetPoint[1];
+      }
+      b.target.setPath(xy);
+    }
+    targetAt(fitness, episode.time, x0, y0, z0, this.targetPoint);
+    b.target.update(this.targetPoint[0], this.targetPoint[1], this.targetPoint[2]);
+    for (let f = 0; f < episode.footForces.length; f++) b.feet.set(f, episode.footForces[f] > fitness.contactThreshold);
+  }
+
+  private build(sim: Sim): void {
+    this.teardown();
+    const spec = this.replay.spec!;
     const scene = new CharacterScene(sim.mj, sim.model);
     scene.update(sim.views.xpos, sim.views.xquat);
     const controls = new OrbitControls(scene.camera, this.canvas);
     controls.target.copy(scene.frame());
     controls.enableDamping = true;
     controls.update();
+    const sensorSite = sim.model.sensor_objid as Int32Array;
+    const sites = spec.feet.map((f) => {
+      const sensor = sim.id('sensor', f.touchSensor);
+      return sensor < 0 ? -1 : sensorSite[sensor];
+    });
+    const feet = new FootLights(sim.mj, sim.model, scene, sites);
+    const target = new TargetMarker(scene.scene);
+    target.visible = false;
     this.width = this.height = 0; // the new camera needs its aspect set
-    this.shown = { sim, scene, controls, startMs: undefined, maxStepsPerFrame: Math.ceil(MAX_CATCH_UP_SECONDS / sim.timestep) };
-    if (!this.frameRequest) this.frameRequest = requestAnimationFrame(this.tick);
+    this.built = { sim, scene, controls, follow: new FollowCamera(scene.camera, controls), target, feet, headBody: sim.id('body', spec.headBody), pathOf: -1 };
   }
 
-  /** Stops and frees what is shown; the canvas keeps its last image. */
-  clear(): void {
-    cancelAnimationFrame(this.frameRequest);
-    this.frameRequest = 0;
-    const shown = this.shown;
-    this.shown = undefined;
-    if (!shown) return;
-    shown.controls.dispose();
-    shown.scene.dispose();
-    shown.sim.dispose();
+  private teardown(): void {
+    const b = this.built;
+    this.built = undefined;
+    if (!b) return;
+    b.controls.dispose();
+    b.target.dispose();
+    b.feet.dispose();
+    b.scene.dispose();
   }
 
-  /** Frees the shown sim and scene, and the renderer. A second call does nothing. */
-  dispose(): void {
-    if (this.disposed) return;
-    this.disposed = true;
-    this.clear();
-    this.renderer.dispose();
-  }
-
-  private readonly tick = (nowMs: number): void => {
-    this.frameRequest = requestAnimationFrame(this.tick);
-    const shown = this.shown;
-    if (!shown) return;
-    const { sim, scene } = shown;
-
-    shown.startMs ??= nowMs;
-    if (sim.time >= EPISODE_SECONDS) {
-      sim.reset();
-      shown.startMs = nowMs;
+  private countFrame(nowMs: number): void {
+    const w = this.fpsWindow;
+    if (w.frames === 0) w.startMs = nowMs;
+    w.frames++;
+    if (nowMs - w.startMs >= 1000) {
+      w.fps = ((w.frames - 1) * 1000) / (nowMs - w.startMs);
+      w.frames = 0;
     }
-    const wallSeconds = (nowMs - shown.startMs) / 1000;
-    for (let n = 0; sim.time < wallSeconds && n < shown.maxStepsPerFrame; n++) sim.step();
-    if (sim.time < wallSeconds) shown.startMs = nowMs - sim.time * 1000;
-
-    this.fitToCanvas(scene);
-    scene.update(sim.views.xpos, sim.views.xquat);
-    shown.controls.update();
-    scene.render(this.renderer);
-    this.onFrame(sim.name);
-  };
+  }
 
   /** Matches the drawing buffer and the camera to the canvas's CSS size when it changes. */
   private fitToCanvas(scene: CharacterScene): void {

@@ -1,0 +1,39 @@
+/**
+ * A character's spec and MJCF in a browser thread (the page or a Web Worker): the spec from the
+ * registry, the MJCF fetched from `models/` under a base URL. The page passes its own base
+ * (`document.baseURI`) to the workers, whose script lives elsewhere in the build, so both
+ * fetch the same file wherever the site is hosted.
+ */
+import { getCharacter } from './registry.ts';
+import type { CharacterSpec } from './types.ts';
+
+/** The URL of `models/` under a page's base URL. */
+export function modelsBaseOf(pageBase: string): string {
+  return new URL('models/', pageBase).href;
+}
+
+/** Fetches each character's MJCF once per thread; a failed fetch is retried on the next call. */
+export function browserCharacterSource(modelsBase: string): (id: string) => Promise<{ spec: CharacterSpec; xml: string }> {
+  const cache = new Map<string, Promise<string>>();
+  return async (id: string) => {
+    const spec = getCharacter(id);
+    let xml = cache.get(spec.id);
+    if (!xml) {
+      xml = fetchText(new URL(spec.modelFile, modelsBase), spec.id);
+      cache.set(spec.id, xml);
+      xml.catch(() => cache.delete(spec.id));
+    }
+    return { spec, xml: await xml };
+  };
+}
+
+async function fetchText(url: URL, id: string): Promise<string> {
+  let res: Response;
+  try {
+    res = await fetch(url);
+  } catch (err) {
+    throw new Error(`Could not fetch the ${id} model (${url.pathname}): ${err instanceof Error ? err.message : String(err)}`);
+  }
+  if (!res.ok) throw new Error(`Could not fetch the ${id} model (${url.pathname}): HTTP ${res.status}`);
+  return res.text();
+}

@@ -1,0 +1,138 @@
+/**
+ * The settings panel (lil-gui). Every value goes through the session, so through
+ * `withSetting`: a value it refuses is reported with its allowed range and the control shows
+ * the previous value again. Values apply when an edit is finished (Enter, blur, end of a drag),
+ * not at every keystroke. Sliders are used where the schema's range is a sensible slider range;
+ * elsewhere a number box, where any number can be typed and is then checked.
+ */
+import GUI, { type Controller } from 'lil-gui';
+import { characterIds, characters } from '../characters/registry.ts';
+import type { CharacterId } from '../characters/types.ts';
+import { COMMANDS } from '../core/fitness.ts';
+import { CPG_SIZES } from '../core/network.ts';
+import { SETTINGS_SCHEMA, getSetting, type Result, type Settings } from '../core/settings.ts';
+import type { EvolutionSession } from './session.ts';
+import type { ViewOptions } from './viewer.ts';
+import type { AppState } from './state.ts';
+import type { Store } from './store.ts';
+
+/** Windows this narrow start with the panel closed (index.html lays the page out to match). */
+const NARROW = '(max-width: 720px)';
+
+interface SettingControl {
+  name: string;
+  label: string;
+  slider?: boolean;
+}
+
+const FITNESS: SettingControl[] = [
+  { name: 'eta', label: 'η (energy weight)' },
+  { name: 'radius', label: 'r (target radius, m)', slider: true },
+  { name: 'max-steps', label: 's_max (step cap)' },
+  { name: 'speed', label: 'v (target speed, m/s)', slider: true },
+  { name: 'seconds', label: 'episode length (s)' },
+  { name: 'fall-factor', label: 'fall cost (× score)', slider: true },
+];
+
+const EVOLUTION: SettingControl[] = [
+  { name: 'population', label: 'population μ' },
+  { name: 'mutation-probability', label: 'mutation probability', slider: true },
+  { name: 'tournament-size', label: 'tournament size' },
+  { name: 'seed', label: 'seed' },
+];
+
+export class Controls {
+  private readonly gui: GUI;
+  /** What the controllers display, by setting name. */
+  private readonly values: Record<string, unknown> = {};
+  private readonly bySetting = new Map<string, Controller>();
+  private readonly population: Controller;
+  private readonly fallHeight: Controller;
+
+  constructor(
+    container: HTMLElement,
+    private readonly store: Store<AppState>,
+    private readonly session: EvolutionSession,
+    private readonly report: (result: Result<string>) => void,
+    view: ViewOptions,
+    reframe: () => void,
+  ) {
+    this.gui = new GUI({ container, title: 'settings', width: 270 });
+    if (matchMedia(NARROW).matches) this.gui.close();
+    const s = store.get().settings;
+
+    const who = this.gui.addFolder('character and command');
+    this.values.character = s.character;
+    const characterOptions = Object.fromEntries(characterIds.map((id) => [characters[id].label, id]));
+    this.track('character', who.add(this.values, 'character', characterOptions).name('character')).onFinishChange((v: string) => this.apply('character', () => session.setCharacter(v)));
+    this.values.command = s.fitness.command;
+    this.track('command', who.add(this.values, 'command', [...COMMANDS]).name('command')).onFinishChange((v: string) => this.apply('command', () => session.setSetting('command', v)));
+    who.add({ preset: () => this.apply('', () => session.loadPreset()) }, 'preset').name('load preset (character × command)');
+
+    const fitness = this.gui.addFolder('fitness');
+    for (const c of FITNESS) this.addSetting(fitness, c);
+    this.values.fallHeight = this.spec().fallHeight;
+    this.fallHeight = fitness.add(this.values, 'fallHeight').name('fall height (m, per character)').disable();
+
+    const evolution = this.gui.addFolder('evolution strategy');
+    for (const c of EVOLUTION) this.addSetting(evolution, c);
+    this.population = this.bySetting.get('population')!;
+    this.values.neurons = s.controller.neurons;
+    this.track('neurons', evolution.add(this.values, 'neurons', [...CPG_SIZES]).name('CPG neurons')).onFinishChange((v: number) => this.apply('neurons', () => session.setSetting('neurons', v)));
+    this.values.workers = store.get().workers;
+    this.track('workers', evolution.add(this.values, 'workers').name('workers (Web Workers)')).onFinishChange((v: unknown) => this.apply('workers', () => session.setWorkers(v)));
+
+    const viewFolder = this.gui.addFolder('view').close();
+    viewFolder.add(view, 'followCamera').name('follow camera');
+    viewFolder.add(view, 'showTarget').name('show target');
+    viewFolder.add({ reframe }, 'reframe').name('frame the character');
+
+    this.sync();
+    store.subscribe((next, prev) => {
+      if (next.settings !== prev.settings || next.workers !== prev.workers) this.sync();
+    });
+  }
+
+  /** Shows the store's settings in every control. */
+  sync(): void {
+    const { settings, workers } = this.store.get();
+    for (const name of this.bySetting.keys()) this.values[name] = this.read(settings, name, workers);
+    this.values.fallHeight = this.spec().fallHeight;
+    this.population.name(`population μ (0 = ${this.spec().defaultPopulation})`);
+    for (const c of [...this.bySetting.values(), this.fallHeight]) c.updateDisplay();
+  }
+
+  private addSetting(folder: GUI, c: SettingControl): void {
+    const spec = SETTINGS_SCHEMA[c.name];
+    this.values[c.name] = getSetting(this.store.get().settings, c.name);
+    const controller = c.slider && spec.kind === 'number' ? folder.add(this.values, c.name, spec.min, spec.max) : folder.add(this.values, c.name);
+    controller.name(c.label).onFinishChange((v: unknown) => this.apply(c.name, () => this.session.setSetting(c.name, v)));
+    this.track(c.name, controller);
+  }
+
+  private track(name: string, controller: Controller): Controller {
+    this.bySetting.set(name, controller);
+    controller.domElement.dataset.setting = name; // a stable handle for tests
+    return controller;
+  }
+
+  /** Runs a change; on refusal shows why and puts the control back. */
+  private apply(name: string, change: () => Result<string>): void {
+    const result = change();
+    this.report(result);
+    if (!result.ok && name) {
+      this.values[name] = this.read(this.store.get().settings, name, this.store.get().workers);
+      this.bySetting.get(name)?.updateDisplay();
+    }
+  }
+
+  private read(settings: Settings, name: string, workers: number): unknown {
+    if (name === 'character') return settings.character;
+    if (name === 'workers') return workers;
+    return getSetting(settings, name);
+  }
+
+  private spec() {
+    return characters[this.store.get().settings.character as CharacterId];
+  }
+}

@@ -1,0 +1,162 @@
+/**
+ * The HUD: status line, progress bar, and the fitness terms of the best (as evaluated) beside
+ * the replay's live ones. Everything is written as text, never markup. For tests, the exact
+ * numbers sit in data attributes: `#terms[data-best-fitness]`, `[data-best-terms]` (JSON),
+ * `[data-replay-fitness]` and `[data-replay-terms]` once a replay episode ended, and
+ * `#status[data-generation]`.
+ */
+import { score, type FitnessTerms } from '../core/fitness.ts';
+import type { Replay } from './replay.ts';
+import type { AppState } from './state.ts';
+
+interface Row {
+  label: string;
+  value: (t: FitnessTerms, fitness: number) => string;
+}
+
+const ROWS: Row[] = [
+  { label: 'fitness Z', value: (_t, f) => num(f, 6) },
+  { label: 'Σ Z(t)', value: (t) => num(t.sumZ, 4) },
+  { label: 'steps s', value: (t) => String(t.steps) },
+  { label: 'distance (m)', value: (t) => fixed(t.distance, 2) },
+  { label: 'Σ d(t) (s)', value: (t) => fixed(t.sumD, 2) },
+  { label: 'Σ e(t)', value: (t) => num(t.sumE, 4) },
+  { label: 'penalty (s)', value: (t) => fixed(t.penaltyTime, 2) },
+  { label: 'time (s)', value: (t) => fixed(t.duration, 2) },
+  { label: 'state', value: (t) => (t.ineligible ? 'CPG silent' : t.unstable ? 'unstable' : t.fell ? 'fell' : 'upright') },
+];
+
+/** Live terms are refreshed this often (ms): text layout every frame would cost frame time. */
+const LIVE_INTERVAL_MS = 125;
+
+function num(v: number, digits: number): string {
+  return Number.isFinite(v) ? String(Number(v.toPrecision(digits))) : '–';
+}
+function fixed(v: number, digits: number): string {
+  return Number.isFinite(v) ? v.toFixed(digits) : '–';
+}
+/** JSON that keeps NaN and infinities distinguishable. */
+function termsJson(terms: FitnessTerms): string {
+  return JSON.stringify(terms, (_k, v: unknown) => (typeof v === 'number' && !Number.isFinite(v) ? String(v) : v));
+}
+
+function byId(id: string): HTMLElement {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`index.html lacks #${id}`);
+  return el;
+}
+
+export class Hud {
+  private readonly status = byId('status');
+  private readonly notice = byId('notice');
+  private readonly progressBox = byId('progress-box');
+  private readonly progress = byId('progress') as HTMLProgressElement;
+  private readonly progressLabel = byId('progress-label');
+  private readonly table = byId('terms');
+  private readonly bestHeading = byId('best-heading');
+  private readonly check = byId('check');
+  private readonly bestCells: HTMLTableCellElement[] = [];
+  private readonly liveCells: HTMLTableCellElement[] = [];
+  private lastLiveMs = -Infinity;
+  /** The finished episode the check line describes; a sentinel until the first render. */
+  private shownFinish: unknown = {};
+  private shownBest = false;
+
+  constructor() {
+    const body = this.table.querySelector('tbody')!;
+    for (const row of ROWS) {
+      const tr = document.createElement('tr');
+      const th = document.createElement('td');
+      th.textContent = row.label;
+      const best = document.createElement('td');
+      const live = document.createElement('td');
+      best.textContent = live.textContent = '–';
+      tr.append(th, best, live);
+      body.append(tr);
+      this.bestCells.push(best);
+      this.liveCells.push(live);
+    }
+  }
+
+  render(s: AppState, previous: AppState | undefined): void {
+    this.status.dataset.generation = String(s.generation);
+    this.status.dataset.phase = s.phase;
+    this.status.textContent = statusText(s);
+    this.notice.textContent = s.notice;
+
+    this.progressBox.hidden = !s.progress;
+    if (s.progress) {
+      this.progress.max = Math.max(1, s.progress.total);
+      this.progress.value = s.progress.done;
+      this.progressLabel.textContent = `${s.progress.label}: ${s.progress.done}/${s.progress.total}`;
+    }
+
+    if (s.best !== previous?.best) {
+      const best = s.best;
+      this.bestHeading.textContent = s.bestSource === 'link' ? 'link' : 'best';
+      ROWS.forEach((row, i) => (this.bestCells[i].textContent = best ? row.value(best.terms, best.fitness) : '–'));
+      if (best) {
+        this.table.dataset.bestFitness = String(best.fitness);
+        this.table.dataset.bestTerms = termsJson(best.terms);
+        this.bestCells[0].title = String(best.fitness);
+      } else {
+        delete this.table.dataset.bestFitness;
+        delete this.table.dataset.bestTerms;
+      }
+    }
+  }
+
+  /** The replay's column: live terms while it plays, a check against the evaluation when it ends. */
+  renderReplay(replay: Replay, nowMs: number, best: AppState['best']): void {
+    const finished = replay.finished;
+    if (finished !== this.shownFinish || (!finished && Boolean(best) !== this.shownBest)) {
+      this.shownFinish = finished;
+      this.shownBest = Boolean(best);
+      if (finished) {
+        this.table.dataset.replayFitness = String(finished.result.fitness);
+        this.table.dataset.replayTerms = termsJson(finished.result.terms);
+        const expected = finished.item.expected;
+        const same = Object.is(finished.result.fitness, expected);
+        const which = best && finished.item.genome !== best.genome ? 'replay of an earlier best' : 'replay';
+        this.check.dataset.matches = String(same);
+        this.check.textContent = Number.isNaN(expected)
+          ? `${which} ended: Z = ${finished.result.fitness}`
+          : same
+            ? `${which} ended: Z = ${finished.result.fitness}, equal to its evaluation`
+            : `${which} ended: Z = ${finished.result.fitness}, but its evaluation gave ${expected}`;
+      } else {
+        delete this.table.dataset.replayFitness;
+        delete this.table.dataset.replayTerms;
+        delete this.check.dataset.matches;
+        this.check.textContent = best ? 'replaying the best…' : 'No genome yet: press Start to evolve one.';
+      }
+    }
+    if (nowMs - this.lastLiveMs < LIVE_INTERVAL_MS) return;
+    this.lastLiveMs = nowMs;
+    const { episode, item } = replay;
+    if (!episode || !item) {
+      for (const cell of this.liveCells) cell.textContent = '–';
+      return;
+    }
+    const terms = episode.done ? episode.result().terms : episode.liveTerms();
+    const fitness = score(terms, item.settings.fitness);
+    ROWS.forEach((row, i) => (this.liveCells[i].textContent = row.value(terms, fitness)));
+  }
+}
+
+function statusText(s: AppState): string {
+  const rate = Number.isFinite(s.evaluationsPerSecond) ? ` · ${s.evaluationsPerSecond.toFixed(1)} evaluations/s` : '';
+  const workers = ` · ${s.workers} worker${s.workers === 1 ? '' : 's'}`;
+  switch (s.phase) {
+    case 'loading':
+      return 'Loading MuJoCo…';
+    case 'idle':
+      return s.bestSource === 'link' ? 'Replaying the genome of the link. “Evolve from here” goes on from it.' : `Ready: press Start (or space) to evolve${workers}.`;
+    case 'running':
+      return s.generation < 0 ? `Evaluating the first population${workers}…` : `Running · generation ${s.generation}${rate}${workers}`;
+    case 'pausing':
+      return `Pausing after this generation · generation ${s.generation}${rate}`;
+    case 'paused':
+      return `Paused · generation ${s.generation}${rate}${workers}`;
+  }
+}

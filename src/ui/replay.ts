@@ -1,0 +1,159 @@
+/**
+ * The main thread's replay of a genome in real time, on its own MuJoCo instance. It steps the
+ * very `Episode` that evaluation runs (src/sim/episode.ts), one physics step at a time as
+ * wall-clock time passes, so when an episode ends its terms equal, bit for bit, those computed
+ * in the workers. It restarts when the episode ends, with the latest genome offered meanwhile.
+ *
+ * It owns one Sim per character it has shown and frees them in `dispose()`.
+ */
+import type { CharacterSpec } from '../core/character.ts';
+import type { Settings } from '../core/settings.ts';
+import { EpisodeRunner, type Episode, type EpisodeResult } from '../sim/episode.ts';
+import { Sim } from '../sim/sim.ts';
+import type { Mujoco } from '../../wasm/mujoco.ts';
+
+/** How long the last pose of an episode stays on screen before it restarts (ms). */
+const HOLD_MS = 800;
+/**
+ * Most simulated time caught up in one frame. When the page falls further behind (a slow
+ * machine, a background tab), the backlog is dropped and playback slows instead of stalling.
+ */
+const MAX_CATCH_UP_SECONDS = 0.25;
+
+export interface ReplayItem {
+  genome: Float32Array;
+  /** The settings the genome was evaluated with. */
+  settings: Settings;
+  /** The fitness its evaluation gave, to check the replay against; NaN if unknown. */
+  expected: number;
+}
+
+export type CharacterSource = (id: string) => Promise<{ spec: CharacterSpec; xml: string }>;
+
+export class Replay {
+  /** The Sim shown, and its character. */
+  sim: Sim | undefined;
+  spec: CharacterSpec | undefined;
+  item: ReplayItem | undefined;
+  episode: Episode | undefined;
+  /** The result of the latest episode that ran to its end, with the item it replayed. */
+  finished: { item: ReplayItem; result: EpisodeResult } | undefined;
+  /** Counts episode starts, so a view can tell a new episode from the one it drew. */
+  episodeNumber = 0;
+
+  private readonly sims = new Map<string, { sim: Sim; spec: CharacterSpec }>();
+  private runner: { key: string; runner: EpisodeRunner } | undefined;
+  private queued: ReplayItem | undefined;
+  private startMs: number | undefined;
+  private holdUntil = 0;
+  private latestLoad = 0;
+  private disposed = false;
+
+  constructor(
+    private readonly mj: Mujoco,
+    private readonly characters: CharacterSource,
+  ) {}
+
+  /**
+   * Shows `id` at its initial pose and drops what was playing (nothing changes if `id` is
+   * shown already). A later call supersedes an earlier one still loading (which then resolves false).
+   */
+  async showCharacter(id: string): Promise<boolean> {
+    const request = ++this.latestLoad;
+    if (this.spec?.id === id) return true;
+    const loaded = this.sims.get(id) ?? (await this.load(id));
+    if (request !== this.latestLoad || this.disposed) return false;
+    this.sim = loaded.sim;
+    this.spec = loaded.spec;
+    this.stop();
+    return true;
+  }
+
+  /** Plays `item` from the next episode start, or at once when nothing plays or `now` is set. */
+  play(item: ReplayItem, now = false): void {
+    if (!this.sim || item.settings.character !== this.spec?.id) return;
+    if (now || !this.item) {
+      this.queued = undefined;
+      this.item = item;
+      this.begin();
+    } else {
+      this.queued = item;
+    }
+  }
+
+  /** Stops playing; the character stands at its initial pose. */
+  stop(): void {
+    this.item = this.queued = this.episode = this.finished = undefined;
+    this.sim?.reset();
+  }
+
+  /**
+   * Runs `genome`'s whole episode now, on this thread (a shared link's own evaluation). The
+   * replay restarts afterwards, since the episode ran on its Sim.
+   */
+  evaluate(genome: Float32Array, settings: Settings): EpisodeResult {
+    const result = this.runnerFor(settings).run(genome);
+    if (this.item) this.begin();
+    return result;
+  }
+
+  /** Advances the episode to wall-clock time `nowMs` (rAF clock). */
+  advance(nowMs: number): void {
+    const episode = this.episode;
+    if (!episode || !this.sim) return;
+    if (episode.done) {
+      if (!this.holdUntil) {
+        this.finished = { item: this.item!, result: episode.result() };
+        this.holdUntil = nowMs + HOLD_MS;
+      } else if (nowMs >= this.holdUntil) {
+        if (this.queued) this.item = this.queued;
+        this.queued = undefined;
+        this.begin();
+      }
+      return;
+    }
+    this.startMs ??= nowMs;
+    const target = (nowMs - this.startMs) / 1000;
+    const maxSteps = Math.ceil(MAX_CATCH_UP_SECONDS / this.sim.timestep);
+    for (let n = 0; episode.time < target && !episode.done && n < maxSteps; n++) episode.step();
+    if (!episode.done && episode.time < target) this.startMs = nowMs - episode.time * 1000;
+  }
+
+  /** Frees every Sim. A second call does nothing. */
+  dispose(): void {
+    if (this.disposed) return;
+    this.disposed = true;
+    for (const { sim } of this.sims.values()) sim.dispose();
+    this.sims.clear();
+    this.sim = this.spec = this.runner = this.item = this.queued = this.episode = undefined;
+  }
+
+  private begin(): void {
+    const item = this.item!;
+    this.episode = this.runnerFor(item.settings).start(item.genome);
+    // An ineligible genome is never simulated: show the initial pose, not the previous episode's last.
+    if (this.episode.done) this.sim!.reset();
+    this.episodeNumber++;
+    this.startMs = undefined;
+    this.holdUntil = 0;
+  }
+
+  private runnerFor(settings: Settings): EpisodeRunner {
+    const key = JSON.stringify(settings);
+    if (this.runner?.key !== key || this.runner.runner.sim !== this.sim) {
+      if (!this.sim || !this.spec || settings.character !== this.spec.id) throw new Error(`the replay shows ${this.spec?.id ?? 'nothing'}, not ${settings.character}`);
+      this.runner = { key, runner: new EpisodeRunner(this.sim, this.spec, settings) };
+    }
+    return this.runner.runner;
+  }
+
+  private async load(id: string): Promise<{ sim: Sim; spec: CharacterSpec }> {
+    const { spec, xml } = await this.characters(id);
+    const existing = this.sims.get(id);
+    if (existing) return existing;
+    const loaded = { sim: Sim.fromXml(this.mj, xml, spec.id), spec };
+    // Allocating a model may grow the heap and detach the views of the other Sims; they re-read theirs on reset.
+    this.sims.set(id, loaded);
+    return loaded;
+  }
+}

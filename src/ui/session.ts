@@ -1,0 +1,378 @@
+/**
+ * The evolution behind the page, without DOM: start, pause, step one generation, reset, and
+ * settings changed in the middle of a run. Generations run one at a time on the evaluator
+ * (Web Workers); the page stays responsive because it only awaits them.
+ *
+ * Settings take effect as follows, and `setSetting` says which applies:
+ * - s_max and the fall cost: at once, by re-scoring the population from its recorded terms;
+ * - every other setting that changes an episode: from the next generation, which first
+ *   re-evaluates the population under it, so that parents and children compare fairly;
+ * - CPG neurons and the character change the genome itself: they reset the run;
+ * - the strategy's settings and the seed: when the run is reset.
+ */
+import { getCharacter } from '../characters/registry.ts';
+import { score } from '../core/fitness.ts';
+import { EPISODE_SETTING_NAMES, cloneSettings, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
+import { EvolutionRun, type Best } from '../evaluate/evolution.ts';
+import type { Evaluation, Evaluator } from '../evaluate/types.ts';
+import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
+import { applyPreset } from './presets.ts';
+import { runAround } from './seeded.ts';
+import type { AppState } from './state.ts';
+import type { Store } from './store.ts';
+
+export interface SessionOptions {
+  store: Store<AppState>;
+  /** The evaluator for `workers` workers; it reports finished individuals through `onProgress`. */
+  createEvaluator(workers: number, onProgress: (done: number, total: number) => void): Evaluator;
+}
+
+/** Most workers a page may ask for. */
+export const MAX_WORKERS = 64;
+
+/** A worker count from a control or the address, or the reason it is refused. */
+export function checkWorkers(value: unknown): Result<number> {
+  const n = typeof value === 'string' && value.trim() !== '' ? Number(value) : value;
+  if (typeof n !== 'number' || !Number.isInteger(n) || n < 1 || n > MAX_WORKERS) {
+    return { ok: false, error: `workers must be an integer from 1 to ${MAX_WORKERS}; got ${JSON.stringify(value)}` };
+  }
+  return { ok: true, value: n };
+}
+
+export class EvolutionSession {
+  private readonly store: Store<AppState>;
+  private evaluator: { workers: number; evaluator: Evaluator } | undefined;
+  private ledger: TermsLedger | undefined;
+  private run: EvolutionRun | undefined;
+  /** The genome the next run starts around ("Evolve from here"). */
+  private center: Float32Array | undefined;
+  /** The shared genome's own evaluation, shown again after a reset. */
+  private sharedBest: { best: Best; settings: Settings } | undefined;
+  private wantRunning = false;
+  private stepsWanted = 0;
+  private busy = false;
+  /** Bumped by `reset`: work begun in an older epoch is dropped when it finishes. */
+  private epoch = 0;
+  /** Stop reasons already reported: Start goes on past them. */
+  private readonly acknowledged = new Set<string>();
+  private progressLabel = '';
+  /** A note from before the generation (a re-evaluation), shown with its result. */
+  private pendingNotice = '';
+
+  constructor(private readonly options: SessionOptions) {
+    this.store = options.store;
+  }
+
+  get running(): boolean {
+    return this.wantRunning;
+  }
+
+  start(): void {
+    this.wantRunning = true;
+    this.pump();
+  }
+
+  /** Stops after the generation in flight. */
+  pause(): void {
+    this.wantRunning = false;
+    this.stepsWanted = 0;
+    this.store.set({ phase: this.busy ? 'pausing' : this.run ? 'paused' : 'idle' });
+  }
+
+  toggle(): void {
+    if (this.wantRunning) this.pause();
+    else this.start();
+  }
+
+  /** Runs one generation (the first creates the run), then pauses. */
+  step(): void {
+    if (this.busy) return;
+    this.wantRunning = false;
+    this.stepsWanted = 1;
+    this.pump();
+  }
+
+  /** Drops the run; a generation in flight is abandoned (its workers are terminated). */
+  reset(): void {
+    this.epoch++;
+    this.wantRunning = false;
+    this.stepsWanted = 0;
+    this.run = undefined;
+    this.ledger = undefined;
+    this.center = undefined;
+    this.acknowledged.clear();
+    if (this.busy) {
+      void this.evaluator?.evaluator.close();
+      this.evaluator = undefined;
+      this.busy = false;
+    }
+    const shared = this.sharedBest;
+    this.store.set({
+      phase: 'idle',
+      generation: -1,
+      history: [],
+      best: shared?.best,
+      bestSettings: shared?.settings,
+      bestSource: shared ? 'link' : undefined,
+      evaluationsPerSecond: NaN,
+      progress: undefined,
+      notice: '',
+    });
+  }
+
+  /** Resets, then evolves from a population built around `genome`, under the current settings. */
+  evolveFrom(genome: Float32Array): void {
+    this.reset();
+    this.center = genome;
+    this.start();
+  }
+
+  /** Shows a genome opened from a link, with its evaluation in this page, and takes over its settings. */
+  showShared(best: Best, settings: Settings): void {
+    this.sharedBest = { best, settings };
+    const current = this.store.get().settings;
+    // The link carries the character and the episode settings; the strategy's settings stay the user's.
+    const merged = cloneSettings(settings);
+    merged.seed = current.seed;
+    merged.evolution = { ...current.evolution };
+    this.store.set({ settings: merged });
+    this.reset();
+  }
+
+  /**
+   * Changes one setting (by schema name) if it is valid; returns a note on when it takes
+   * effect, or the reason it was refused. A change of command also applies its preset.
+   */
+  setSetting(name: string, value: unknown): Result<string> {
+    const r = withSetting(this.store.get().settings, name, value);
+    if (!r.ok) return r;
+    let next = r.value;
+    let note = '';
+    if (name === 'command') {
+      const p = applyPreset(next);
+      if (!p.ok) return p;
+      next = p.value;
+      note = `Preset ${next.character} × ${next.fitness.command} applied. `;
+    }
+    this.store.set({ settings: next });
+    if (!this.run) return { ok: true, value: note };
+    if (name === 'neurons') {
+      this.reset();
+      return { ok: true, value: 'The CPG size changes the genome: the run was reset.' };
+    }
+    if (!EPISODE_SETTING_NAMES.includes(name)) return { ok: true, value: `${name} takes effect when the run is reset.` };
+    return { ok: true, value: note + this.applyOrDefer(name) };
+  }
+
+  /** Switches the character (and applies its preset); resets the run. */
+  setCharacter(id: string): Result<string> {
+    const current = this.store.get().settings;
+    if (current.character === id) return { ok: true, value: '' };
+    try {
+      getCharacter(id);
+    } catch (err) {
+      return { ok: false, error: err instanceof Error ? err.message : String(err) };
+    }
+    const next = cloneSettings(current);
+    next.character = id;
+    const p = applyPreset(next);
+    if (!p.ok) return p;
+    this.sharedBest = undefined;
+    this.store.set({ settings: p.value, shared: undefined });
+    this.reset();
+    return { ok: true, value: '' };
+  }
+
+  /** Re-applies the preset of the current character × command. */
+  loadPreset(): Result<string> {
+    const p = applyPreset(this.store.get().settings);
+    if (!p.ok) return p;
+    this.store.set({ settings: p.value });
+    return { ok: true, value: this.run && this.pendingChanges().length ? this.applyOrDefer('the preset') : '' };
+  }
+
+  /** After a change of episode settings: re-scores now where the terms allow, else says when it applies. */
+  private applyOrDefer(what: string): string {
+    const changes = this.pendingChanges();
+    if (!changes.length) return '';
+    if (changes.every((n) => RESCORABLE.has(n))) {
+      if (!this.busy) this.rescore();
+      return `${what}: the population was re-scored from its fitness terms${this.busy ? ' once this generation ends' : ''}.`;
+    }
+    return `${what} takes effect from the next generation (the population is re-evaluated under it first).`;
+  }
+
+  setWorkers(value: unknown): Result<string> {
+    const n = checkWorkers(value);
+    if (!n.ok) return n;
+    this.store.set({ workers: n.value });
+    return { ok: true, value: this.run ? 'workers takes effect when the run is reset.' : '' };
+  }
+
+  /** Stops the workers; the session cannot run afterwards. */
+  async close(): Promise<void> {
+    this.reset();
+    await this.evaluator?.evaluator.close();
+    this.evaluator = undefined;
+  }
+
+  private pump(): void {
+    if (this.busy) return;
+    void this.loop();
+  }
+
+  private async loop(): Promise<void> {
+    const epoch = this.epoch;
+    this.busy = true;
+    this.store.set({ phase: 'running', error: '' });
+    try {
+      while (epoch === this.epoch && (this.wantRunning || this.stepsWanted > 0)) {
+        await this.generation(epoch);
+        if (epoch !== this.epoch) return;
+        if (this.stepsWanted > 0) this.stepsWanted--;
+        this.afterGeneration();
+      }
+    } catch (err) {
+      if (epoch !== this.epoch) return;
+      this.wantRunning = false;
+      this.stepsWanted = 0;
+      this.store.set({ error: `The run stopped: ${err instanceof Error ? err.message : String(err)}` });
+    } finally {
+      if (epoch === this.epoch) {
+        this.busy = false;
+        this.store.set({ phase: this.run ? 'paused' : 'idle', progress: undefined });
+      }
+    }
+  }
+
+  private async generation(epoch: number): Promise<void> {
+    if (this.run && this.ledger) {
+      await this.applyPendingChanges(epoch);
+      if (epoch !== this.epoch) return;
+      this.progressLabel = `generation ${this.run.state.generation + 1}`;
+      await this.run.next();
+      return;
+    }
+    const settings = cloneSettings(this.store.get().settings);
+    const spec = getCharacter(settings.character);
+    const ledger = new TermsLedger(this.evaluatorFor(this.store.get().workers), settings);
+    this.progressLabel = 'generation 0';
+    const run = this.center ? await runAround(this.center, settings, spec, ledger) : await EvolutionRun.start(settings, spec, ledger);
+    if (epoch !== this.epoch) return;
+    this.run = run;
+    this.ledger = ledger;
+  }
+
+  private afterGeneration(): void {
+    const run = this.run!;
+    const ledger = this.ledger!;
+    ledger.keepOnly([...run.state.population, run.best.genome]);
+    const report = ledger.last;
+    let notice = this.pendingNotice;
+    this.pendingNotice = '';
+    let error = '';
+    if (report.evaluations > 0 && report.failed === report.evaluations) {
+      this.wantRunning = false;
+      this.stepsWanted = 0;
+      error = `Every evaluation of generation ${run.state.generation} failed, so the run stopped: ${report.failure}`;
+    } else if (report.failed > 0) {
+      notice = `${report.failed} of ${report.evaluations} evaluations failed and rank last: ${report.failure}`;
+    }
+    const reasons = run.stopReasons().filter((r) => !this.acknowledged.has(r.reason));
+    if (reasons.length && this.wantRunning) {
+      this.wantRunning = false;
+      for (const r of reasons) this.acknowledged.add(r.reason);
+      notice = `Paused: ${reasons.map((r) => r.message).join('; ')}. Start goes on regardless.`;
+    }
+    this.publishRun({ notice, ...(error ? { error } : {}), evaluationsPerSecond: report.seconds > 0 ? report.evaluations / report.seconds : NaN });
+    // A change of s_max or the fall cost made while the generation ran applies now.
+    if (this.pendingChanges().length && this.pendingChanges().every((n) => RESCORABLE.has(n))) this.rescore();
+  }
+
+  private publishRun(extra: Partial<AppState> = {}): void {
+    const run = this.run!;
+    this.store.set({
+      generation: run.state.generation,
+      history: [...run.history],
+      best: run.best,
+      bestSettings: this.ledger!.settings,
+      bestSource: 'run',
+      ...extra,
+    });
+  }
+
+  /** The settings the run's evaluations should use now: the run's own, with the page's episode settings. */
+  private wantedSettings(): Settings {
+    const run = this.run!;
+    const ui = this.store.get().settings;
+    const next = cloneSettings(run.settings);
+    next.episode = { ...ui.episode };
+    next.fitness = { ...ui.fitness };
+    return next;
+  }
+
+  /** Episode settings (by name) in which the page differs from what the run's scores mean. */
+  private pendingChanges(): string[] {
+    if (!this.run || !this.ledger) return [];
+    const wanted = this.wantedSettings();
+    const have = this.ledger.settings;
+    return EPISODE_SETTING_NAMES.filter((n) => n !== 'neurons' && getSetting(have, n) !== getSetting(wanted, n));
+  }
+
+  /** Re-scores the population from its terms under the page's s_max and fall cost. */
+  private rescore(): void {
+    const run = this.run!;
+    const ledger = this.ledger!;
+    ledger.settings = this.wantedSettings();
+    const weights = ledger.settings.fitness;
+    run.state = withFitness(run.state, run.state.population.map((g) => rescored(ledger, g, weights)));
+    const top = run.state.population[0];
+    const terms = ledger.termsOf(top);
+    run.best = terms && Number.isFinite(run.state.fitness[0]) ? { genome: top, fitness: run.state.fitness[0], terms } : { ...run.best, fitness: score(run.best.terms, weights) };
+    this.publishRun();
+  }
+
+  /** Before a generation: re-scores, or re-evaluates the population under changed episode settings. */
+  private async applyPendingChanges(epoch: number): Promise<void> {
+    const changes = this.pendingChanges();
+    if (!changes.length) return;
+    if (changes.every((n) => RESCORABLE.has(n))) {
+      this.rescore();
+      return;
+    }
+    const run = this.run!;
+    const ledger = this.ledger!;
+    ledger.settings = this.wantedSettings();
+    this.progressLabel = `re-evaluating the population (${changes.join(', ')} changed)`;
+    const population = run.state.population;
+    const results = await ledger.evaluate(ledger.settings, population.map((genome, id) => ({ id, genome })));
+    if (epoch !== this.epoch) return;
+    run.stats.evaluations += results.length;
+    run.stats.wallSeconds += ledger.last.seconds;
+    for (const r of results) run.stats.physicsSteps += r.terms.physicsSteps;
+    run.state = withFitness(run.state, results.map((r) => r.fitness));
+    const top = bestOf(population, results);
+    if (top) run.best = top;
+    this.pendingNotice = `Re-evaluated the population under the new ${changes.join(', ')}, then ran the generation.`;
+    this.publishRun({ notice: this.pendingNotice });
+  }
+
+  private evaluatorFor(workers: number): Evaluator {
+    if (this.evaluator?.workers !== workers) {
+      void this.evaluator?.evaluator.close();
+      const evaluator = this.options.createEvaluator(workers, (done, total) => {
+        if (this.evaluator?.evaluator === evaluator && this.busy) this.store.set({ progress: { done, total, label: this.progressLabel } });
+      });
+      this.evaluator = { workers, evaluator };
+    }
+    return this.evaluator.evaluator;
+  }
+}
+
+function bestOf(genomes: readonly Float32Array[], results: readonly Evaluation[]): Best | undefined {
+  let at = -1;
+  results.forEach((r, i) => {
+    if (Number.isFinite(r.fitness) && (at < 0 || r.fitness > results[at].fitness)) at = i;
+  });
+  return at < 0 ? undefined : { genome: genomes[at], fitness: results[at].fitness, terms: results[at].terms };
+}

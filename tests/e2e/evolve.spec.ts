@@ -1,0 +1,138 @@
+/**
+ * Evolution in the page: generations in Web Workers, the chart and counter, share links that
+ * replay bit for bit in a new page, bad links, refused values, keys, and a worker without MuJoCo.
+ * Small populations and short episodes keep it quick on two slow cores.
+ */
+import { expect, test, type Page } from '@playwright/test';
+import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
+import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
+import { collectErrors, generation, openApp, typeSetting, waitForGeneration } from './helpers.ts';
+
+const terms = (page: Page) => page.locator('#terms');
+
+// Software rendering shares the cores with the workers: fewer pixels, faster generations.
+test.use({ viewport: { width: 800, height: 500 } });
+
+test('evolves the monoped; the share link replays the same terms, bit for bit, in a new page', async ({ page, context }) => {
+  const errors = collectErrors(page);
+  await openApp(page);
+  // Through the panel, as a person would: a small population and short episodes.
+  await typeSetting(page, 'population', '8');
+  await typeSetting(page, 'seconds', '2');
+  await expect(page.locator('#error')).toBeEmpty();
+
+  await page.getByRole('button', { name: 'Start' }).click();
+  await waitForGeneration(page, 3);
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
+  const g = await generation(page);
+  expect(g).toBeGreaterThanOrEqual(3);
+  await expect(page.locator('#status')).toContainText(`generation ${g}`);
+  await expect(page.locator('#chart')).toHaveAttribute('data-points', String(g + 1)); // generation 0 … g
+  await expect(page.locator('#chart canvas')).toBeVisible();
+
+  const fitness = (await terms(page).getAttribute('data-best-fitness'))!;
+  const bestTerms = (await terms(page).getAttribute('data-best-terms'))!;
+  expect(Number(fitness)).toBeGreaterThan(0);
+  test.info().annotations.push({ type: 'evaluations/s (1 worker, 8 × 2 s)', description: (await page.locator('#status').textContent()) ?? '' });
+  test.info().annotations.push({ type: 'replay frames/s while evolving', description: (await page.locator('body').getAttribute('data-fps')) ?? '' });
+
+  await page.getByRole('button', { name: 'Share' }).click();
+  const link = await page.locator('#share-url').inputValue();
+  expect(link).toMatch(/#genome=[A-Za-z0-9_-]+$/);
+
+  const shared = await context.newPage();
+  const sharedErrors = collectErrors(shared);
+  await shared.goto(link);
+  await expect(terms(shared)).toHaveAttribute('data-best-fitness', fitness);
+  await expect(terms(shared)).toHaveAttribute('data-best-terms', bestTerms);
+  // The real-time replay ends with the same terms too.
+  await expect(terms(shared)).toHaveAttribute('data-replay-fitness', fitness, { timeout: 30_000 });
+  await expect(terms(shared)).toHaveAttribute('data-replay-terms', bestTerms);
+  await expect(shared.locator('#check')).toHaveAttribute('data-matches', 'true');
+
+  // "Evolve from here" goes on from the shared genome: the first individual is that genome.
+  await typeSetting(shared, 'population', '6');
+  await shared.getByRole('button', { name: 'Evolve from here' }).click();
+  await waitForGeneration(shared, 1);
+  expect(Number(await terms(shared).getAttribute('data-best-fitness'))).toBeGreaterThanOrEqual(Number(fitness));
+  expect(errors).toEqual([]);
+  expect(sharedErrors).toEqual([]);
+});
+
+test('a malformed, truncated, tampered or oversized link says why, and the app still evolves', async ({ page }) => {
+  const errors = collectErrors(page);
+  const settings = cloneSettings(DEFAULT_SETTINGS);
+  const good = encodeGenomeFragment(settings, new Float32Array(40).fill(0.25)).slice('genome='.length);
+  const tampered = good.slice(0, 20) + (good[20] === 'A' ? 'B' : 'A') + good.slice(21);
+  const cases: [string, RegExp][] = [
+    ['genome=not*base64', /characters that base64url does not use/],
+    [`genome=${good.slice(0, 30)}`, /truncated|damaged/],
+    [`genome=${tampered}`, /checksum does not match/],
+    [`genome=${'A'.repeat(40_000)}`, /too long/],
+    [`genome=${good}`, /does not fit its character/], // well-formed, but 40 genes is no monoped network
+  ];
+  // The first as the page opens, the others as the fragment changes under it.
+  await openApp(page, `./?population=6&seconds=1#${cases[0][0]}`);
+  for (const [fragment, why] of cases) {
+    await page.evaluate((f) => (location.hash = f), fragment);
+    await expect(page.getByRole('alert')).toContainText("This link's genome cannot be replayed");
+    await expect(page.getByRole('alert')).toContainText(why);
+    await page.evaluate(() => (document.getElementById('error')!.textContent = '')); // so the next message is new
+  }
+  await page.getByRole('button', { name: 'Start' }).click();
+  await waitForGeneration(page, 1);
+  expect(errors).toEqual([]);
+});
+
+test('an out-of-range value is refused with its range; space pauses and resumes, backspace resets', async ({ page }) => {
+  const errors = collectErrors(page);
+  await openApp(page, './?population=6&seconds=1');
+  await typeSetting(page, 'population', '20000');
+  await expect(page.getByRole('alert')).toContainText('population must be an integer from 0 to 10000; got 20000');
+  await expect(page.locator('[data-setting="population"] input')).toHaveValue('6');
+  await typeSetting(page, 'max-steps', '0');
+  await expect(page.getByRole('alert')).toContainText('max-steps must be an integer from 1 to 1000; got 0');
+
+  await page.locator('#view').click(); // focus leaves the panel
+  await page.keyboard.press(' ');
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'running');
+  await waitForGeneration(page, 1);
+  await page.keyboard.press(' ');
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
+  await page.keyboard.press('Backspace');
+  await expect(page.locator('#status')).toHaveAttribute('data-generation', '-1');
+  await expect(page.locator('#chart')).toHaveAttribute('data-points', '0');
+  expect(errors).toEqual([]);
+});
+
+test('s_max re-scores the population at once; η applies from the next generation', async ({ page }) => {
+  const errors = collectErrors(page);
+  await openApp(page, './?population=6&seconds=1');
+  await page.getByRole('button', { name: 'Step' }).click();
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
+  await typeSetting(page, 'max-steps', '1');
+  await expect(page.locator('#notice')).toContainText('re-scored');
+  const after = JSON.parse((await terms(page).getAttribute('data-best-terms'))!) as { sumZ: number; steps: number; fell: boolean };
+  const fitness = Number(await terms(page).getAttribute('data-best-fitness'));
+  expect(fitness).toBe(Math.min(after.steps, 1) * after.sumZ * (after.fell ? 0.5 : 1)); // equation (5) with s_max = 1, fall cost 0.5
+
+  await typeSetting(page, 'eta', '0.5');
+  await expect(page.locator('#notice')).toContainText('takes effect from the next generation');
+  await page.getByRole('button', { name: 'Step' }).click();
+  await expect(page.locator('#status')).toHaveAttribute('data-generation', '1');
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
+  await expect(page.locator('#notice')).toContainText('Re-evaluated the population under the new eta');
+  expect(errors).toEqual([]);
+});
+
+test('a worker that cannot load MuJoCo: the run stops and says why', async ({ page }) => {
+  let requests = 0;
+  // The page's own MuJoCo loads; every worker's fails.
+  await page.route('**/*.wasm', (route) => (++requests === 1 ? route.continue() : route.fulfill({ status: 404, body: 'not here' })));
+  await openApp(page, './?population=4&seconds=1&workers=1');
+  await page.getByRole('button', { name: 'Start' }).click();
+  await expect(page.getByRole('alert')).toContainText('Every evaluation of generation 0 failed, so the run stopped', { timeout: 30_000 });
+  await expect(page.getByRole('alert')).toContainText('A worker could not load MuJoCo');
+  await expect(page.locator('#status')).not.toHaveAttribute('data-phase', 'running');
+});

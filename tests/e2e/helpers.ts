@@ -1,0 +1,68 @@
+/** What the browser tests share: error collection, canvas statistics, and handles on the page's controls. */
+import { expect, type Page } from '@playwright/test';
+
+/** Collects console errors and uncaught exceptions from the moment it is called. */
+export function collectErrors(page: Page): string[] {
+  const errors: string[] = [];
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') errors.push(`console: ${msg.text()}`);
+  });
+  page.on('pageerror', (err) => errors.push(`pageerror: ${err.message}`));
+  return errors;
+}
+
+export interface CanvasStats {
+  /** Distinct RGB colours in the canvas's screenshot. */
+  colours: number;
+  /** Share of pixels with a warm (character-coloured) hue: the floor and sky are grey-blue. */
+  warmShare: number;
+}
+
+/** Screenshots the canvas as composited and decodes the PNG in the page (no Node image library). */
+export async function canvasStats(page: Page): Promise<CanvasStats> {
+  const png = await page.locator('#view').screenshot();
+  return page.evaluate(async (base64) => {
+    const img = new Image();
+    img.src = `data:image/png;base64,${base64}`;
+    await img.decode();
+    const ctx = new OffscreenCanvas(img.width, img.height).getContext('2d')!;
+    ctx.drawImage(img, 0, 0);
+    const px = ctx.getImageData(0, 0, img.width, img.height).data;
+    const colours = new Set<number>();
+    let warm = 0;
+    for (let i = 0; i < px.length; i += 4) {
+      colours.add((px[i] << 16) | (px[i + 1] << 8) | px[i + 2]);
+      if (px[i] - px[i + 2] > 50) warm++;
+    }
+    return { colours: colours.size, warmShare: warm / (px.length / 4) };
+  }, png.toString('base64'));
+}
+
+/** Opens the app (a path relative to the base URL) and waits for its first frame. */
+export async function openApp(page: Page, path = './'): Promise<void> {
+  await page.goto(path);
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'idle');
+}
+
+/** Types `value` into the number box of setting `name` and commits it, as a person would. */
+export async function typeSetting(page: Page, name: string, value: string): Promise<void> {
+  const input = page.locator(`[data-setting="${name}"] input`).last();
+  await input.fill(value);
+  await input.press('Enter');
+  await input.blur();
+}
+
+/** Picks the option labelled `label` in the dropdown of setting `name`. */
+export async function pickSetting(page: Page, name: string, label: string): Promise<void> {
+  await page.locator(`[data-setting="${name}"] select`).selectOption({ label });
+}
+
+export async function generation(page: Page): Promise<number> {
+  return Number(await page.locator('#status').getAttribute('data-generation'));
+}
+
+/** Waits until the counter shows at least generation `g`. */
+export async function waitForGeneration(page: Page, g: number, timeout = 60_000): Promise<void> {
+  await expect.poll(() => generation(page), { timeout }).toBeGreaterThanOrEqual(g);
+}
