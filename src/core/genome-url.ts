@@ -66,7 +66,7 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   const bytes = fromBase64Url(text);
   if (!bytes || bytes.length < 6) return { ok: false, error: 'the genome link is truncated' };
   // Unused low bits of the last character could change without changing the bytes: refuse them.
-  if (toBase64Url(bytes) !== text) return { ok: false, error: 'the genome link is damaged (it is not how evogait writes one)' };
+  if (toBase64Url(bytes) !== text) return { ok: false, error: 'the genome link is truncated or altered (it is not how evogait writes one)' };
   const body = bytes.subarray(0, bytes.length - 4);
   const stored = new DataView(bytes.buffer, bytes.byteOffset + body.length, 4).getUint32(0, true);
   const r = new ByteReader(body);

@@ -107,7 +107,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   neurons: { kind: 'choice', section: 'controller', key: 'neurons', choices: CPG_SIZES, episode: true, help: 'CPG neurons (0 = reflexes only)' },
   init: { kind: 'choice', section: 'controller', key: 'init', choices: ['center-crossing', 'random'], help: 'initial genomes' },
   'cpg-period': { kind: 'number', section: 'controller', key: 'cpgPeriod', min: 0.1, max: 4, help: 'period of the initial CPGs (s)' },
-  eligibility: { kind: 'flag', section: 'controller', key: 'eligibility', help: 'skip genomes whose CPG does not oscillate' },
+  eligibility: { kind: 'flag', section: 'controller', key: 'eligibility', episode: true, help: 'skip genomes whose CPG does not oscillate' },
   seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },
   'fall-grace': { kind: 'number', section: 'episode', key: 'fallGrace', min: 0, max: 10, episode: true, help: 'time an episode goes on after a fall (s)' },
   command: { kind: 'choice', section: 'fitness', key: 'command', choices: COMMANDS, episode: true, help: 'what the target does' },

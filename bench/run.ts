@@ -1,0 +1,202 @@
+/**
+ * `npm run bench`: episode throughput against native MuJoCo, worker scaling, generation time
+ * and memory per worker, for every character. Prints tables and writes bench/results.json
+ * (its "node" section; `npm run bench:browser` writes the "browser" one). Figures are
+ * printed next to the targets of issue 5, never asserted.
+ *
+ * Method: each measurement is warmed up (WebAssembly tiers up over the first second or so),
+ * then repeated; the tables give the median with [min–max]. The repetitions of bare stepping,
+ * full episodes and their replay are interleaved so that a busy machine hits them alike.
+ */
+import os from 'node:os';
+import { getCharacter } from '../src/characters/registry.ts';
+import { parseArgs, TARGETS, type BenchConfig } from './config.ts';
+import { machine, machineLines, measureMemory, measureNodeAndNative, type NativeOutcome, type NodeCharacter } from './node-side.ts';
+import { writeSection } from './results.ts';
+import { fmt, fmtSummary, fmtTarget, meets } from './stats.ts';
+import { renderTable, type Table } from './table.ts';
+import type { MemoryReport } from './mem-worker.ts';
+import { generationSettings, measureWorkers, type WorkerRow } from './workers.ts';
+
+const DEFAULT_OUT = new URL('./results.json', import.meta.url).pathname;
+
+export interface TargetCheck {
+  measure: string;
+  character: string;
+  value: number;
+  op: '≥' | '≤';
+  target: number;
+  /** null when not measured, or measured on another configuration than the target's. */
+  met: boolean | null;
+}
+
+const MiB = 2 ** 20;
+
+async function main(): Promise<void> {
+  let config: BenchConfig;
+  try {
+    config = parseArgs(process.argv.slice(2), DEFAULT_OUT);
+  } catch (err) {
+    const message = err instanceof Error ? err.message : String(err);
+    console.error(message);
+    process.exit(message.startsWith('usage:') ? 0 : 2);
+  }
+  const log = (line: string) => process.stderr.write(`  … ${line}\n`);
+  const started = Date.now();
+  const m = machine();
+  for (const line of machineLines(m)) console.log(line);
+  console.log(`mode: ${config.quick ? 'quick (a smoke run: figures mean little)' : 'full'}; ${config.reps} repetitions after a ${config.warmupSeconds} s warm-up; episodes of ${config.seconds} s; characters ${config.characters.join(', ')}\n`);
+
+  const { node, native } = await measureNodeAndNative(config, log);
+  const memory = new Map<string, MemoryReport>();
+  for (const { workload } of node) {
+    log(`${workload.character}: memory of one worker`);
+    memory.set(workload.character, measureMemory(workload));
+  }
+  const scaling = new Map<string, WorkerRow[]>();
+  if (config.scaling) {
+    for (const id of config.characters) {
+      const spec = getCharacter(id);
+      scaling.set(id, await measureWorkers(spec, generationSettings(spec, config.seconds, config.population), config.workers, config.generations, config.quick ? 1 : 40, log));
+    }
+  }
+  m.loadAverageEnd = os.loadavg().map((x) => Math.round(x * 100) / 100);
+
+  const targets = targetChecks(config, node, native, scaling);
+  const tables = [steppingTable(config, node, native), episodeTable(config, node, native), ...(config.scaling ? [scalingTable(config, scaling)] : []), memoryTable(node, memory)];
+  for (const t of tables) console.log(`${renderTable(t)}\n`);
+  console.log(`load average at end ${m.loadAverageEnd.join(' ')} (${m.availableParallelism} cores): a load near or above the core count means other jobs shared the machine and the figures are noisy.`);
+
+  writeSection(config.out, 'node', {
+    timestamp: new Date().toISOString(),
+    wallSeconds: (Date.now() - started) / 1000,
+    config,
+    machine: m,
+    native: native.ok ? { ok: true, python: native.pythonVersion, mujoco: native.mujoco, numpy: native.numpy, installedNow: native.installedNow } : { ok: false, reason: native.reason },
+    characters: Object.fromEntries(
+      node.map(({ measure }) => [
+        measure.character,
+        {
+          ...measure,
+          native: native.ok ? native.characters[measure.character] : null,
+          memory: memory.get(measure.character) ?? null,
+          workers: scaling.get(measure.character) ?? [],
+        },
+      ]),
+    ),
+    targets,
+  });
+  console.log(`wrote ${config.out}`);
+}
+
+function steppingTable(config: BenchConfig, node: NodeCharacter[], native: NativeOutcome): Table {
+  return {
+    title: `Bare stepping, one thread: the fixed control sequence (${config.seconds} s × ${config.bareRunsPerRep} per repetition), steps/s`,
+    header: ['character', 'WASM (Node)', 'native C (mujoco.rollout)', 'WASM/native', 'µs/step WASM', 'µs/step native', 'end |Δqpos|'],
+    rows: node.map(({ measure: r }) => {
+      const n = native.ok ? native.characters[r.character] : undefined;
+      return [
+        r.character,
+        fmtSummary(r.bare.stepsPerSecond),
+        n ? fmtSummary(n.bare) : '–',
+        n ? fmt(n.wasmOverNative) : '–',
+        fmt(r.bare.usPerStep),
+        n ? fmt(1e6 / n.bare.median) : '–',
+        n ? n.finalQposMaxDiff.toExponential(1) : '–',
+      ];
+    }),
+    notes: [
+      native.ok ? `native: Python mujoco ${native.mujoco} (numpy ${native.numpy}, Python ${native.pythonVersion}) in ${native.venv}${native.installedNow ? ', installed by this run' : ''}` : `native comparison skipped: ${native.reason}`,
+      'The native run of each repetition follows it at once; WASM/native is the median of the repetitions\' ratios.',
+      'end |Δqpos|: largest difference of the final joint positions between the WASM and the native run of the same controls.',
+    ],
+  };
+}
+
+function episodeTable(config: BenchConfig, node: NodeCharacter[], native: NativeOutcome): Table {
+  return {
+    title: `Episodes, one thread: ${config.genomes} center-crossing genomes per repetition, ${config.seconds} s episodes`,
+    header: ['character', 'episodes/s (default)', 'steps/s (default)', 'steps/ep', 'full-length steps/s', 'replay steps/s', 'full ÷ bare', 'overhead µs/step', 'per core ÷ native'],
+    rows: node.map(({ measure: r }) => {
+      const n = native.ok ? native.characters[r.character] : undefined;
+      return [
+        r.character,
+        fmtSummary(r.episodes.episodesPerSecond),
+        fmtSummary(r.episodes.stepsPerSecond),
+        fmt(r.episodes.meanSteps),
+        fmtSummary(r.full.stepsPerSecond),
+        fmtSummary(r.replay.stepsPerSecond),
+        `${fmtTarget(r.fullOverBare, '≥', TARGETS.fullOverBare)} [${fmt(r.fullOverBareRange.min)}–${fmt(r.fullOverBareRange.max)}]`,
+        `${fmt(r.overhead.usPerStepVsReplay)} (${fmt(r.overhead.usPerStepVsBare)})`,
+        n ? fmtTarget(n.fullOverNative, '≥', TARGETS.perCoreOverNativeNode) : '– (no native)',
+      ];
+    }),
+    notes: [
+      '(default): the default settings, so a fall ends an episode 0.5 s later; steps/s counts the physics steps simulated.',
+      'full-length: fall grace = episode length, so every episode runs all its steps; replay: bare stepping of exactly the controls',
+      '  those episodes wrote (the same physics, bit for bit' + (node.every((c) => c.measure.replay.bitExact) ? ', checked' : ' — NOT reproduced on some character') + '), each episode timed next to its replay;',
+      '  full ÷ bare = full-length ÷ replay steps/s, median [min–max] of the repetitions\' ratios.',
+      'overhead: controller + sensors + fitness per step = full-length − replay µs/step (in brackets: − the fixed-sequence bare µs/step), median of repetitions.',
+      'per core ÷ native: full-length episode steps/s in one thread ÷ native C steps/s on the same controls (median of the repetitions\' ratios).',
+    ],
+  };
+}
+
+function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>): Table {
+  const rows: string[][] = [];
+  for (const [id, list] of scaling) {
+    for (const w of list) {
+      let target = '';
+      if (w.workers === 2 && list[0]?.workers === 1) target = `speedup ${fmtTarget(w.speedup, '≥', TARGETS.twoWorkerSpeedup)}`;
+      if (id === 'biped' && w.workers === 2) {
+        const applies = w.population === 100 && w.seconds === 10;
+        target += `${target ? '; ' : ''}s/gen ${applies ? fmtTarget(w.secondsPerGeneration.median, '≤', TARGETS.bipedGenerationSeconds) : `n/a (μ=${w.population}, ${w.seconds} s)`}`;
+      }
+      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.population), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
+    }
+  }
+  return {
+    title: `Generations on NodeWorkerPool: ask + evaluate + tell, ${config.seconds} s episodes, median of ${config.generations} generations after a warm-up and generation 0`,
+    header: ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'worker WASM / JS heap', 'target'],
+    rows,
+    notes: [
+      'Every worker count runs the same seed, so the same genomes; speedup = evals/s ÷ that of 1 worker, efficiency = speedup ÷ workers.',
+      'worker WASM / JS heap: the largest over the pool\'s workers after the run (NodeWorkerPool.memory(), after a full GC).',
+    ],
+  };
+}
+
+function memoryTable(node: NodeCharacter[], memory: Map<string, MemoryReport>): Table {
+  return {
+    title: 'Peak memory per worker thread (worker threads in a fresh process, running the episodes above)',
+    header: ['character', 'WASM heap', 'V8 heap (peak)', 'V8 external', 'RSS, 1st worker', 'RSS, 2nd worker'],
+    rows: node.map(({ measure: r }) => {
+      const mem = memory.get(r.character);
+      const mib = (b: number | undefined) => (b === undefined ? '–' : `${fmt(b / MiB)} MiB`);
+      return [r.character, mib(mem?.wasmHeapBytes), mib(mem?.v8HeapPeakBytes), mib(mem?.externalBytes), mib(mem?.rssBytes), mib(mem?.rssSecondWorkerBytes)];
+    }),
+    notes: [
+      "WASM heap: the worker's WebAssembly memory (heapBytes); V8 heap: its JavaScript heap; external includes the WASM heap;",
+      'RSS, 1st worker: rise of a fresh process\'s peak RSS once one worker ran (the thread, its tsx loader, MuJoCo compiled, the model);',
+      'RSS, 2nd worker: what a second worker running beside it adds (another fresh process with two).',
+    ],
+  };
+}
+
+function targetChecks(config: BenchConfig, node: NodeCharacter[], native: NativeOutcome, scaling: Map<string, WorkerRow[]>): TargetCheck[] {
+  const checks: TargetCheck[] = [];
+  const add = (measure: string, character: string, value: number, op: '≥' | '≤', target: number, applies = true) =>
+    checks.push({ measure, character, value, op, target, met: applies ? meets(value, op, target) : null });
+  for (const { measure: r } of node) {
+    add('full-episode throughput ÷ bare stepping', r.character, r.fullOverBare, '≥', TARGETS.fullOverBare);
+    add('full episodes per core ÷ native C bare stepping (Node)', r.character, native.ok ? native.characters[r.character].fullOverNative : NaN, '≥', TARGETS.perCoreOverNativeNode);
+  }
+  for (const [id, list] of scaling) {
+    const two = list.find((w) => w.workers === 2);
+    if (two && list[0].workers === 1) add('2 workers ÷ 1 worker (evaluations/s)', id, two.speedup, '≥', TARGETS.twoWorkerSpeedup);
+    if (id === 'biped' && two) add('biped generation seconds (μ = 100, 10 s episodes, 2 workers)', id, two.secondsPerGeneration.median, '≤', TARGETS.bipedGenerationSeconds, two.population === 100 && two.seconds === 10 && !config.quick);
+  }
+  return checks;
+}
+
+await main();
