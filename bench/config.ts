@@ -98,3 +98,14 @@ export const TARGETS = {
   twoWorkerSpeedup: 1.9,
   bipedGenerationSeconds: 2.2,
 } as const;
+
+/** `parseArgs` for a command's entry: prints the usage or the error and exits instead of throwing. */
+export function parseArgsOrExit(argv: string[], defaultOut: string): BenchConfig {
+  try {
+    return parseArgs(argv, defaultOut);
+  } catch (err) {
+    const message = err instanceof Error ? err.message : String(err);
+    console.error(message);
+    process.exit(message.startsWith('usage:') ? 0 : 2);
+  }
+}

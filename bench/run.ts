@@ -10,7 +10,7 @@
  */
 import os from 'node:os';
 import { getCharacter } from '../src/characters/registry.ts';
-import { parseArgs, TARGETS, type BenchConfig } from './config.ts';
+import { parseArgsOrExit, TARGETS, type BenchConfig } from './config.ts';
 import { machine, machineLines, measureMemory, measureNodeAndNative, type NativeOutcome, type NodeCharacter } from './node-side.ts';
 import { writeSection } from './results.ts';
 import { fmt, fmtSummary, fmtTarget, meets } from './stats.ts';
@@ -33,14 +33,7 @@ export interface TargetCheck {
 const MiB = 2 ** 20;
 
 async function main(): Promise<void> {
-  let config: BenchConfig;
-  try {
-    config = parseArgs(process.argv.slice(2), DEFAULT_OUT);
-  } catch (err) {
-    const message = err instanceof Error ? err.message : String(err);
-    console.error(message);
-    process.exit(message.startsWith('usage:') ? 0 : 2);
-  }
+  const config = parseArgsOrExit(process.argv.slice(2), DEFAULT_OUT);
   const log = (line: string) => process.stderr.write(`  … ${line}\n`);
   const started = Date.now();
   const m = machine();

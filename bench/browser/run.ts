@@ -15,7 +15,7 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium, type Browser } from '@playwright/test';
 import { build, preview, type PreviewServer } from 'vite';
-import { parseArgs, TARGETS, type BenchConfig } from '../config.ts';
+import { parseArgsOrExit, TARGETS, type BenchConfig } from '../config.ts';
 import type { CharacterMeasure, MeasureOptions, Workload } from '../measure.ts';
 import { machine, machineLines, measureNodeAndNative, type NativeOutcome, type NodeCharacter } from '../node-side.ts';
 import { writeSection } from '../results.ts';
@@ -35,14 +35,7 @@ interface Pair {
 }
 
 async function main(): Promise<void> {
-  let config: BenchConfig;
-  try {
-    config = parseArgs(process.argv.slice(2), DEFAULT_OUT);
-  } catch (err) {
-    const message = err instanceof Error ? err.message : String(err);
-    console.error(message);
-    process.exit(message.startsWith('usage:') ? 0 : 2);
-  }
+  const config = parseArgsOrExit(process.argv.slice(2), DEFAULT_OUT);
   const log = (line: string) => process.stderr.write(`  … ${line}\n`);
   const started = Date.now();
   const m = machine();

@@ -7,7 +7,7 @@
  * Lea & Flood's SplitMix), as the xoshiro authors recommend, so similar seeds give unrelated
  * streams.
  *
- * Why our own: `Math.random` cannot be seeded or saved; a run must be reproducible from its
+ * Why our own: the built-in random generator cannot be seeded or saved; a run must be reproducible from its
  * seed and resumable from a saved state. The whole state is the four words returned by
  * `getState()` — `normal()` caches nothing, so there is no hidden spare value to lose.
  */
