@@ -3,7 +3,7 @@ import tseslint from 'typescript-eslint';
 import globals from 'globals';
 
 export default tseslint.config(
-  { ignores: ['dist/', 'node_modules/', 'coverage/', 'test-results/', 'playwright-report/', 'bench/.venv/', 'runs/'] },
+  { ignores: ['dist/', 'dist-*/', 'test-results-*/', 'node_modules/', 'coverage/', 'test-results/', 'playwright-report/', 'bench/.venv/', 'runs/'] },
   js.configs.recommended,
   ...tseslint.configs.recommended,
   {

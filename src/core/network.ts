@@ -205,14 +205,8 @@ export function measureOscillation(
   { dt = 0.005, seconds = 20, minAmplitude = 0.1 } = {},
 ): Oscillation {
   if (shape.neurons === 0) return { oscillates: false, amplitude: 0, period: NaN, cycles: 0 };
-  const net = new Network(shape, genome);
-  const zero = new Float64Array(shape.inputs);
   const steps = Math.round(seconds / dt);
-  const trace = new Float64Array(steps - Math.floor(steps / 2));
-  for (let t = 0; t < steps; t++) {
-    net.step(zero, dt);
-    if (t >= steps - trace.length) trace[t - (steps - trace.length)] = net.neuronOutputs[0];
-  }
+  const trace = freeRunTrace(shape, genome, dt, steps, steps - Math.floor(steps / 2));
   let lo = Infinity;
   let hi = -Infinity;
   for (const x of trace) {
@@ -221,9 +215,57 @@ export function measureOscillation(
   }
   const amplitude = hi - lo;
   const mid = (hi + lo) / 2;
-  const crossings: number[] = [];
-  for (let t = 1; t < trace.length; t++) if (trace[t - 1] < mid && trace[t] >= mid) crossings.push(t);
-  const cycles = Math.max(0, crossings.length - 1);
-  const period = cycles > 0 ? ((crossings[crossings.length - 1] - crossings[0]) / cycles) * dt : NaN;
+  let first = -1;
+  let last = -1;
+  let count = 0;
+  for (let t = 1; t < trace.length; t++) {
+    if (trace[t - 1] < mid && trace[t] >= mid) {
+      if (first < 0) first = t;
+      last = t;
+      count++;
+    }
+  }
+  const cycles = Math.max(0, count - 1);
+  const period = cycles > 0 ? ((last - first) / cycles) * dt : NaN;
   return { oscillates: amplitude >= minAmplitude && cycles >= 3, amplitude, period, cycles };
+}
+
+/**
+ * The first neuron's output σ(y₀ + θ₀) over the last `keep` of `steps` Euler steps of the CPG
+ * alone under zero inputs: the trajectory `Network.step` follows, bit for bit (a zero input
+ * adds ±0, which changes no sum), without the input and output layers it would also compute.
+ * The eligibility test runs it for every episode, so it is kept to the CPG's own n² + n work.
+ */
+export function freeRunTrace(shape: NetworkShape, genome: ArrayLike<number>, dt: number, steps: number, keep: number): Float64Array {
+  const n = shape.neurons;
+  const layout = geneLayout(shape);
+  if (genome.length !== layout.size) throw new Error(`genome has ${genome.length} genes; this network needs ${layout.size}`);
+  const w = new Float64Array(n * n);
+  const theta = new Float64Array(n);
+  const invTau = new Float64Array(n);
+  const y = new Float64Array(n);
+  const s = new Float64Array(n);
+  const drive = new Float64Array(n);
+  for (let i = 0; i < n * n; i++) w[i] = genome[layout.weights.offset + i];
+  for (let i = 0; i < n; i++) {
+    theta[i] = genome[layout.biases.offset + i];
+    invTau[i] = 1 / Math.exp(genome[layout.logTau.offset + i]);
+    y[i] = 0.1 * (i + 1); // as Network.reset
+    s[i] = sigmoid(y[i] + theta[i]);
+  }
+  const trace = new Float64Array(keep);
+  const from = steps - keep;
+  for (let t = 0; t < steps; t++) {
+    for (let i = 0; i < n; i++) {
+      let a = -y[i];
+      for (let j = 0; j < n; j++) a += w[i * n + j] * s[j];
+      drive[i] = a;
+    }
+    for (let i = 0; i < n; i++) {
+      y[i] += dt * invTau[i] * drive[i];
+      s[i] = sigmoid(y[i] + theta[i]);
+    }
+    if (t >= from) trace[t - from] = s[0];
+  }
+  return trace;
 }

@@ -1,8 +1,9 @@
+import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
 import { randomPopulation } from '../../src/core/es/index.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
-import { Network, centerCrossingBiases, geneBounds, geneLayout, measureOscillation, parameterCount, type NetworkShape } from '../../src/core/network.ts';
+import { Network, centerCrossingBiases, freeRunTrace, geneBounds, geneLayout, measureOscillation, parameterCount, type NetworkShape } from '../../src/core/network.ts';
 
 
 describe('network layout', () => {
@@ -83,5 +84,27 @@ describe('center-crossing initialisation', () => {
     const shape: NetworkShape = { inputs: 1, outputs: 1, neurons: 2 };
     const g = new Float32Array(geneLayout(shape).size);
     expect(measureOscillation(shape, g).oscillates).toBe(false);
+  });
+});
+
+describe('freeRunTrace', () => {
+  it('follows Network.step under zero inputs bit for bit', () => {
+    fc.assert(
+      fc.property(fc.constantFrom(2, 3, 4), fc.integer({ min: 0, max: 2 ** 31 - 1 }), (neurons, seed) => {
+        const shape: NetworkShape = { inputs: 5, outputs: 2, neurons: neurons as 2 | 3 | 4 };
+        const rng = createRng(seed);
+        const g = seed % 2 === 0 ? centerCrossingGenome(shape, rng, { targetPeriod: 0.5 }) : randomPopulation(1, parameterCount(shape), geneBounds(shape).lower, geneBounds(shape).upper, rng)[0];
+        const net = new Network(shape, g);
+        const zero = new Float64Array(shape.inputs);
+        const steps = 300;
+        const expected = new Float64Array(100);
+        for (let t = 0; t < steps; t++) {
+          net.step(zero, 0.01);
+          if (t >= steps - 100) expected[t - (steps - 100)] = net.neuronOutputs[0];
+        }
+        expect(Array.from(freeRunTrace(shape, g, 0.01, steps, 100))).toEqual(Array.from(expected));
+      }),
+      { numRuns: 60 },
+    );
   });
 });
