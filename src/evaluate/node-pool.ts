@@ -34,7 +34,7 @@ export class NodeWorkerPool implements Evaluator {
   constructor(options: NodePoolOptions = {}) {
     this.workers = Math.max(1, options.workers ?? os.availableParallelism());
     const script = options.script ?? fileURLToPath(new URL('./node-worker-entry.mjs', import.meta.url));
-    this.options = { workers: this.workers, batchesPerWorker: 4, deadlineMs: 0, retries: 2, ...options, script };
+    this.options = { workers: this.workers, batchesPerWorker: 8, deadlineMs: 0, retries: 2, ...options, script };
     this.pool = workerpool.pool(script, {
       maxWorkers: this.workers,
       minWorkers: this.workers,

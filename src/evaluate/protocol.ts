@@ -32,14 +32,13 @@ export function packBatch(settings: Settings, individuals: readonly Individual[]
   return { settings, ids, genes };
 }
 
-/** Splits `items` into at most `count` contiguous, nearly equal batches. */
+/** Splits `items` into at most `count` nearly equal batches. */
 export function splitBatches<T>(items: readonly T[], count: number): T[][] {
-  const batches: T[][] = [];
+  // Strided, not contiguous: neighbours in a population are siblings of one parent and cost
+  // alike (all fall early, or all walk the whole episode), so contiguous batches would finish
+  // at very different times and leave workers idle at the end of a generation.
   const n = Math.max(1, Math.min(count, items.length));
-  for (let b = 0; b < n; b++) {
-    const from = Math.floor((b * items.length) / n);
-    const to = Math.floor(((b + 1) * items.length) / n);
-    if (to > from) batches.push(items.slice(from, to));
-  }
-  return batches;
+  const batches: T[][] = Array.from({ length: n }, () => []);
+  items.forEach((item, i) => batches[i % n].push(item));
+  return batches.filter((b) => b.length > 0);
 }

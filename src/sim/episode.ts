@@ -22,6 +22,16 @@ export interface EpisodeResult {
   fitness: number;
 }
 
+/**
+ * A disturbed start (the robustness test of a gait): offsets added to the actuated joints'
+ * initial positions, in actuator order (rad or m), and a push — an initial velocity (m/s, world
+ * frame) given to the root body. Applied after the reset, before the first step.
+ */
+export interface StartPerturbation {
+  jointOffsets?: ArrayLike<number>;
+  push?: readonly [number, number, number];
+}
+
 /** Called after each physics step of a recorded episode (replays, trajectories, plots). */
 export type StepObserver = (sim: Sim, network: Network, inputs: Float64Array) => void;
 
@@ -41,8 +51,8 @@ export class EpisodeRunner {
     this.shape = characterShape(spec, settings.controller.neurons);
   }
 
-  run(genome: ArrayLike<number>, observe?: StepObserver): EpisodeResult {
-    const episode = this.start(genome);
+  run(genome: ArrayLike<number>, observe?: StepObserver, perturbation?: StartPerturbation): EpisodeResult {
+    const episode = this.start(genome, perturbation);
     while (!episode.done) {
       episode.step();
       observe?.(this.sim, episode.network, episode.inputs);
@@ -54,8 +64,8 @@ export class EpisodeRunner {
    * Starts an episode to be advanced by `step()`. It resets the runner's Sim: one episode at a
    * time per runner, and the previous one is void.
    */
-  start(genome: ArrayLike<number>): Episode {
-    return new Episode(this, genome);
+  start(genome: ArrayLike<number>, perturbation?: StartPerturbation): Episode {
+    return new Episode(this, genome, perturbation);
   }
 }
 
@@ -83,7 +93,7 @@ export class Episode {
   private unstable = '';
   private final: EpisodeResult | undefined;
 
-  constructor(runner: EpisodeRunner, genome: ArrayLike<number>) {
+  constructor(runner: EpisodeRunner, genome: ArrayLike<number>, perturbation?: StartPerturbation) {
     const { settings, sim, map, shape } = runner;
     this.runner = runner;
     this.network = new Network(shape, genome);
@@ -99,6 +109,7 @@ export class Episode {
       return;
     }
     sim.reset();
+    if (perturbation) perturb(sim, map, perturbation);
     this.views = sim.views;
     const { xpos } = this.views;
     const head = 3 * map.headBody;
@@ -174,6 +185,19 @@ export class Episode {
     this.final = { terms, fitness: score(terms, settings.fitness) };
     return this.final;
   }
+}
+
+function perturb(sim: Sim, map: SensorMap, { jointOffsets, push }: StartPerturbation): void {
+  const { qpos, qvel } = sim.views;
+  if (jointOffsets) {
+    if (jointOffsets.length !== map.outputs) throw new Error(`a start perturbation needs ${map.outputs} joint offsets, got ${jointOffsets.length}`);
+    for (let k = 0; k < map.outputs; k++) qpos[map.actuatedQpos[k]] += jointOffsets[k];
+  }
+  if (push) {
+    if (map.rootDof < 0) throw new Error('a push needs a free root joint');
+    for (let i = 0; i < 3; i++) qvel[map.rootDof + i] += push[i];
+  }
+  sim.forward();
 }
 
 /** A reason when the state is not finite or a dof moves implausibly fast, else ''. */

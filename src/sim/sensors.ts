@@ -26,6 +26,10 @@ export interface SensorMap {
   floorContactAdr: Int32Array;
   /** qacc/qvel address of the joint each actuator drives. */
   actuatedDof: Int32Array;
+  /** qpos address of the joint each actuator drives. */
+  actuatedQpos: Int32Array;
+  /** qvel address of the root free joint's linear velocity (world frame), or -1 without one. */
+  rootDof: number;
   ctrlLo: Float64Array;
   ctrlHi: Float64Array;
   /** Target of an output of 0: the joint's initial position, so a silent network stands. */
@@ -50,6 +54,7 @@ export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
   const dofadr = model.jnt_dofadr as Int32Array;
   const ctrlrange = model.actuator_ctrlrange as Float64Array;
   const actuatedDof = new Int32Array(spec.actuators.length);
+  const actuatedQpos = new Int32Array(spec.actuators.length);
   const ctrlLo = new Float64Array(spec.actuators.length);
   const ctrlHi = new Float64Array(spec.actuators.length);
   const ctrlMid = new Float64Array(spec.actuators.length);
@@ -61,10 +66,15 @@ export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
     if (id !== k) throw new Error(`${spec.id}: actuator '${name}' is number ${id} in the model but ${k} in the character`);
     const joint = trnid[2 * id];
     actuatedDof[k] = dofadr[joint];
+    actuatedQpos[k] = qposadr[joint];
     ctrlLo[k] = ctrlrange[2 * id];
     ctrlHi[k] = ctrlrange[2 * id + 1];
     ctrlMid[k] = Math.min(ctrlHi[k], Math.max(ctrlLo[k], qpos0[qposadr[joint]]));
   });
+
+  const FREE_JOINT = 0; // mjJNT_FREE
+  const jntType = model.jnt_type as Int32Array;
+  const rootDof = model.njnt > 0 && jntType[0] === FREE_JOINT ? dofadr[0] : -1;
 
   let totalMass = 0;
   for (const m of model.body_mass as Float64Array) totalMass += m;
@@ -82,6 +92,8 @@ export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
     headVelAdr: adrOf(spec.headVelocitySensor),
     floorContactAdr: Int32Array.from(spec.floorContactSensors, adrOf),
     actuatedDof,
+    actuatedQpos,
+    rootDof,
     ctrlLo,
     ctrlHi,
     ctrlMid,

@@ -1,0 +1,131 @@
+/**
+ * Is an evolved controller a gait? The success measure of the experiments (issue 4), applied
+ * to one genome: the nominal episode must travel far enough along the target without ever
+ * entering a penalty state, with rhythmic foot contacts (and straight, where asked), and the
+ * gait must survive disturbed starts. Everything here is measured on real episodes; nothing is
+ * read from the fitness alone, which an exploit could inflate.
+ */
+import { createRng } from '../core/random.ts';
+import type { FitnessTerms } from '../core/fitness.ts';
+import type { EpisodeRunner, StartPerturbation } from './episode.ts';
+
+export interface GaitCriteria {
+  /** Distance along the target (m) the nominal and the perturbed episodes must reach. */
+  minDistance: number;
+  /** Longest allowed time (s) without a touchdown of any foot, after the first second. */
+  maxContactGap: number;
+  /** Fewest touchdowns (all feet) that count as rhythm. */
+  minTouchdowns: number;
+  /** Largest heading error (degrees) at the end; Infinity where straightness is not asked. */
+  maxHeadingError: number;
+  /** Disturbed starts, and how many of them must still reach `minDistance`. */
+  perturbedStarts: number;
+  minPerturbedSuccesses: number;
+}
+
+/** Issue 4's bar: 3 m, rhythmic, no penalty, 4 of 5 disturbed starts; the quadruped straight. */
+export function defaultCriteria(characterId: string, command: string): GaitCriteria {
+  return {
+    minDistance: 3,
+    maxContactGap: 1,
+    minTouchdowns: 6,
+    maxHeadingError: characterId === 'quadruped' && command === 'forward' ? 10 : Infinity,
+    perturbedStarts: 5,
+    minPerturbedSuccesses: 4,
+  };
+}
+
+/** Joint offsets within ±5 % of each actuator's range and a push of 0.2 m/s, horizontal. */
+export const PERTURBATION = { jointFraction: 0.05, pushSpeed: 0.2 } as const;
+
+/** The `index`-th disturbed start of a series, a pure function of (seed, index). */
+export function perturbedStart(runner: EpisodeRunner, seed: number, index: number): StartPerturbation {
+  const rng = createRng(seed).fork(index + 1);
+  const { ctrlLo, ctrlHi, outputs } = runner.map;
+  const jointOffsets = new Float64Array(outputs);
+  for (let k = 0; k < outputs; k++) jointOffsets[k] = (rng.next() * 2 - 1) * PERTURBATION.jointFraction * (ctrlHi[k] - ctrlLo[k]);
+  const angle = rng.next() * 2 * Math.PI;
+  return { jointOffsets, push: [PERTURBATION.pushSpeed * Math.cos(angle), PERTURBATION.pushSpeed * Math.sin(angle), 0] };
+}
+
+export interface Rhythm {
+  /** Debounced touchdowns of all feet. */
+  touchdowns: number;
+  /** Median time (s) between touchdowns of the same foot: the gait's period; NaN without two. */
+  period: number;
+  /** Longest time (s) without any touchdown after the first second, the end included. */
+  maxGap: number;
+}
+
+export interface EpisodeCheck {
+  terms: FitnessTerms;
+  fitness: number;
+  rhythm: Rhythm;
+  /** Never fallen, never a non-foot body on the floor, never unstable. */
+  noPenalty: boolean;
+}
+
+export interface GaitAssessment {
+  nominal: EpisodeCheck;
+  perturbed: EpisodeCheck[];
+  passes: { distance: boolean; noPenalty: boolean; rhythmic: boolean; straight: boolean; robust: boolean };
+  success: boolean;
+}
+
+/** Runs one episode, recording debounced touchdowns of every foot. */
+export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, perturbation?: StartPerturbation): EpisodeCheck {
+  const { contactThreshold, minContactTime } = runner.settings.fitness;
+  const dt = runner.sim.timestep;
+  const feet = runner.map.touchAdr.length;
+  const stable = new Uint8Array(feet).fill(1); // every foot starts on the ground
+  const since = new Float64Array(feet);
+  const touchdowns: number[][] = Array.from({ length: feet }, () => []);
+  let step = 0;
+  const episode = runner.start(genome, perturbation);
+  while (!episode.done) {
+    episode.step();
+    step++;
+    const t = step * dt;
+    for (let f = 0; f < feet; f++) {
+      const on = episode.footForces[f] > contactThreshold ? 1 : 0;
+      if (on === stable[f]) {
+        since[f] = t;
+      } else if (t - since[f] >= Math.max(minContactTime, dt)) {
+        stable[f] = on;
+        since[f] = t;
+        if (on) touchdowns[f].push(t);
+      }
+    }
+  }
+  const { terms, fitness } = episode.result();
+  return { terms, fitness, rhythm: rhythmOf(touchdowns, terms.duration), noPenalty: terms.penaltyTime === 0 && !terms.fell && !terms.floorContact && !terms.unstable };
+}
+
+export function rhythmOf(touchdowns: number[][], duration: number): Rhythm {
+  const all = touchdowns.flat().sort((a, b) => a - b);
+  const intervals = touchdowns.flatMap((ts) => ts.slice(1).map((t, i) => t - ts[i])).sort((a, b) => a - b);
+  const period = intervals.length ? intervals[Math.floor(intervals.length / 2)] : NaN;
+  let maxGap = 0;
+  let last = 1; // the first second is the start-up
+  for (const t of all) {
+    if (t > last) maxGap = Math.max(maxGap, t - last);
+    last = Math.max(last, t);
+  }
+  maxGap = Math.max(maxGap, duration - last);
+  return { touchdowns: all.length, period, maxGap };
+}
+
+/** The nominal episode and `criteria.perturbedStarts` disturbed ones (seeded by `seed`). */
+export function assessGait(runner: EpisodeRunner, genome: ArrayLike<number>, criteria: GaitCriteria, seed = 1): GaitAssessment {
+  const nominal = checkEpisode(runner, genome);
+  const perturbed = Array.from({ length: criteria.perturbedStarts }, (_, i) => checkEpisode(runner, genome, perturbedStart(runner, seed, i)));
+  const far = (c: EpisodeCheck) => c.terms.distance >= criteria.minDistance;
+  const passes = {
+    distance: far(nominal),
+    noPenalty: nominal.noPenalty,
+    rhythmic: nominal.rhythm.touchdowns >= criteria.minTouchdowns && nominal.rhythm.maxGap <= criteria.maxContactGap,
+    straight: nominal.terms.headingError <= criteria.maxHeadingError,
+    robust: perturbed.filter(far).length >= criteria.minPerturbedSuccesses,
+  };
+  return { nominal, perturbed, passes, success: Object.values(passes).every(Boolean) };
+}

@@ -1,0 +1,79 @@
+import { afterAll, describe, expect, it } from 'vitest';
+import { getCharacter } from '../../src/characters/registry.ts';
+import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
+import { centerCrossingGenome } from '../../src/core/init.ts';
+import { createRng } from '../../src/core/random.ts';
+import { assessGait, checkEpisode, defaultCriteria, PERTURBATION, perturbedStart, rhythmOf } from '../../src/sim/assess.ts';
+import { EpisodeRunner } from '../../src/sim/episode.ts';
+import type { Sim } from '../../src/sim/sim.ts';
+import { loadMujoco } from '../../wasm/mujoco.ts';
+import { testSettings } from '../fixtures/settings.ts';
+
+const sims: Sim[] = [];
+afterAll(() => sims.forEach((s) => s.dispose()));
+
+async function runnerFor(id: string, seconds = 3) {
+  const spec = getCharacter(id);
+  const sim = createCharacterSim(await loadMujoco(), spec);
+  sims.push(sim);
+  return new EpisodeRunner(sim, spec, testSettings(id, { seconds }));
+}
+
+describe('rhythmOf', () => {
+  it('gives the median same-foot interval and the longest silence after the first second', () => {
+    const r = rhythmOf([[0.5, 1.5, 2.5, 3.5], [1.0, 2.0, 3.0]], 5);
+    expect(r.touchdowns).toBe(7);
+    expect(r.period).toBeCloseTo(1, 12);
+    expect(r.maxGap).toBeCloseTo(1.5, 12); // from 3.5 to the end at 5
+  });
+
+  it('counts a character that never lifts a foot as without rhythm', () => {
+    const r = rhythmOf([[], []], 10);
+    expect(r.touchdowns).toBe(0);
+    expect(r.period).toBeNaN();
+    expect(r.maxGap).toBe(9);
+  });
+});
+
+describe('disturbed starts', () => {
+  it('are seeded, small and different from each other', async () => {
+    const runner = await runnerFor('biped');
+    const a = perturbedStart(runner, 7, 0);
+    expect(perturbedStart(runner, 7, 0)).toEqual(a);
+    expect(perturbedStart(runner, 7, 1).jointOffsets).not.toEqual(a.jointOffsets);
+    const { ctrlLo, ctrlHi } = runner.map;
+    Array.from(a.jointOffsets!).forEach((o, k) => expect(Math.abs(o)).toBeLessThanOrEqual(PERTURBATION.jointFraction * (ctrlHi[k] - ctrlLo[k])));
+    expect(Math.hypot(...a.push!)).toBeCloseTo(PERTURBATION.pushSpeed, 12);
+  });
+
+  it('change the episode, and the same disturbance replays bit for bit', async () => {
+    const runner = await runnerFor('quadruped');
+    const genome = centerCrossingGenome(runner.shape, createRng(2), { targetPeriod: 0.8 });
+    const start = perturbedStart(runner, 1, 0);
+    const nominal = checkEpisode(runner, genome);
+    const first = checkEpisode(runner, genome, start);
+    const again = checkEpisode(runner, genome, start);
+    expect(again.terms).toEqual(first.terms);
+    expect(first.terms.sumZ).not.toBe(nominal.terms.sumZ);
+    // The nominal episode is unaffected by the disturbed ones run before it.
+    expect(checkEpisode(runner, genome).terms).toEqual(nominal.terms);
+  });
+
+  it('refuse offsets of the wrong length', async () => {
+    const runner = await runnerFor('monoped');
+    const genome = centerCrossingGenome(runner.shape, createRng(2), { targetPeriod: 0.8 });
+    expect(() => runner.run(genome, undefined, { jointOffsets: [0.1] })).toThrow(/needs 3 joint offsets/);
+  });
+});
+
+describe('assessGait', () => {
+  it('fails an untrained controller on distance and says why', async () => {
+    const runner = await runnerFor('biped');
+    const genome = centerCrossingGenome(runner.shape, createRng(5), { targetPeriod: 0.8 });
+    const a = assessGait(runner, genome, defaultCriteria('biped', 'forward'));
+    expect(a.perturbed).toHaveLength(5);
+    expect(a.passes.distance).toBe(false);
+    expect(a.success).toBe(false);
+    expect(a.passes.straight).toBe(true); // not asked of the biped
+  });
+});
