@@ -39,6 +39,11 @@ export interface EvolutionSettings {
   restartAfter: number;
   maxGenerations: number;
   stallWindow: number;
+  /**
+   * Episodes per evaluation: the nominal start and `trials − 1` fixed disturbed ones; the
+   * fitness is their mean (robust gaits). Replays and shared links show the nominal episode.
+   */
+  trials: number;
 }
 
 export interface Settings {
@@ -68,6 +73,7 @@ export const DEFAULT_SETTINGS: Settings = {
     restartAfter: 25,
     maxGenerations: 100,
     stallWindow: 20,
+    trials: 1,
   },
 };
 
@@ -75,6 +81,8 @@ type Section = 'controller' | 'episode' | 'fitness' | 'evolution';
 
 interface NumberSpec {
   kind: 'number';
+  /** Added in this settings version: older saved settings may lack it and get the default. */
+  since?: number;
   section: Section | null;
   key: string;
   min: number;
@@ -131,6 +139,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'restart-after': { kind: 'number', section: 'evolution', key: 'restartAfter', min: 0, max: 100000, integer: true, help: 'generations without progress before σ is re-expanded (0 = never)' },
   generations: { kind: 'number', section: 'evolution', key: 'maxGenerations', min: 1, max: 1000000, integer: true, help: 'generation cap' },
   'stall-window': { kind: 'number', section: 'evolution', key: 'stallWindow', min: 2, max: 10000, integer: true, help: 'window of the running mean that detects a stall' },
+  trials: { kind: 'number', section: 'evolution', key: 'trials', min: 1, max: 10, integer: true, since: 2, help: 'episodes per evaluation, from the nominal and disturbed starts (fitness = their mean)' },
 };
 
 export type Result<T> = { ok: true; value: T } | { ok: false; error: string };
@@ -211,6 +220,7 @@ export function validateSettings(input: unknown, knownCharacters?: readonly stri
   }
   for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
     const value = sectionOf(raw as unknown as Settings, spec.section)[spec.key];
+    if (value === undefined && spec.kind === 'number' && spec.since !== undefined) continue; // older file: the default stays
     if (value === undefined) return { ok: false, error: `setting ${name} is missing` };
     const checked = checkSetting(name, value);
     if (!checked.ok) return checked;

@@ -8,6 +8,7 @@
 import { createRng } from '../core/random.ts';
 import type { FitnessTerms } from '../core/fitness.ts';
 import type { EpisodeRunner, StartPerturbation } from './episode.ts';
+import { perturbedStart } from './perturb.ts';
 
 export interface GaitCriteria {
   /** Distance along the target (m) the nominal and the perturbed episodes must reach. */
@@ -35,17 +36,9 @@ export function defaultCriteria(characterId: string, command: string): GaitCrite
   };
 }
 
-/** Joint offsets within ±5 % of each actuator's range and a push of 0.2 m/s, horizontal. */
-export const PERTURBATION = { jointFraction: 0.05, pushSpeed: 0.2 } as const;
-
-/** The `index`-th disturbed start of a series, a pure function of (seed, index). */
-export function perturbedStart(runner: EpisodeRunner, seed: number, index: number): StartPerturbation {
-  const rng = createRng(seed).fork(index + 1);
-  const { ctrlLo, ctrlHi, outputs } = runner.map;
-  const jointOffsets = new Float64Array(outputs);
-  for (let k = 0; k < outputs; k++) jointOffsets[k] = (rng.next() * 2 - 1) * PERTURBATION.jointFraction * (ctrlHi[k] - ctrlLo[k]);
-  const angle = rng.next() * 2 * Math.PI;
-  return { jointOffsets, push: [PERTURBATION.pushSpeed * Math.cos(angle), PERTURBATION.pushSpeed * Math.sin(angle), 0] };
+/** The `index`-th disturbed start of the assessment series, a pure function of (seed, index). */
+export function assessmentStart(runner: EpisodeRunner, seed: number, index: number): StartPerturbation {
+  return perturbedStart(runner.map, createRng(seed).fork('assessment').fork(index));
 }
 
 export interface Rhythm {
@@ -118,7 +111,7 @@ export function rhythmOf(touchdowns: number[][], duration: number): Rhythm {
 /** The nominal episode and `criteria.perturbedStarts` disturbed ones (seeded by `seed`). */
 export function assessGait(runner: EpisodeRunner, genome: ArrayLike<number>, criteria: GaitCriteria, seed = 1): GaitAssessment {
   const nominal = checkEpisode(runner, genome);
-  const perturbed = Array.from({ length: criteria.perturbedStarts }, (_, i) => checkEpisode(runner, genome, perturbedStart(runner, seed, i)));
+  const perturbed = Array.from({ length: criteria.perturbedStarts }, (_, i) => checkEpisode(runner, genome, assessmentStart(runner, seed, i)));
   const far = (c: EpisodeCheck) => c.terms.distance >= criteria.minDistance;
   const passes = {
     distance: far(nominal),

@@ -10,9 +10,13 @@
 import type { CharacterSpec } from '../core/character.ts';
 import { FitnessAccumulator, emptyTerms, score, type FitnessTerms } from '../core/fitness.ts';
 import { Network, measureOscillation, type NetworkShape } from '../core/network.ts';
+import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
+import { perturbedStart } from './perturb.ts';
 import { characterShape, floorContact, mapSensors, readInputs, writeControls, type SensorMap } from './sensors.ts';
 import type { Sim, SimViews } from './sim.ts';
+
+const TRIAL_SEED = 0x7e57;
 
 /** How often (in physics steps) MuJoCo's warning counters are read: a read costs about 16 µs. */
 const WARNING_CHECK_INTERVAL = 250;
@@ -41,6 +45,8 @@ export type StepObserver = (sim: Sim, network: Network, inputs: Float64Array) =>
 export class EpisodeRunner {
   readonly map: SensorMap;
   readonly shape: NetworkShape;
+  /** The disturbed starts of trials 2, 3, …: fixed, so every genome meets the same ones. */
+  readonly trialStarts: readonly StartPerturbation[];
 
   constructor(
     readonly sim: Sim,
@@ -49,6 +55,21 @@ export class EpisodeRunner {
   ) {
     this.map = mapSensors(sim, spec);
     this.shape = characterShape(spec, settings.controller.neurons);
+    // Not the assessment's series: a gait is tested on starts it was not trained on.
+    const rng = createRng(TRIAL_SEED).fork('training');
+    this.trialStarts = Array.from({ length: settings.evolution.trials - 1 }, (_, i) => perturbedStart(this.map, rng.fork(i)));
+  }
+
+  /**
+   * The fitness of a genome: the mean over its trials (one, the nominal episode, by default);
+   * the terms are those of the nominal episode.
+   */
+  evaluate(genome: ArrayLike<number>): EpisodeResult {
+    const nominal = this.run(genome);
+    if (this.trialStarts.length === 0 || nominal.terms.ineligible) return nominal;
+    let sum = nominal.fitness;
+    for (const start of this.trialStarts) sum += this.run(genome, undefined, start).fitness;
+    return { terms: nominal.terms, fitness: sum / (this.trialStarts.length + 1) };
   }
 
   run(genome: ArrayLike<number>, observe?: StepObserver, perturbation?: StartPerturbation): EpisodeResult {

@@ -48,3 +48,18 @@ describe('settings', () => {
     expect(EPISODE_SETTING_NAMES).not.toContain('seed');
   });
 });
+
+describe('settings added after version 1', () => {
+  it('take their default when a saved run predates them, and are still range-checked', () => {
+    const old = JSON.parse(JSON.stringify(DEFAULT_SETTINGS));
+    delete old.evolution.trials;
+    const r = validateSettings(old);
+    expect(r.ok && r.value.evolution.trials).toBe(1);
+    old.evolution.trials = 11;
+    const bad = validateSettings(old);
+    expect(bad.ok).toBe(false);
+    expect(!bad.ok && bad.error).toMatch(/trials.*1.*10/);
+    delete old.evolution.stallWindow;
+    expect(validateSettings(old).ok).toBe(false);
+  });
+});

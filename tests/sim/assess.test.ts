@@ -3,7 +3,8 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
-import { assessGait, checkEpisode, defaultCriteria, PERTURBATION, perturbedStart, rhythmOf } from '../../src/sim/assess.ts';
+import { assessGait, assessmentStart, checkEpisode, defaultCriteria, rhythmOf } from '../../src/sim/assess.ts';
+import { PERTURBATION } from '../../src/sim/perturb.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
@@ -38,9 +39,9 @@ describe('rhythmOf', () => {
 describe('disturbed starts', () => {
   it('are seeded, small and different from each other', async () => {
     const runner = await runnerFor('biped');
-    const a = perturbedStart(runner, 7, 0);
-    expect(perturbedStart(runner, 7, 0)).toEqual(a);
-    expect(perturbedStart(runner, 7, 1).jointOffsets).not.toEqual(a.jointOffsets);
+    const a = assessmentStart(runner, 7, 0);
+    expect(assessmentStart(runner, 7, 0)).toEqual(a);
+    expect(assessmentStart(runner, 7, 1).jointOffsets).not.toEqual(a.jointOffsets);
     const { ctrlLo, ctrlHi } = runner.map;
     Array.from(a.jointOffsets!).forEach((o, k) => expect(Math.abs(o)).toBeLessThanOrEqual(PERTURBATION.jointFraction * (ctrlHi[k] - ctrlLo[k])));
     expect(Math.hypot(...a.push!)).toBeCloseTo(PERTURBATION.pushSpeed, 12);
@@ -49,7 +50,7 @@ describe('disturbed starts', () => {
   it('change the episode, and the same disturbance replays bit for bit', async () => {
     const runner = await runnerFor('quadruped');
     const genome = centerCrossingGenome(runner.shape, createRng(2), { targetPeriod: 0.8 });
-    const start = perturbedStart(runner, 1, 0);
+    const start = assessmentStart(runner, 1, 0);
     const nominal = checkEpisode(runner, genome);
     const first = checkEpisode(runner, genome, start);
     const again = checkEpisode(runner, genome, start);
@@ -75,5 +76,29 @@ describe('assessGait', () => {
     expect(a.passes.distance).toBe(false);
     expect(a.success).toBe(false);
     expect(a.passes.straight).toBe(true); // not asked of the biped
+  });
+});
+
+describe('EpisodeRunner.evaluate with several trials', () => {
+  it('is the nominal episode alone by default, and the mean over fixed disturbed starts otherwise', async () => {
+    const spec = getCharacter('biped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const settings = testSettings('biped', { seconds: 2 });
+    const genome = centerCrossingGenome(new EpisodeRunner(sim, spec, settings).shape, createRng(9), { targetPeriod: 0.8 });
+    const single = new EpisodeRunner(sim, spec, settings);
+    expect(single.trialStarts).toHaveLength(0);
+    expect(single.evaluate(genome)).toEqual(single.run(genome));
+
+    settings.evolution.trials = 3;
+    const triple = new EpisodeRunner(sim, spec, settings);
+    expect(triple.trialStarts).toHaveLength(2);
+    const runs = [triple.run(genome), ...triple.trialStarts.map((s) => triple.run(genome, undefined, s))];
+    const result = triple.evaluate(genome);
+    expect(result.terms).toEqual(runs[0].terms);
+    expect(result.fitness).toBe((runs[0].fitness + runs[1].fitness + runs[2].fitness) / 3);
+    expect(new Set(runs.map((r) => r.terms.sumZ)).size).toBe(3);
+    // Another runner (another worker) meets the same disturbances.
+    expect(new EpisodeRunner(sim, spec, settings).evaluate(genome)).toEqual(result);
   });
 });

@@ -1,0 +1,19 @@
+/**
+ * Disturbed starts: the same small shove for every genome, so that a gait's robustness can be
+ * trained (several trials per evaluation) and tested (the gait assessment) without noise.
+ */
+import type { Rng } from '../core/random.ts';
+import type { StartPerturbation } from './episode.ts';
+import type { SensorMap } from './sensors.ts';
+
+/** Joint offsets within ±5 % of each actuator's range and a push of 0.2 m/s, horizontal. */
+export const PERTURBATION = { jointFraction: 0.05, pushSpeed: 0.2 } as const;
+
+/** One disturbed start drawn from `rng`. */
+export function perturbedStart(map: SensorMap, rng: Rng): StartPerturbation {
+  const { ctrlLo, ctrlHi, outputs } = map;
+  const jointOffsets = new Float64Array(outputs);
+  for (let k = 0; k < outputs; k++) jointOffsets[k] = (rng.next() * 2 - 1) * PERTURBATION.jointFraction * (ctrlHi[k] - ctrlLo[k]);
+  const angle = rng.next() * 2 * Math.PI;
+  return { jointOffsets, push: [PERTURBATION.pushSpeed * Math.cos(angle), PERTURBATION.pushSpeed * Math.sin(angle), 0] };
+}
