@@ -18,6 +18,9 @@ export type Command = 'forward' | 'left' | 'right' | 'still';
 export const COMMANDS: readonly Command[] = ['forward', 'left', 'right', 'still'];
 
 export type StepRule = 'debounced' | 'paper';
+/** 'paper': equation (5). 'distance': the distance travelled along the target, nothing else (the paper's first, cheated attempt). */
+export type Objective = 'paper' | 'distance';
+export const OBJECTIVES: readonly Objective[] = ['paper', 'distance'];
 
 export interface FitnessSettings {
   command: Command;
@@ -38,6 +41,7 @@ export interface FitnessSettings {
   contactThreshold: number;
   /** Score multiplier for an episode that fell (1 = the paper: no extra cost). */
   fallFactor: number;
+  objective: Objective;
 }
 
 export const DEFAULT_FITNESS: FitnessSettings = {
@@ -51,6 +55,7 @@ export const DEFAULT_FITNESS: FitnessSettings = {
   minContactTime: 0.1,
   contactThreshold: 0.05,
   fallFactor: 0.5,
+  objective: 'paper',
 };
 
 /** Target head position at time t for a start at (x0, y0, z0), walking along +x. */
@@ -112,11 +117,12 @@ export interface FitnessTerms {
   ineligible: boolean;
 }
 
-export type ScoreWeights = Pick<FitnessSettings, 'command' | 'maxSteps' | 'fallFactor'>;
+export type ScoreWeights = Pick<FitnessSettings, 'command' | 'maxSteps' | 'fallFactor'> & Partial<Pick<FitnessSettings, 'objective'>>;
 
 /** Equation (5), from the terms alone, so s_max and the fall cost can change without re-simulating. */
 export function score(terms: FitnessTerms, w: ScoreWeights): number {
   if (terms.ineligible || terms.unstable) return 0;
+  if (w.objective === 'distance') return Number.isFinite(terms.distance) ? terms.distance : 0;
   const stepFactor = w.command === 'still' ? 1 : Math.min(terms.steps, w.maxSteps);
   const fall = terms.fell ? w.fallFactor : 1;
   const z = stepFactor * terms.sumZ * fall;

@@ -4,7 +4,7 @@
  * value outside it with a message that names the setting and its allowed range.
  */
 import { CPG_SIZES, type CpgSize } from './network.ts';
-import { COMMANDS, DEFAULT_FITNESS, type Command, type FitnessSettings, type StepRule } from './fitness.ts';
+import { COMMANDS, DEFAULT_FITNESS, OBJECTIVES, type Command, type FitnessSettings, type StepRule } from './fitness.ts';
 
 export type InitMode = 'center-crossing' | 'random';
 export type StepSizeRule = 'bounded' | 'paper';
@@ -79,9 +79,9 @@ export const DEFAULT_SETTINGS: Settings = {
 
 type Section = 'controller' | 'episode' | 'fitness' | 'evolution';
 
+/** `since`: the settings version that added it; older saved settings may lack it and get the default. */
 interface NumberSpec {
   kind: 'number';
-  /** Added in this settings version: older saved settings may lack it and get the default. */
   since?: number;
   section: Section | null;
   key: string;
@@ -94,6 +94,7 @@ interface NumberSpec {
 }
 interface ChoiceSpec {
   kind: 'choice';
+  since?: number;
   section: Section | null;
   key: string;
   choices: readonly (string | number)[];
@@ -128,6 +129,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'min-contact-time': { kind: 'number', section: 'fitness', key: 'minContactTime', min: 0, max: 1, episode: true, help: 'debounce time of foot contact (s)' },
   'contact-threshold': { kind: 'number', section: 'fitness', key: 'contactThreshold', min: 0, max: 1, episode: true, help: 'foot contact force as a fraction of body weight' },
   'fall-factor': { kind: 'number', section: 'fitness', key: 'fallFactor', min: 0, max: 1, episode: true, help: 'score multiplier after a fall (1 = paper)' },
+  objective: { kind: 'choice', section: 'fitness', key: 'objective', choices: OBJECTIVES, since: 2, help: "what is scored: 'paper' = equation (5), 'distance' = distance along the target only" },
   population: { kind: 'number', section: 'evolution', key: 'populationSize', min: 0, max: 10000, integer: true, help: 'population size μ (0 = the character default)' },
   'tournament-size': { kind: 'number', section: 'evolution', key: 'tournamentSize', min: 1, max: 100, integer: true, help: 'tournament size' },
   'children-per-parent': { kind: 'number', section: 'evolution', key: 'childrenPerParent', min: 1, max: 20, integer: true, help: 'children per parent' },
@@ -220,7 +222,7 @@ export function validateSettings(input: unknown, knownCharacters?: readonly stri
   }
   for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
     const value = sectionOf(raw as unknown as Settings, spec.section)[spec.key];
-    if (value === undefined && spec.kind === 'number' && spec.since !== undefined) continue; // older file: the default stays
+    if (value === undefined && spec.kind !== 'flag' && spec.since !== undefined) continue; // older file: the default stays
     if (value === undefined) return { ok: false, error: `setting ${name} is missing` };
     const checked = checkSetting(name, value);
     if (!checked.ok) return checked;

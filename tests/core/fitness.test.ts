@@ -80,6 +80,12 @@ describe('equation (3): penalty states', () => {
     expect(score(t, { ...DEFAULT_FITNESS, fallFactor: 1 })).toBe(50);
   });
 
+  it("the 'distance' objective scores the distance along the target alone, falls included", () => {
+    const t = { ...emptyTerms(), sumZ: 5, steps: 10, fell: true, distance: 1.25 };
+    expect(score(t, { ...DEFAULT_FITNESS, objective: 'distance' })).toBe(1.25);
+    expect(score({ ...t, unstable: 'speed' }, { ...DEFAULT_FITNESS, objective: 'distance' })).toBe(0);
+  });
+
   it('an unstable or ineligible episode scores 0', () => {
     expect(score({ ...emptyTerms(), sumZ: 5, steps: 3, unstable: 'non-finite position' }, DEFAULT_FITNESS)).toBe(0);
     expect(score({ ...emptyTerms(), sumZ: 5, steps: 3, ineligible: true }, DEFAULT_FITNESS)).toBe(0);
