@@ -1,0 +1,105 @@
+/**
+ * The results table (markdown) and the plots (SVG, through Vega-Lite) from the run records.
+ */
+import * as vega from 'vega';
+import { compile, type TopLevelSpec } from 'vega-lite';
+import type { RunRecord } from './run-one.ts';
+import { VARIANTS } from './variants.ts';
+
+export function median(xs: readonly number[]): number {
+  if (xs.length === 0) return NaN;
+  const s = [...xs].sort((a, b) => a - b);
+  const m = Math.floor(s.length / 2);
+  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+}
+
+const fmt = (x: number, digits = 2) => (Number.isFinite(x) ? x.toFixed(digits) : '–');
+
+export interface Cell {
+  character: string;
+  variant: string;
+  runs: RunRecord[];
+}
+
+export function groupCells(records: readonly RunRecord[]): Cell[] {
+  const cells = new Map<string, Cell>();
+  for (const r of records) {
+    const key = `${r.plan.character}|${r.plan.variant}`;
+    if (!cells.has(key)) cells.set(key, { character: r.plan.character, variant: r.plan.variant, runs: [] });
+    cells.get(key)!.runs.push(r);
+  }
+  const order = (c: Cell) => VARIANTS.findIndex((v) => v.id === c.variant);
+  const chars = ['monoped', 'biped', 'quadruped'];
+  return [...cells.values()].sort((a, b) => chars.indexOf(a.character) - chars.indexOf(b.character) || order(a) - order(b));
+}
+
+/** The summary table: one row per character × variant. */
+export function summaryTable(records: readonly RunRecord[]): string {
+  const rows = [
+    '| character | variant | success | median distance (m) | median generations to success | median wall time (s) | what the paper saw |',
+    '|---|---|---|---|---|---|---|',
+  ];
+  for (const cell of groupCells(records)) {
+    const v = VARIANTS.find((x) => x.id === cell.variant)!;
+    const ok = cell.runs.filter((r) => r.final.success).length;
+    const reached = cell.runs.map((r) => r.successAt).filter((g): g is number => g !== null);
+    rows.push(
+      `| ${cell.character} | ${v.label} | ${ok}/${cell.runs.length} | ${fmt(median(cell.runs.map((r) => r.final.distance)))} | ` +
+        `${reached.length ? `${median(reached)} (${reached.length} reached)` : '–'} | ${fmt(median(cell.runs.map((r) => r.stats.wallSeconds)), 0)} | ${v.paper[cell.character] || 'not tried'} |`,
+    );
+  }
+  return rows.join('\n');
+}
+
+/** Every run: its seed and how its best individual fared against each criterion. */
+export function runTable(records: readonly RunRecord[]): string {
+  const rows = [
+    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | penalty-free | disturbed starts ≥ 3 m | success (at gen.) |',
+    '|---|---|---|---|---|---|---|---|---|---|---|---|---|',
+  ];
+  for (const cell of groupCells(records)) {
+    for (const r of [...cell.runs].sort((a, b) => a.plan.seed - b.plan.seed)) {
+      const f = r.final;
+      rows.push(
+        `| ${cell.character} | ${cell.variant} | ${r.plan.seed} | ${r.history.length - 1} | ${fmt(r.stats.wallSeconds, 0)} | ${fmt(f.distance)} | ${fmt(f.headingError, 1)} | ${fmt(f.period)} | ` +
+          `${f.touchdowns} | ${fmt(f.maxGap)} | ${f.noPenalty ? 'yes' : f.fell ? 'no (fell)' : 'no'} | ${f.perturbed.filter((d) => d >= 3).length}/${f.perturbed.length} | ` +
+          `${f.success ? 'yes' : 'no'}${r.successAt !== null ? ` (${r.successAt})` : ''} |`,
+      );
+    }
+  }
+  return rows.join('\n');
+}
+
+/** Best fitness per generation, median and min–max over seeds, one panel per variant. */
+export async function fitnessPlot(character: string, records: readonly RunRecord[]): Promise<string> {
+  const values: { variant: string; generation: number; median: number; lo: number; hi: number }[] = [];
+  for (const cell of groupCells(records).filter((c) => c.character === character)) {
+    const label = VARIANTS.find((v) => v.id === cell.variant)!.label;
+    const longest = Math.max(...cell.runs.map((r) => r.history.length));
+    for (let g = 0; g < longest; g++) {
+      // A run that stopped early keeps its last best.
+      const bests = cell.runs.map((r) => r.history[Math.min(g, r.history.length - 1)].best).filter(Number.isFinite);
+      if (bests.length) values.push({ variant: label, generation: g, median: median(bests), lo: Math.min(...bests), hi: Math.max(...bests) });
+    }
+  }
+  const spec: TopLevelSpec = {
+    $schema: 'https://vega.github.io/schema/vega-lite/v6.json',
+    title: `${character}: best fitness per generation (median, band = min–max over seeds)`,
+    data: { values },
+    facet: { field: 'variant', type: 'nominal', title: null, sort: VARIANTS.map((v) => v.label) },
+    columns: 4,
+    spec: {
+      width: 200,
+      height: 130,
+      layer: [
+        { mark: { type: 'area', opacity: 0.25 }, encoding: { x: { field: 'generation', type: 'quantitative' }, y: { field: 'lo', type: 'quantitative', title: 'best fitness' }, y2: { field: 'hi' } } },
+        { mark: { type: 'line' }, encoding: { x: { field: 'generation', type: 'quantitative' }, y: { field: 'median', type: 'quantitative' } } },
+      ],
+    },
+    resolve: { scale: { y: 'independent' } },
+  };
+  const view = new vega.View(vega.parse(compile(spec).spec), { renderer: 'none' });
+  const svg = await view.toSVG();
+  view.finalize();
+  return svg;
+}

@@ -1,0 +1,123 @@
+/**
+ * One cell of the results table for one seed: evolve with the preset plus a variant, and
+ * check the best individual against the gait criteria whenever it changes, so that the
+ * generation of first success is known.
+ */
+import { applyPreset } from '../src/characters/presets.ts';
+import { getCharacter } from '../src/characters/registry.ts';
+import { createCharacterSim } from '../src/characters/model-xml-node.ts';
+import { cloneSettings, DEFAULT_SETTINGS, withSetting, type Settings } from '../src/core/settings.ts';
+import { evolve, type EvolutionResult, type GenerationRecord } from '../src/evaluate/evolution.ts';
+import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
+import { assessGait, defaultCriteria, type GaitAssessment } from '../src/sim/assess.ts';
+import { EpisodeRunner } from '../src/sim/episode.ts';
+import type { Mujoco } from '../wasm/mujoco.ts';
+import { getVariant } from './variants.ts';
+
+export interface RunPlan {
+  character: string;
+  command: string;
+  variant: string;
+  seed: number;
+  /** Setting names and values put over preset and variant (the quick mode's smaller runs). */
+  overrides: Record<string, number>;
+  workers: number;
+}
+
+export interface AssessmentSummary {
+  success: boolean;
+  passes: GaitAssessment['passes'];
+  distance: number;
+  headingError: number;
+  period: number;
+  touchdowns: number;
+  maxGap: number;
+  noPenalty: boolean;
+  fell: boolean;
+  /** Distances of the disturbed starts. */
+  perturbed: number[];
+  fitness: number;
+}
+
+export interface RunRecord {
+  plan: RunPlan;
+  settings: Settings;
+  history: GenerationRecord[];
+  /** First generation whose best individual met every criterion, or null. */
+  successAt: number | null;
+  final: AssessmentSummary;
+  stats: EvolutionResult['stats'];
+  stopReasons: string[];
+}
+
+export function planSettings(plan: RunPlan): Settings {
+  let s = cloneSettings(DEFAULT_SETTINGS);
+  s.character = plan.character;
+  s.seed = plan.seed;
+  const steps = [
+    () => withSetting(s, 'command', plan.command),
+    () => applyPreset(s),
+    () => getVariant(plan.variant).change(s),
+    ...Object.entries(plan.overrides).map(([name, value]) => () => withSetting(s, name, value)),
+  ];
+  for (const step of steps) {
+    const r = step();
+    if (!r.ok) throw new Error(`${plan.character} × ${plan.variant}: ${r.error}`);
+    s = r.value;
+  }
+  return s;
+}
+
+export function summarise(a: GaitAssessment): AssessmentSummary {
+  const n = a.nominal;
+  return {
+    success: a.success,
+    passes: a.passes,
+    distance: n.terms.distance,
+    headingError: n.terms.headingError,
+    period: n.rhythm.period,
+    touchdowns: n.rhythm.touchdowns,
+    maxGap: n.rhythm.maxGap,
+    noPenalty: n.noPenalty,
+    fell: n.terms.fell,
+    perturbed: a.perturbed.map((p) => p.terms.distance),
+    fitness: n.fitness,
+  };
+}
+
+export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => void = () => {}): Promise<{ record: RunRecord; result: EvolutionResult }> {
+  const settings = planSettings(plan);
+  const spec = getCharacter(settings.character);
+  const criteria = defaultCriteria(spec.id, settings.fitness.command);
+  const sim = createCharacterSim(mj, spec);
+  const runner = new EpisodeRunner(sim, spec, settings);
+  const pool = new NodeWorkerPool({ workers: plan.workers });
+  let successAt: number | null = null;
+  let lastAssessed = NaN;
+  try {
+    const result = await evolve(settings, spec, pool, {
+      onGeneration: (p) => {
+        if (successAt !== null || Object.is(p.bestSoFar.fitness, lastAssessed)) return;
+        lastAssessed = p.bestSoFar.fitness;
+        if (assessGait(runner, p.bestSoFar.genome, criteria).success) {
+          successAt = p.generation;
+          log(`  success at generation ${p.generation}`);
+        }
+      },
+    });
+    const final = summarise(assessGait(runner, result.best.genome, criteria));
+    const record: RunRecord = {
+      plan,
+      settings,
+      history: result.history,
+      successAt,
+      final,
+      stats: result.stats,
+      stopReasons: result.stopReasons.map((r) => r.reason),
+    };
+    return { record, result };
+  } finally {
+    await pool.close();
+    sim.dispose();
+  }
+}

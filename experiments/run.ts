@@ -1,0 +1,138 @@
+/**
+ * `npm run experiments`: reruns the results table of EXPERIMENTS.md from seeds.
+ *
+ *   npm run experiments                   # every character × variant, 5 seeds, the presets' budgets
+ *   npm run experiments -- --quick        # 2 seeds of small, short runs: the pipeline in minutes
+ *
+ * Each run is kept in <out>/runs/ and reused by a later invocation with identical settings
+ * (so an interrupted table continues), unless --fresh. The table goes between the markers of
+ * EXPERIMENTS.md (full mode) or into <out>/RESULTS.md (quick mode); plots go to <out>/plots/.
+ */
+import { execFileSync } from 'node:child_process';
+import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import { Command, InvalidArgumentError } from 'commander';
+import { characterIds } from '../src/characters/registry.ts';
+import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
+import { loadMujoco } from '../wasm/mujoco.ts';
+import { fitnessPlot, runTable, summaryTable } from './report.ts';
+import { planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
+import { VARIANTS, getVariant } from './variants.ts';
+
+const list = (known: readonly string[]) => (value: string) => {
+  const items = value.split(',').map((x) => x.trim()).filter(Boolean);
+  for (const x of items) if (!known.includes(x)) throw new InvalidArgumentError(`'${x}' is not one of ${known.join(', ')}`);
+  return items;
+};
+const positive = (value: string) => {
+  const n = Number(value);
+  if (!Number.isInteger(n) || n < 0) throw new InvalidArgumentError('expected a whole number ≥ 0');
+  return n;
+};
+
+const program = new Command('experiments')
+  .description('rerun the results table of EXPERIMENTS.md from seeds')
+  .option('--quick', 'small, short runs (2 seeds, μ = 12, 12 generations): the whole pipeline in minutes')
+  .option('--characters <list>', 'characters', list(characterIds), [...characterIds])
+  .option('--variants <list>', 'variants', list(VARIANTS.map((v) => v.id)), VARIANTS.map((v) => v.id))
+  .option('--seeds <n>', 'seeds 1 … n (default 5, quick 2)', positive)
+  .option('--workers <n>', 'worker threads per run', positive, 2)
+  .option('--out <dir>', 'where runs, plots and (quick) the table go (default experiments/results, quick experiments/quick)')
+  .option('--fresh', 'rerun every run, even one already in <out>/runs with identical settings')
+  .option('--ship', "write the best default run of each character as public/genomes/<character>-forward.json")
+  .parse();
+
+const opts = program.opts<{ quick?: boolean; characters: string[]; variants: string[]; seeds?: number; workers: number; out?: string; fresh?: boolean; ship?: boolean }>();
+const quick = !!opts.quick;
+const seeds = opts.seeds ?? (quick ? 2 : 5);
+const outDir = opts.out ?? (quick ? 'experiments/quick' : 'experiments/results');
+const QUICK_OVERRIDES = { population: 12, generations: 12, 'stall-window': 10000 };
+
+const commit = (() => {
+  try {
+    const head = execFileSync('git', ['rev-parse', '--short', 'HEAD'], { encoding: 'utf8' }).trim();
+    const dirty = execFileSync('git', ['status', '--porcelain', '--untracked-files=no'], { encoding: 'utf8' }).trim() !== '';
+    return dirty ? `${head} + uncommitted changes` : head;
+  } catch {
+    return 'unknown';
+  }
+})();
+
+const plans: RunPlan[] = [];
+for (const character of opts.characters)
+  for (const variant of opts.variants)
+    for (let seed = 1; seed <= seeds; seed++) plans.push({ character, command: 'forward', variant, seed, overrides: quick ? QUICK_OVERRIDES : {}, workers: opts.workers });
+
+mkdirSync(path.join(outDir, 'runs'), { recursive: true });
+mkdirSync(path.join(outDir, 'plots'), { recursive: true });
+const mj = await loadMujoco();
+const records: RunRecord[] = [];
+const started = performance.now();
+let computed = 0;
+for (const [i, plan] of plans.entries()) {
+  const file = path.join(outDir, 'runs', `${plan.character}-${plan.variant}-seed${plan.seed}.json`);
+  const settings = planSettings(plan);
+  if (!opts.fresh && existsSync(file)) {
+    const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord;
+    if (JSON.stringify(kept.settings) === JSON.stringify(settings)) {
+      records.push(kept);
+      console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
+      continue;
+    }
+  }
+  console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${getVariant(plan.variant).id}, seed ${plan.seed} …`);
+  const { record, result } = await runOne(mj, plan, console.log);
+  computed++;
+  const f = record.final;
+  console.log(
+    `  ${record.history.length - 1} generations, ${record.stats.wallSeconds.toFixed(0)} s: distance ${f.distance.toFixed(2)} m, heading ${f.headingError.toFixed(1)}°, ` +
+      `period ${f.period.toFixed(2)} s, ${f.noPenalty ? 'no penalty' : 'penalty'}, disturbed ${f.perturbed.map((d) => d.toFixed(1)).join('/')} → ${f.success ? 'SUCCESS' : 'no'}`,
+  );
+  writeFileSync(file, JSON.stringify({ ...record, commit }, null, 1));
+  writeFileSync(file.replace(/\.json$/, '.run.json'), stringifyRunFile(toRunFile(result, plan.workers)));
+  records.push(record);
+}
+const minutes = (performance.now() - started) / 60000;
+
+for (const character of opts.characters) {
+  writeFileSync(path.join(outDir, 'plots', `${character}.svg`), await fitnessPlot(character, records));
+}
+
+const machine = `${os.cpus()[0]?.model.trim() ?? 'unknown CPU'}, ${os.availableParallelism()} cores, Node ${process.version}`;
+const header = [
+  `Made by \`npm run experiments${quick ? ' -- --quick' : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}; ${machine}; ` +
+    `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings.`,
+  '',
+  `Success = the best individual of the run travels ≥ 3 m along the target in a 10 s episode, never enters a penalty state, touches down rhythmically ` +
+    `(≥ 6 touchdowns, no second without one), and from 5 disturbed starts (joint offsets ±5 % of range, a 0.2 m/s push) still travels ≥ 3 m in 4; ` +
+    `the quadruped also ends within 10° of the target's heading. Generations to success: the first generation whose best met all of it.`,
+].join('\n');
+const plotLinks = opts.characters.map((c) => `![${c}](${path.relative(quick ? outDir : '.', path.join(outDir, 'plots', `${c}.svg`))})`).join('\n');
+const body = `${header}\n\n${summaryTable(records)}\n\n### Every run\n\n${runTable(records)}\n\n### Fitness per generation\n\n${plotLinks}\n`;
+
+if (quick) {
+  writeFileSync(path.join(outDir, 'RESULTS.md'), `# Quick experiments\n\n${body}`);
+  console.log(`wrote ${path.join(outDir, 'RESULTS.md')} and ${path.join(outDir, 'plots')}/`);
+} else {
+  const doc = readFileSync('EXPERIMENTS.md', 'utf8');
+  const begin = '<!-- results:begin -->';
+  const end = '<!-- results:end -->';
+  const a = doc.indexOf(begin);
+  const b = doc.indexOf(end);
+  if (a < 0 || b < a) throw new Error(`EXPERIMENTS.md lacks the ${begin} … ${end} markers`);
+  writeFileSync('EXPERIMENTS.md', `${doc.slice(0, a + begin.length)}\n${body}\n${doc.slice(b)}`);
+  console.log('wrote the table into EXPERIMENTS.md and the plots into', path.join(outDir, 'plots'));
+}
+
+if (opts.ship) {
+  mkdirSync('public/genomes', { recursive: true });
+  for (const character of opts.characters) {
+    const candidates = records.filter((r) => r.plan.character === character && r.plan.variant === 'default');
+    const best = candidates.sort((x, y) => Number(y.final.success) - Number(x.final.success) || y.final.distance - x.final.distance)[0];
+    if (!best) continue;
+    const source = path.join(outDir, 'runs', `${character}-default-seed${best.plan.seed}.run.json`);
+    writeFileSync(`public/genomes/${character}-forward.json`, readFileSync(source, 'utf8'));
+    console.log(`shipped ${source} as public/genomes/${character}-forward.json (${best.final.distance.toFixed(2)} m, ${best.final.success ? 'a success' : 'not a success'})`);
+  }
+}

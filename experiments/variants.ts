@@ -1,0 +1,81 @@
+/**
+ * The ablations of the results table (issue 4): each changes the character's preset in one
+ * respect, and says what the paper saw when it tried the same (§4.3).
+ */
+import { withSetting, type Result, type Settings } from '../src/core/settings.ts';
+
+export interface Variant {
+  id: string;
+  label: string;
+  /** Setting names (schema) and values put over the preset; `eta×` scales the preset's η. */
+  change: (s: Settings) => Result<Settings>;
+  /** What the paper reports for this variant, per character ('' = not tried there). */
+  paper: Readonly<Record<string, string>>;
+}
+
+const set =
+  (pairs: Record<string, unknown>) =>
+  (s: Settings): Result<Settings> => {
+    let next = s;
+    for (const [name, value] of Object.entries(pairs)) {
+      const r = withSetting(next, name, value);
+      if (!r.ok) return r;
+      next = r.value;
+    }
+    return { ok: true, value: next };
+  };
+
+export const VARIANTS: readonly Variant[] = [
+  {
+    id: 'default',
+    label: 'CPG 3, center-crossing init (default)',
+    change: set({}),
+    paper: {
+      monoped: 'up to 6 jumps, then fell (run 9)',
+      biped: '3-neuron CPG not reported for the biped',
+      quadruped: 'walked, but in a circle (run 3); control runs walked',
+    },
+  },
+  {
+    id: 'random-init',
+    label: 'random initialisation',
+    change: set({ init: 'random' }),
+    paper: { monoped: 'no locomotion', biped: '', quadruped: 'unable to move (run 4)' },
+  },
+  {
+    id: 'cpg0',
+    label: 'CPG 0 (reflexes only)',
+    change: set({ neurons: 0 }),
+    paper: { monoped: '', biped: 'walked stiffly, by reflexes (run 20); a control run walked by its ankles only', quadruped: '' },
+  },
+  {
+    id: 'cpg2',
+    label: 'CPG 2',
+    change: set({ neurons: 2 }),
+    paper: { monoped: 'no locomotion', biped: 'walked more naturally (run 24)', quadruped: '' },
+  },
+  {
+    id: 'cpg4',
+    label: 'CPG 4',
+    change: set({ neurons: 4 }),
+    paper: { monoped: 'no locomotion', biped: '', quadruped: '' },
+  },
+  {
+    id: 'distance-only',
+    label: 'distance-only fitness',
+    change: set({ objective: 'distance' }),
+    paper: { monoped: 'cheated (explosive contacts)', biped: 'cheated (explosive contacts)', quadruped: 'cheated through a collision flaw (run 1)' },
+  },
+  {
+    id: 'eta-x10',
+    label: 'η × 10',
+    change: (s) => set({ eta: Math.min(10, s.fitness.eta * 10) })(s),
+    paper: { monoped: '', biped: '', quadruped: 'too strong an energy term froze it (run 2)' },
+  },
+];
+
+export function getVariant(id: string): Variant {
+  const v = VARIANTS.find((x) => x.id === id);
+  if (!v) throw new Error(`unknown variant '${id}' (known: ${VARIANTS.map((x) => x.id).join(', ')})`);
+  return v;
+}

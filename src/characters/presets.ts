@@ -1,0 +1,40 @@
+/**
+ * Presets per character × command (paper §5: presets instead of hand-tuning): the settings a
+ * run starts from, by settings-schema name. The CLI, the app and the experiments apply them
+ * before any explicit value. Each value was chosen by the runs recorded in EXPERIMENTS.md.
+ */
+import { COMMANDS, type Command } from '../core/fitness.ts';
+import { withSetting, type Result, type Settings } from '../core/settings.ts';
+import { characterIds } from './registry.ts';
+import type { CharacterId } from './types.ts';
+
+export type Preset = Readonly<Record<string, number | string | boolean>>;
+
+/** What every character × command shares. */
+const COMMON: Preset = {};
+
+/** Per character, for every command; then per command where turning needs its own. */
+const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
+  monoped: {},
+  biped: {},
+  quadruped: {},
+};
+const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {};
+
+export const PRESETS: Readonly<Record<CharacterId, Readonly<Record<Command, Preset>>>> = Object.fromEntries(
+  characterIds.map((id) => [id, Object.fromEntries(COMMANDS.map((command) => [command, { ...COMMON, ...BY_CHARACTER[id], ...BY_COMMAND[id]?.[command] }]))]),
+) as Record<CharacterId, Record<Command, Preset>>;
+
+/** `settings` with the preset of its character and command applied (only the names `only` lists, if given). */
+export function applyPreset(settings: Settings, only?: readonly string[]): Result<Settings> {
+  const preset = PRESETS[settings.character as CharacterId]?.[settings.fitness.command];
+  if (!preset) return { ok: false, error: `no preset for ${settings.character} × ${settings.fitness.command}` };
+  let next = settings;
+  for (const [name, value] of Object.entries(preset)) {
+    if (only && !only.includes(name)) continue;
+    const r = withSetting(next, name, value);
+    if (!r.ok) return { ok: false, error: `preset ${settings.character} × ${settings.fitness.command}: ${r.error}` };
+    next = r.value;
+  }
+  return { ok: true, value: next };
+}
