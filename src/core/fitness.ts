@@ -10,8 +10,9 @@
  *
  * Departures that the measured pitfalls forced, each with the paper's version as an option:
  * steps are debounced contact changes of alternating feet (raw contact flickers tens of times
- * a second), and a fall scales the score by `fallFactor` (otherwise a dive after earning the
- * step factor outranks a walker that never fell).
+ * a second), and a fall — or any non-foot body on the floor — scales the score by `fallFactor`
+ * (otherwise a dive after earning the step factor outranks a walker that never fell, and a
+ * quadruped that rests a knee on the floor now and then loses only those instants).
  */
 
 export type Command = 'forward' | 'left' | 'right' | 'still';
@@ -39,7 +40,7 @@ export interface FitnessSettings {
   minContactTime: number;
   /** A foot touches the ground when its contact force exceeds this fraction of the body weight. */
   contactThreshold: number;
-  /** Score multiplier for an episode that fell (1 = the paper: no extra cost). */
+  /** Score multiplier for an episode that fell or put a non-foot body on the floor (1 = the paper: no extra cost). */
   fallFactor: number;
   objective: Objective;
 }
@@ -124,7 +125,7 @@ export function score(terms: FitnessTerms, w: ScoreWeights): number {
   if (terms.ineligible || terms.unstable) return 0;
   if (w.objective === 'distance') return Number.isFinite(terms.distance) ? terms.distance : 0;
   const stepFactor = w.command === 'still' ? 1 : Math.min(terms.steps, w.maxSteps);
-  const fall = terms.fell ? w.fallFactor : 1;
+  const fall = terms.fell || terms.floorContact ? w.fallFactor : 1;
   const z = stepFactor * terms.sumZ * fall;
   return Number.isFinite(z) ? z : 0;
 }

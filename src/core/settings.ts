@@ -128,7 +128,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'step-rule': { kind: 'choice', section: 'fitness', key: 'stepRule', choices: ['debounced', 'paper'], episode: true, help: 'how steps are counted' },
   'min-contact-time': { kind: 'number', section: 'fitness', key: 'minContactTime', min: 0, max: 1, episode: true, help: 'debounce time of foot contact (s)' },
   'contact-threshold': { kind: 'number', section: 'fitness', key: 'contactThreshold', min: 0, max: 1, episode: true, help: 'foot contact force as a fraction of body weight' },
-  'fall-factor': { kind: 'number', section: 'fitness', key: 'fallFactor', min: 0, max: 1, episode: true, help: 'score multiplier after a fall (1 = paper)' },
+  'fall-factor': { kind: 'number', section: 'fitness', key: 'fallFactor', min: 0, max: 1, episode: true, help: 'score multiplier after a fall or a body on the floor (1 = paper)' },
   objective: { kind: 'choice', section: 'fitness', key: 'objective', choices: OBJECTIVES, since: 2, help: "what is scored: 'paper' = equation (5), 'distance' = distance along the target only" },
   population: { kind: 'number', section: 'evolution', key: 'populationSize', min: 0, max: 10000, integer: true, help: 'population size μ (0 = the character default)' },
   'tournament-size': { kind: 'number', section: 'evolution', key: 'tournamentSize', min: 1, max: 100, integer: true, help: 'tournament size' },

@@ -78,6 +78,8 @@ describe('equation (3): penalty states', () => {
     const t = { ...emptyTerms(), sumZ: 5, steps: 10, fell: true };
     expect(score(t, { ...DEFAULT_FITNESS, fallFactor: 0.5 })).toBe(25);
     expect(score(t, { ...DEFAULT_FITNESS, fallFactor: 1 })).toBe(50);
+    const knee = { ...emptyTerms(), sumZ: 5, steps: 10, floorContact: true };
+    expect(score(knee, { ...DEFAULT_FITNESS, fallFactor: 0.5 })).toBe(25);
   });
 
   it("the 'distance' objective scores the distance along the target alone, falls included", () => {
