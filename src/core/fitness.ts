@@ -244,8 +244,9 @@ export class FitnessAccumulator {
       const cy = this.y0 + side * st.turnRadius;
       const swept = Math.atan2(hx - this.x0, side * (cy - hy));
       terms.distance = swept * st.turnRadius;
-      const targetHeading = (side * st.speed * this.t) / st.turnRadius;
-      terms.headingError = angleDegrees(Math.atan2(my, mx), targetHeading / 2);
+      // Off the arc: the displacement against the chord to the arc's point at the same swept
+      // angle (a walker that goes straight for 3 m is 28° off on a 2 m arc; one on it, 0°).
+      terms.headingError = angleDegrees(Math.atan2(my, mx), (side * swept) / 2);
     } else {
       terms.distance = st.command === 'still' ? -Math.hypot(mx, my) : mx;
       terms.headingError = st.command === 'still' || Math.hypot(mx, my) < 1e-6 ? 0 : angleDegrees(Math.atan2(my, mx), 0);

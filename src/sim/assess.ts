@@ -24,13 +24,19 @@ export interface GaitCriteria {
   minPerturbedSuccesses: number;
 }
 
-/** Issue 4's bar: 3 m, rhythmic, no penalty, 4 of 5 disturbed starts; the quadruped straight. */
+/**
+ * Issue 4's bar: 3 m along the target, rhythmic, no penalty, 4 of 5 disturbed starts; the
+ * quadruped walking forward ends within 10° of straight. Turning (our measure): 3 m along the
+ * arc, and the displacement within 15° of the chord to the arc at the angle swept — a walker
+ * that goes straight for 3 m instead of turning is 28° off a 2 m-radius arc.
+ */
 export function defaultCriteria(characterId: string, command: string): GaitCriteria {
+  const turning = command === 'left' || command === 'right';
   return {
     minDistance: 3,
     maxContactGap: 1,
     minTouchdowns: 6,
-    maxHeadingError: characterId === 'quadruped' && command === 'forward' ? 10 : Infinity,
+    maxHeadingError: turning ? 15 : characterId === 'quadruped' && command === 'forward' ? 10 : Infinity,
     perturbedStarts: 5,
     minPerturbedSuccesses: 4,
   };

@@ -151,6 +151,12 @@ describe('targets and commands', () => {
     expect(terms.distance).toBeCloseTo(2, 6);
     expect(terms.headingError).toBeCloseTo(0, 6);
     expect(terms.sumD).toBeCloseTo(4, 8);
+    // A slower walker on the same arc is still on it; one that goes straight is not.
+    const slow = episode({ command: 'left' }, 4, (t) => [R * Math.sin((0.3 * t) / R), R * (1 - Math.cos((0.3 * t) / R)), 1], () => [1, 1]).terms;
+    expect(slow.headingError).toBeCloseTo(0, 6);
+    const straight = episode({ command: 'right' }, 6, (t) => [0.5 * t, 0, 1], () => [1, 1]).terms;
+    expect(straight.distance).toBeCloseTo(Math.atan2(3, 2) * R, 6);
+    expect(straight.headingError).toBeCloseTo((Math.atan2(3, 2) / 2) * (180 / Math.PI), 6);
   });
   it('reports the heading error of a forward walk that drifts sideways', () => {
     const { terms } = episode({}, 10, (t) => [0.5 * t, 0.05 * t, 1], () => [1, 1]);
