@@ -44,6 +44,10 @@ export interface EvolutionSettings {
    * fitness is their mean (robust gaits). Replays and shared links show the nominal episode.
    */
   trials: number;
+  /** A helping hand: an upward force on the head, this fraction of the body weight at generation 0 … */
+  assist: number;
+  /** … fading linearly to none at this generation. */
+  assistGenerations: number;
 }
 
 export interface Settings {
@@ -74,6 +78,8 @@ export const DEFAULT_SETTINGS: Settings = {
     maxGenerations: 100,
     stallWindow: 20,
     trials: 1,
+    assist: 0,
+    assistGenerations: 20,
   },
 };
 
@@ -141,6 +147,8 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'restart-after': { kind: 'number', section: 'evolution', key: 'restartAfter', min: 0, max: 100000, integer: true, help: 'generations without progress before σ is re-expanded (0 = never)' },
   generations: { kind: 'number', section: 'evolution', key: 'maxGenerations', min: 1, max: 1000000, integer: true, help: 'generation cap' },
   'stall-window': { kind: 'number', section: 'evolution', key: 'stallWindow', min: 2, max: 10000, integer: true, help: 'window of the running mean that detects a stall' },
+  assist: { kind: 'number', section: 'evolution', key: 'assist', min: 0, max: 1, since: 2, help: 'upward force on the head at generation 0, a fraction of the body weight, fading out (0 = none)' },
+  'assist-generations': { kind: 'number', section: 'evolution', key: 'assistGenerations', min: 1, max: 10000, integer: true, since: 2, help: 'generation at which the assist has faded to none' },
   trials: { kind: 'number', section: 'evolution', key: 'trials', min: 1, max: 10, integer: true, since: 2, help: 'episodes per evaluation, from the nominal and disturbed starts (fitness = their mean)' },
 };
 

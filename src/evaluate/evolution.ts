@@ -5,7 +5,7 @@
  */
 import type { CharacterSpec } from '../core/character.ts';
 import type { FitnessTerms } from '../core/fitness.ts';
-import { ask, initState, makeEsConfig, randomPopulation, stop, tell, type EsConfig, type EsState, type StopReason } from '../core/es/index.ts';
+import { ask, initState, makeEsConfig, randomPopulation, rescoreParents, stop, tell, type EsConfig, type EsState, type StopReason } from '../core/es/index.ts';
 import { centerCrossingGenome } from '../core/init.ts';
 import { geneBounds, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
@@ -79,6 +79,12 @@ export function esConfigFor(settings: Settings, spec: CharacterSpec, shape: Netw
   });
 }
 
+/** The assist's force at generation `g`, a fraction of the body weight: linear from `assist` to 0. */
+export function assistAt(settings: Settings, g: number): number {
+  const { assist, assistGenerations } = settings.evolution;
+  return assist > 0 ? assist * Math.max(0, 1 - g / assistGenerations) : 0;
+}
+
 /** The initial population: oscillating center-crossing CPGs, or uniform random genes. */
 export function initialPopulation(settings: Settings, shape: NetworkShape, config: EsConfig): Float32Array[] {
   const rng = createRng(settings.seed).fork('init');
@@ -116,7 +122,7 @@ export class EvolutionRun {
   static async start(settings: Settings, spec: CharacterSpec, evaluator: Evaluator): Promise<EvolutionRun> {
     const run = new EvolutionRun(settings, spec, evaluator);
     const population = initialPopulation(settings, run.shape, run.config);
-    const results = await run.evaluate(population);
+    const results = await run.evaluate(population, assistAt(settings, 0));
     run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork('es'));
     run.best = bestOf(population, results) ?? { genome: population[0], fitness: NaN, terms: results[0].terms };
     run.history.push({ generation: 0, best: run.state.bestFitness, mean: meanOf(results), sigma: run.state.stepSize });
@@ -146,8 +152,16 @@ export class EvolutionRun {
 
   /** Runs one generation: ask, evaluate, tell. */
   async next(): Promise<Progress> {
+    const assist = assistAt(this.settings, this.state.generation + 1);
+    if (assist !== assistAt(this.settings, this.state.generation)) {
+      // The assist faded: the parents' scores were earned with more help than their children get.
+      const parents = this.state.population;
+      const rescored = await this.evaluate(parents, assist);
+      this.state = rescoreParents(this.state, rescored.map((r) => r.fitness));
+      this.best = bestOf(parents, rescored) ?? this.best;
+    }
     const asked = ask(this.config, this.state);
-    const results = await this.evaluate(asked.offspring);
+    const results = await this.evaluate(asked.offspring, assist);
     const told = tell(this.config, asked.state, asked.offspring, asked.parentIndex, results.map((r) => r.fitness));
     this.state = told.state;
     const challenger = bestOf(asked.offspring, results);
@@ -166,9 +180,9 @@ export class EvolutionRun {
     return { settings, shape, history, best, stopReasons, stats: { ...this.stats }, state };
   }
 
-  private async evaluate(genomes: Float32Array[]): Promise<Evaluation[]> {
+  private async evaluate(genomes: Float32Array[], assist: number): Promise<Evaluation[]> {
     const started = performance.now();
-    const results = await this.evaluator.evaluate(this.settings, genomes.map((genome, id) => ({ id, genome })));
+    const results = await this.evaluator.evaluate(this.settings, genomes.map((genome, id) => ({ id, genome })), assist);
     this.stats.evaluations += results.length;
     for (const r of results) this.stats.physicsSteps += r.terms.physicsSteps;
     this.stats.wallSeconds += (performance.now() - started) / 1000;

@@ -14,9 +14,9 @@ export class InlineEvaluator implements Evaluator {
     this.runner = new BatchRunner(mj, characters);
   }
 
-  async evaluate(settings: Settings, individuals: readonly Individual[]): Promise<Evaluation[]> {
+  async evaluate(settings: Settings, individuals: readonly Individual[], assist = 0): Promise<Evaluation[]> {
     if (individuals.length === 0) return [];
-    const result = await this.runner.run(packBatch(settings, individuals));
+    const result = await this.runner.run(packBatch(settings, individuals, assist));
     return collect(individuals, [result], new Map());
   }
 

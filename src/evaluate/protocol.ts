@@ -11,6 +11,8 @@ export interface BatchRequest {
   ids: Int32Array;
   /** ids.length genomes of equal length, back to back. */
   genes: Float32Array;
+  /** Upward force on the head, as a fraction of the body weight (the fading assist); 0 = none. */
+  assist: number;
 }
 
 export interface BatchResult {
@@ -19,7 +21,7 @@ export interface BatchResult {
   terms: FitnessTerms[];
 }
 
-export function packBatch(settings: Settings, individuals: readonly Individual[]): BatchRequest {
+export function packBatch(settings: Settings, individuals: readonly Individual[], assist = 0): BatchRequest {
   const n = individuals.length;
   const len = n ? individuals[0].genome.length : 0;
   const genes = new Float32Array(n * len);
@@ -29,7 +31,7 @@ export function packBatch(settings: Settings, individuals: readonly Individual[]
     ids[i] = ind.id;
     genes.set(ind.genome, i * len);
   });
-  return { settings, ids, genes };
+  return { settings, ids, genes, assist };
 }
 
 /** Splits `items` into at most `count` nearly equal batches. */

@@ -25,8 +25,11 @@ export interface Evaluation {
 export interface Evaluator {
   /** Threads doing the work (0 for inline). */
   readonly workers: number;
-  /** Evaluates every individual; resolves in the order given, whatever order work finished in. */
-  evaluate(settings: Settings, individuals: readonly Individual[]): Promise<Evaluation[]>;
+  /**
+   * Evaluates every individual; resolves in the order given, whatever order work finished in.
+   * `assist`: an upward force on the head, a fraction of the body weight (default 0).
+   */
+  evaluate(settings: Settings, individuals: readonly Individual[], assist?: number): Promise<Evaluation[]>;
   /** Stops the workers; the evaluator cannot be used afterwards. A second call does nothing. */
   close(): Promise<void>;
 }

@@ -34,6 +34,11 @@ export interface EpisodeResult {
 export interface StartPerturbation {
   jointOffsets?: ArrayLike<number>;
   push?: readonly [number, number, number];
+  /**
+   * A helping hand (paper §5): a constant upward force on the head, as a fraction of the body
+   * weight, for the whole episode — as one holds a child learning to walk.
+   */
+  assist?: number;
 }
 
 /** Called after each physics step of a recorded episode (replays, trajectories, plots). */
@@ -64,11 +69,11 @@ export class EpisodeRunner {
    * The fitness of a genome: the mean over its trials (one, the nominal episode, by default);
    * the terms are those of the nominal episode.
    */
-  evaluate(genome: ArrayLike<number>): EpisodeResult {
-    const nominal = this.run(genome);
+  evaluate(genome: ArrayLike<number>, assist = 0): EpisodeResult {
+    const nominal = this.run(genome, undefined, assist ? { assist } : undefined);
     if (this.trialStarts.length === 0 || nominal.terms.ineligible) return nominal;
     let sum = nominal.fitness;
-    for (const start of this.trialStarts) sum += this.run(genome, undefined, start).fitness;
+    for (const start of this.trialStarts) sum += this.run(genome, undefined, assist ? { ...start, assist } : start).fitness;
     return { terms: nominal.terms, fitness: sum / (this.trialStarts.length + 1) };
   }
 
@@ -208,8 +213,10 @@ export class Episode {
   }
 }
 
-function perturb(sim: Sim, map: SensorMap, { jointOffsets, push }: StartPerturbation): void {
+function perturb(sim: Sim, map: SensorMap, { jointOffsets, push, assist }: StartPerturbation): void {
   const { qpos, qvel } = sim.views;
+  // mj_resetData zeroes xfrc_applied and mj_step leaves it alone: set once, it holds all episode.
+  if (assist) sim.data.xfrc_applied[6 * map.headBody + 2] = assist * map.totalMass * 9.81;
   if (jointOffsets) {
     if (jointOffsets.length !== map.outputs) throw new Error(`a start perturbation needs ${map.outputs} joint offsets, got ${jointOffsets.length}`);
     for (let k = 0; k < map.outputs; k++) qpos[map.actuatedQpos[k]] += jointOffsets[k];

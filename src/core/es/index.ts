@@ -8,6 +8,6 @@ export {
   stepSizeRange,
   validateEsConfig,
 } from './config.ts';
-export { MIN_STEP_SIZE, ask, initState, paperEs, stop, tell } from './paperEs.ts';
+export { MIN_STEP_SIZE, ask, initState, paperEs, rescoreParents, stop, tell } from './paperEs.ts';
 export { populationAround, randomPopulation } from './population.ts';
 export { esStateFromJSON, esStateToJSON, type EsStateJSON } from './serialise.ts';

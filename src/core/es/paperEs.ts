@@ -83,6 +83,30 @@ export function initState(
 }
 
 /**
+ * The parents scored anew (the fitness changed meaning: an assisting force faded), re-ranked.
+ * The best so far restarts from them, since older scores were earned under other conditions.
+ */
+export function rescoreParents(state: EsState, fitness: ArrayLike<number>): EsState {
+  if (fitness.length !== state.population.length) {
+    throw new RangeError(`rescoreParents: need ${state.population.length} fitness values, got ${fitness.length}`);
+  }
+  const f = Float64Array.from(fitness, sanitize);
+  const order = rankOrder(f);
+  const population = order.map((i) => state.population[i]);
+  const sorted = Float64Array.from(order, (i) => f[i]);
+  return {
+    ...state,
+    population,
+    fitness: sorted,
+    bestGenome: sorted[0] > -Infinity ? population[0] : null,
+    bestFitness: sorted[0],
+    generationsSinceImprovement: 0,
+    bestHistory: [...state.bestHistory.slice(0, -1), sorted[0]],
+    evaluations: state.evaluations + f.length,
+  };
+}
+
+/**
  * λ = μ offspring: ⌈μ / childrenPerParent⌉ tournaments, each winner mutated into
  * `childrenPerParent` children; the last winner's extra children are dropped so exactly μ remain.
  */
