@@ -15,7 +15,10 @@ const COMMON: Preset = {};
 
 /** Per character, for every command; then per command where turning needs its own. */
 const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
-  monoped: {},
+  // σ kept ≥ 0.2 (default floor 0.05): at 0.05 the 1/5 rule pins σ to the floor by generation
+  // 20 and the hopper stays hopping on the spot (0.57 m after 300 generations, seed 1); with
+  // 0.2 the same seed hopped 4.9 m in 120 (runs/tune, EXPERIMENTS.md).
+  monoped: { 'step-size': 0.2, 'min-step-size': 0.2, generations: 300, 'stall-window': 60 },
   biped: {},
   quadruped: {},
 };
