@@ -1,0 +1,64 @@
+/**
+ * The app's ways to show a genome beyond its own canvas: the network view (Network), the
+ * embed snippet (Embed), a view window that follows the run (View, over a BroadcastChannel),
+ * and, where the browser runs immersive VR, three.js's "Enter VR" button.
+ */
+import { addVrButton } from '../render/vr.ts';
+import { broadcastBest } from './broadcast.ts';
+import { embedSnippet } from './embed.ts';
+import { NetworkView, replayFrame } from './network-view.ts';
+import type { Replay } from './replay.ts';
+import { copyText } from './share.ts';
+import type { AppState } from './state.ts';
+import type { Store } from './store.ts';
+import type { Viewer } from './viewer.ts';
+
+function byId<T extends HTMLElement>(id: string, type: new () => T): T {
+  const el = document.getElementById(id);
+  if (!(el instanceof type)) throw new Error(`index.html lacks #${id}`);
+  return el;
+}
+
+const hasBest = (s: AppState): boolean => Boolean(s.best && s.bestSettings && Number.isFinite(s.best.fitness));
+
+export function installViews(store: Store<AppState>, replay: Replay, viewer: Viewer): void {
+  const panel = byId('network-panel', HTMLElement);
+  const toggle = byId('network-toggle', HTMLButtonElement);
+  const network = new NetworkView();
+  panel.append(network.element);
+  // Its own frame loop, running only while the panel shows; the replay advances in the viewer's.
+  let frameRequest = 0;
+  const tick = (nowMs: number): void => {
+    frameRequest = requestAnimationFrame(tick);
+    network.update(replayFrame(replay), nowMs);
+  };
+  toggle.addEventListener('click', () => {
+    panel.hidden = !panel.hidden;
+    toggle.setAttribute('aria-pressed', String(!panel.hidden));
+    cancelAnimationFrame(frameRequest);
+    if (!panel.hidden) frameRequest = requestAnimationFrame(tick);
+  });
+
+  const embed = byId('embed', HTMLButtonElement);
+  const shareBox = byId('share-box', HTMLElement);
+  const shareUrl = byId('share-url', HTMLInputElement);
+  embed.addEventListener('click', async () => {
+    const { best, bestSettings } = store.get();
+    if (!best || !bestSettings) return;
+    const snippet = embedSnippet(document.baseURI, bestSettings, best.genome);
+    // One line in the box (an input drops line breaks); the clipboard gets both lines.
+    shareUrl.value = snippet.replace(/\n/g, ' ');
+    shareBox.hidden = false;
+    const copied = await copyText(snippet);
+    store.set({ notice: copied ? 'Embed code copied: paste it into any page to show this genome.' : 'Copy the embed code below into any page.' });
+    if (!copied) shareUrl.select();
+  });
+  store.subscribe((s) => (embed.disabled = !hasBest(s)));
+  embed.disabled = !hasBest(store.get());
+
+  byId('view-window', HTMLButtonElement).addEventListener('click', () => {
+    window.open(new URL('view.html', document.baseURI).href, 'evogait-view');
+  });
+  broadcastBest(store);
+  void addVrButton(viewer.renderer, document.body);
+}

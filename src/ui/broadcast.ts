@@ -1,0 +1,44 @@
+/**
+ * The app's side of the view windows: after every generation and every change of the best (a
+ * re-scoring, an opened link) it posts the best to the BroadcastChannel that its view windows
+ * (view.html) listen on, and answers a view that opens with the current best.
+ */
+import { encodeGenomeFragment } from '../core/genome-url.ts';
+import { VIEW_CHANNEL, parseViewMessage, type BestMessage } from '../core/view-message.ts';
+import type { AppState } from './state.ts';
+import type { Store } from './store.ts';
+
+/** The message for the page's best, or undefined while there is none to show. */
+export function bestMessage(s: AppState): BestMessage | undefined {
+  if (!s.best || !s.bestSettings || !Number.isFinite(s.best.fitness)) return undefined;
+  const last = s.history[s.history.length - 1];
+  return {
+    kind: 'best',
+    generation: s.bestSource === 'run' ? s.generation : -1,
+    fitness: s.best.fitness,
+    genome: encodeGenomeFragment(s.bestSettings, s.best.genome),
+    ...(s.bestSource === 'run' && last ? { summary: { ...last } } : {}),
+  };
+}
+
+/** Posts the best to the view windows from now on; returns a function that stops it. */
+export function broadcastBest(store: Store<AppState>): () => void {
+  if (typeof BroadcastChannel === 'undefined') return () => {};
+  const channel = new BroadcastChannel(VIEW_CHANNEL);
+  const post = (s: AppState): void => {
+    const m = bestMessage(s);
+    if (m) channel.postMessage(m);
+  };
+  channel.onmessage = (e: MessageEvent) => {
+    const m = parseViewMessage(e.data);
+    if (m.ok && m.value.kind === 'hello') post(store.get());
+  };
+  const unsubscribe = store.subscribe((s, prev) => {
+    // Every generation, so the views count them too, even when the best stays the same.
+    if (s.best !== prev.best || s.bestSettings !== prev.bestSettings || s.generation !== prev.generation) post(s);
+  });
+  return () => {
+    unsubscribe();
+    channel.close();
+  };
+}

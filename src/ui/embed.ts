@@ -1,0 +1,23 @@
+/**
+ * The "Embed" button's HTML: a module script that loads `<evogait-player>` from this site (the
+ * built `evogait-player.js` beside the app) and the element with the genome's fragment, to paste
+ * into any page. Attribute values are escaped, though a fragment is base64url anyway.
+ */
+import { encodeGenomeFragment } from '../core/genome-url.ts';
+import type { Settings } from '../core/settings.ts';
+
+export const WIDGET_MODULE = 'evogait-player.js';
+
+function attribute(value: string): string {
+  return value.replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
+}
+
+/** The snippet for `genome` evaluated under `settings`, with the module found relative to `pageUrl`. */
+export function embedSnippet(pageUrl: string, settings: Settings, genome: Float32Array, controls: 'none' | 'minimal' | 'full' = 'minimal'): string {
+  const url = new URL(WIDGET_MODULE, pageUrl);
+  url.search = url.hash = '';
+  return [
+    `<script type="module" src="${attribute(url.href)}"></script>`,
+    `<evogait-player genome="${attribute(encodeGenomeFragment(settings, genome))}" autoplay controls="${controls}"></evogait-player>`,
+  ].join('\n');
+}

@@ -1,0 +1,103 @@
+/**
+ * The render view (`view.html`): the current best of a run, replayed live with the network
+ * view, for a beamer, a second screen or a headset. It follows the app's page in another window
+ * (BroadcastChannel; the app's "View" button opens it) or, with `?serve=ws://127.0.0.1:PORT`,
+ * a headless `evogait evolve --serve PORT`. Each new best plays from the next episode start.
+ *
+ * For tests: `body[data-ready]` after the first frame, `body[data-source]` (app | serve),
+ * `body[data-connected]`, `#status[data-generation]`, `body[data-best-fitness]` and
+ * `body[data-messages]` (best messages received).
+ */
+import { loadMujocoInBrowser } from '../../wasm/browser.ts';
+import { browserCharacterSource, modelsBaseOf } from '../characters/model-xml-browser.ts';
+import type { BestMessage, ViewMessage } from '../core/view-message.ts';
+import { addVrButton } from '../render/vr.ts';
+import { NetworkView, replayFrame } from './network-view.ts';
+import { Replay } from './replay.ts';
+import { readLink } from './share.ts';
+import { checkServeUrl, listenToApp, listenToServer } from './view-source.ts';
+import { Viewer } from './viewer.ts';
+
+function byId(id: string): HTMLElement {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`view.html lacks #${id}`);
+  return el;
+}
+
+const status = byId('status');
+const bestLine = byId('best');
+const errorBox = byId('error');
+const body = document.body;
+
+function messageOf(err: unknown): string {
+  return err instanceof Error ? err.message : String(err);
+}
+
+async function main(): Promise<void> {
+  const serve = new URLSearchParams(location.search).get('serve');
+  const serveUrl = serve === null ? undefined : checkServeUrl(serve);
+  if (serveUrl && !serveUrl.ok) {
+    errorBox.textContent = serveUrl.error;
+    return;
+  }
+
+  let replay: Replay;
+  try {
+    replay = new Replay(await loadMujocoInBrowser(), browserCharacterSource(modelsBaseOf(document.baseURI)));
+  } catch (err) {
+    errorBox.textContent = messageOf(err);
+    throw err;
+  }
+  const network = new NetworkView();
+  byId('network').append(network.element);
+  const viewer = new Viewer(byId('view') as HTMLCanvasElement, replay, () => {
+    body.dataset.ready = 'true';
+    network.update(replayFrame(replay), performance.now());
+  });
+  void addVrButton(viewer.renderer, byId('vr'));
+
+  let messages = 0;
+  let shownGenome = '';
+  /** Messages are handled one at a time: a character may have to load first. */
+  let queue = Promise.resolve();
+  const onBest = async (m: BestMessage): Promise<void> => {
+    messages++;
+    body.dataset.messages = String(messages);
+    status.dataset.generation = String(m.generation);
+    body.dataset.bestFitness = String(m.fitness);
+    status.textContent = m.generation >= 0 ? `Generation ${m.generation}` : 'A shared genome';
+    bestLine.textContent = `best Z = ${Number(m.fitness.toPrecision(6))}${m.summary ? ` · mean ${Number(m.summary.mean.toPrecision(4))} · σ ${Number(m.summary.sigma.toPrecision(3))}` : ''}`;
+    if (m.genome === shownGenome) return;
+    const link = readLink(m.genome);
+    if (!link.ok) {
+      errorBox.textContent = `The best genome cannot be replayed: ${link.error}`;
+      return;
+    }
+    const { settings, genome } = link.value;
+    const changed = settings.character !== replay.spec?.id;
+    if (!(await replay.showCharacter(settings.character))) return;
+    shownGenome = m.genome;
+    errorBox.textContent = '';
+    replay.play({ genome, settings, expected: m.fitness }, changed || !replay.item);
+  };
+  const onMessage = (m: ViewMessage): void => {
+    const handle = async (): Promise<void> => {
+      if (m.kind === 'best') await onBest(m);
+      else if (m.kind === 'end') status.textContent = `The run ended after generation ${status.dataset.generation}: ${m.reasons.join('; ') || 'stopped'}`;
+    };
+    queue = queue.then(handle).catch((err: unknown) => void (errorBox.textContent = messageOf(err)));
+  };
+  const events = {
+    message: onMessage,
+    status: (text: string, connected: boolean) => {
+      body.dataset.connected = String(connected);
+      if (Number(status.dataset.generation) < 0) status.textContent = text;
+      else bestLine.title = text;
+    },
+  };
+  body.dataset.source = serveUrl ? 'serve' : 'app';
+  if (serveUrl) listenToServer(serveUrl.value, events);
+  else listenToApp(events);
+}
+
+void main().catch((err: unknown) => console.error(err));

@@ -1,0 +1,46 @@
+/**
+ * The app's real-time replay (src/ui/replay.ts) with a pause, for the widget, and one more
+ * guard that only several players on a page need: they share one MuJoCo module, so another
+ * player compiling its model may grow the WebAssembly heap and detach this player's live
+ * views. The episode in progress then restarts (a new episode re-reads the views), before the
+ * viewer draws from them.
+ */
+import { Replay } from '../ui/replay.ts';
+
+export class PlayerReplay extends Replay {
+  /** While set, the episode does not advance; the character holds its pose. */
+  paused = false;
+  /** Wall-clock milliseconds spent paused, taken off the clock the replay sees. */
+  private pausedMs = 0;
+  private pausedSince: number | undefined;
+
+  override advance(nowMs: number): void {
+    this.guardViews();
+    if (this.paused) {
+      this.pausedSince ??= nowMs;
+      return;
+    }
+    if (this.pausedSince !== undefined) {
+      this.pausedMs += nowMs - this.pausedSince;
+      this.pausedSince = undefined;
+    }
+    super.advance(nowMs - this.pausedMs);
+  }
+
+  /** Starts the current genome's episode again from its first step. */
+  restart(): void {
+    if (this.item) this.play(this.item, true);
+    else this.sim?.reset();
+  }
+
+  /** Simulated seconds into the current episode (0 with nothing playing). */
+  get time(): number {
+    return this.episode?.time ?? 0;
+  }
+
+  private guardViews(): void {
+    const sim = this.sim;
+    // A detached typed array has length 0; xpos always holds at least the world body.
+    if (sim && !sim.isDisposed && sim.views.xpos.length === 0) this.restart();
+  }
+}

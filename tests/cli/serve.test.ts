@@ -1,0 +1,83 @@
+import { spawn } from 'node:child_process';
+import { afterEach, describe, expect, it } from 'vitest';
+import { WebSocket } from 'ws';
+import { ViewServer, isLoopbackOrigin } from '../../src/cli/serve.ts';
+import type { ViewMessage } from '../../src/core/view-message.ts';
+
+let server: ViewServer | undefined;
+afterEach(async () => {
+  await server?.close();
+  server = undefined;
+});
+
+/** Connects and collects `n` messages, or the close code when the server refuses. */
+function listen(url: string, n: number, origin?: string): Promise<{ messages: ViewMessage[]; closed?: number }> {
+  return new Promise((resolve, reject) => {
+    const ws = new WebSocket(url, origin ? { origin } : {});
+    const messages: ViewMessage[] = [];
+    ws.on('message', (data) => {
+      messages.push(JSON.parse(String(data)) as ViewMessage);
+      if (messages.length === n) {
+        ws.close();
+        resolve({ messages });
+      }
+    });
+    ws.on('close', (code) => resolve({ messages, closed: code }));
+    ws.on('error', reject);
+  });
+}
+
+const root = new URL('../..', import.meta.url).pathname;
+
+/** Runs the CLI (asynchronously: a server in this process must go on answering meanwhile). */
+function evogait(...args: string[]): Promise<{ code: number | null; err: string }> {
+  return new Promise((resolve) => {
+    const child = spawn(process.execPath, ['--import', 'tsx', 'src/cli/main.ts', ...args], { cwd: root, stdio: ['ignore', 'ignore', 'pipe'] });
+    let err = '';
+    child.stderr.on('data', (d: Buffer) => (err += d));
+    child.on('close', (code) => resolve({ code, err }));
+  });
+}
+
+const best = (generation: number): ViewMessage => ({ kind: 'best', generation, fitness: generation / 2, genome: `genome=G${generation}` });
+
+describe('evolve --serve', () => {
+  it('sends a late view every message so far, then the new ones', async () => {
+    server = await ViewServer.start(0);
+    expect(server.url).toBe(`ws://127.0.0.1:${server.port}`);
+    server.publish(best(0));
+    server.publish(best(1));
+    const late = listen(server.url, 4, 'http://localhost:5173');
+    await expect.poll(() => server!.views).toBe(1);
+    server.publish(best(2));
+    server.publish({ kind: 'end', reasons: ['reached maxGenerations = 2'] });
+    const { messages } = await late;
+    expect(messages).toEqual([best(0), best(1), best(2), { kind: 'end', reasons: ['reached maxGenerations = 2'] }]);
+  });
+
+  it('refuses pages of other sites with close code 1008', async () => {
+    server = await ViewServer.start(0);
+    server.publish(best(0));
+    const refused = await listen(server.url, 1, 'https://elsewhere.example');
+    expect(refused).toEqual({ messages: [], closed: 1008 });
+  });
+
+  it('says when the port is taken', async () => {
+    server = await ViewServer.start(0);
+    await expect(ViewServer.start(server.port)).rejects.toThrow(`port ${server.port} is in use; pick another with --serve`);
+  });
+
+  it('counts only this machine as a loopback origin', () => {
+    for (const o of [undefined, 'http://localhost:5173', 'http://127.0.0.1:8080', 'http://[::1]:3000', 'http://app.localhost']) expect(isLoopbackOrigin(o), String(o)).toBe(true);
+    for (const o of ['https://example.org', 'null', 'http://localhost.example.org', 'file://']) expect(isLoopbackOrigin(o), o).toBe(false);
+  });
+
+  it('refuses a bad or taken port before any work starts', async () => {
+    const bad = await evogait('evolve', '--serve', '70000', '--workers', '0');
+    expect(bad.code).not.toBe(0);
+    expect(bad.err).toContain('--serve must be a port number from 1 to 65535');
+    server = await ViewServer.start(0);
+    const taken = await evogait('evolve', '--serve', String(server.port), '--workers', '0', '--generations', '1', '--population', '4', '--seconds', '1', '--out', '/dev/null');
+    expect(taken).toEqual({ code: 2, err: `error: port ${server.port} is in use; pick another with --serve\n` });
+  });
+});

@@ -1,0 +1,37 @@
+import { describe, expect, it } from 'vitest';
+import { MAX_VIEW_MESSAGE_LENGTH, parseViewMessage } from '../../src/core/view-message.ts';
+
+describe('view messages', () => {
+  const best = { kind: 'best', generation: 3, fitness: 1.25, genome: 'genome=AQ', summary: { generation: 3, best: 1.25, mean: 0.5, sigma: 0.1 } };
+
+  it('read the same from an object (BroadcastChannel) and from JSON (WebSocket)', () => {
+    expect(parseViewMessage(best)).toEqual({ ok: true, value: best });
+    expect(parseViewMessage(JSON.stringify(best))).toEqual({ ok: true, value: best });
+    expect(parseViewMessage({ kind: 'hello' })).toEqual({ ok: true, value: { kind: 'hello' } });
+    expect(parseViewMessage('{"kind":"end","reasons":["done",3]}')).toEqual({ ok: true, value: { kind: 'end', reasons: ['done'] } });
+  });
+
+  it('turn the nulls JSON writes for NaN back into NaN', () => {
+    const r = parseViewMessage(JSON.stringify({ ...best, summary: { ...best.summary, mean: NaN } }));
+    expect(r.ok && r.value.kind === 'best' && r.value.summary?.mean).toBeNaN();
+  });
+
+  it('say why a message is dropped, and never throw', () => {
+    const bad: [unknown, RegExp][] = [
+      ['not json', /not JSON/],
+      ['x'.repeat(MAX_VIEW_MESSAGE_LENGTH + 1), /too long/],
+      [null, /not an object/],
+      [42, /not an object/],
+      [{ kind: 'best', generation: 1.5, fitness: 1, genome: '' }, /generation/],
+      [{ kind: 'best', generation: 1, fitness: '1', genome: '' }, /fitness/],
+      [{ kind: 'best', generation: 1, fitness: 1 }, /genome/],
+      [{ ...best, summary: { generation: 1 } }, /summary/],
+      [{ kind: '<script>' }, /unknown message kind/],
+    ];
+    for (const [data, why] of bad) {
+      const r = parseViewMessage(data);
+      expect(r.ok).toBe(false);
+      if (!r.ok) expect(r.error).toMatch(why);
+    }
+  });
+});

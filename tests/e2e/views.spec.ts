@@ -1,0 +1,142 @@
+/**
+ * The app's views beyond its canvas: the network view, a second window that follows the run
+ * over a BroadcastChannel, the embed snippet played in a plain page of another origin, a view
+ * page watching a headless `evogait evolve --serve`, and the "Enter VR" button only where
+ * WebXR offers immersive VR. Small populations and short episodes keep it quick.
+ */
+import { spawn } from 'node:child_process';
+import { readFileSync } from 'node:fs';
+import { expect, test, type Page } from '@playwright/test';
+import { collectErrors, openApp, waitForGeneration } from './helpers.ts';
+
+const APP_PORT = Number(process.env.E2E_PORT ?? 4173);
+const EMBED = `http://localhost:${APP_PORT + 1}/`;
+const SERVE_PORT = APP_PORT + 2;
+const QUICK = './?population=6&seconds=1&workers=1';
+
+test.use({ viewport: { width: 800, height: 500 } });
+
+async function evolve(page: Page, generations: number): Promise<void> {
+  await page.locator('#start').click();
+  await waitForGeneration(page, generations);
+  await expect(page.locator('#start')).toHaveText('Pause');
+  await page.locator('#start').click();
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
+}
+
+const networkState = (page: Page, root = '#network-panel') =>
+  page.locator(`${root} .network-view`).evaluate((v: HTMLElement) => ({ frames: Number(v.dataset.frames ?? 0), neurons: v.dataset.neurons ?? '', terms: v.dataset.terms ?? '' }));
+
+test('the Network button shows the controller, which updates while the replay runs', async ({ page }) => {
+  const errors = collectErrors(page);
+  await openApp(page, QUICK);
+  await expect(page.locator('#network-panel')).toBeHidden();
+  await evolve(page, 1);
+  await page.locator('#network-toggle').click();
+  await expect(page.locator('#network-panel')).toBeVisible();
+  await expect(page.locator('#network-toggle')).toHaveAttribute('aria-pressed', 'true');
+  await expect.poll(async () => (await networkState(page)).neurons).not.toBe('');
+  const a = await networkState(page);
+  await expect.poll(async () => (await networkState(page)).neurons).not.toBe(a.neurons);
+  const b = await networkState(page);
+  expect(b.frames).toBeGreaterThan(a.frames);
+  expect(Object.keys(JSON.parse(b.terms))).toEqual(['d', 'e', 'p', 'steps']);
+  await page.locator('#network-toggle').click();
+  await expect(page.locator('#network-panel')).toBeHidden();
+  expect(errors).toEqual([]);
+});
+
+test('View opens a second window that receives the best genome and replays it', async ({ page, context }) => {
+  const errors = collectErrors(page);
+  await openApp(page, QUICK);
+  const [view] = await Promise.all([context.waitForEvent('page'), page.locator('#view-window').click()]);
+  const viewErrors = collectErrors(view);
+  await expect(view.locator('body')).toHaveAttribute('data-source', 'app');
+  await evolve(page, 2);
+  const fitness = (await page.locator('#terms').getAttribute('data-best-fitness'))!;
+  const generation = (await page.locator('#status').getAttribute('data-generation'))!;
+  await expect(view.locator('body')).toHaveAttribute('data-best-fitness', fitness);
+  await expect(view.locator('#status')).toHaveAttribute('data-generation', generation);
+  await expect(view.locator('body')).toHaveAttribute('data-ready', 'true');
+  await expect.poll(async () => (await networkState(view, '#network')).neurons).not.toBe('');
+
+  // A view opened later asks for the best and gets it at once.
+  const late = await context.newPage();
+  await late.goto('./view.html');
+  await expect(late.locator('body')).toHaveAttribute('data-best-fitness', fitness);
+  expect(errors).toEqual([]);
+  expect(viewErrors).toEqual([]);
+});
+
+test('Embed copies a snippet that plays the genome in a plain page of another origin', async ({ page }) => {
+  const errors = collectErrors(page);
+  await openApp(page, QUICK);
+  await expect(page.locator('#embed')).toBeDisabled();
+  await evolve(page, 1);
+  await page.locator('#embed').click();
+  const snippet = await page.locator('#share-url').inputValue();
+  expect(snippet).toMatch(new RegExp(`^<script type="module" src="http://localhost:${APP_PORT}/evogait-player\\.js"></script> <evogait-player genome="genome=[A-Za-z0-9_-]+" autoplay controls="minimal"></evogait-player>$`));
+  const genome = /genome="([^"]+)"/.exec(snippet)![1];
+
+  const embedded = await page.context().newPage();
+  await embedded.goto(`${EMBED}?players=${encodeURIComponent(JSON.stringify([{ genome, autoplay: true, controls: 'minimal' }]))}`);
+  await expect(embedded.locator('evogait-player')).toHaveAttribute('data-state', 'ready');
+  await expect(embedded.locator('#log')).toHaveText('ready #0\n');
+  // The player's episode is the app's evaluation, bit for bit.
+  const fitness = Number(await page.locator('#terms').getAttribute('data-best-fitness'));
+  await expect
+    .poll(() => embedded.locator('evogait-player').evaluate((el) => (el as HTMLElement & { lastEpisode?: { fitness: number } }).lastEpisode?.fitness), { timeout: 30_000 })
+    .toBe(fitness);
+  expect(errors).toEqual([]);
+});
+
+test('a view page connected to evolve --serve receives the generations of a headless run', async ({ page }) => {
+  test.setTimeout(120_000);
+  const out = test.info().outputPath('run.json');
+  const generations = 3;
+  // The view first: it waits for the run and connects as soon as the command serves it.
+  await page.goto(`./view.html?serve=ws://127.0.0.1:${SERVE_PORT}`);
+  await expect(page.locator('body')).toHaveAttribute('data-source', 'serve');
+  await expect(page.locator('body')).toHaveAttribute('data-connected', 'false');
+  const cli = spawn(
+    process.execPath,
+    ['--import', 'tsx', 'src/cli/main.ts', 'evolve', '--serve', String(SERVE_PORT), '--population', '6', '--seconds', '1', '--generations', String(generations), '--workers', '1', '--seed', '5', '--out', out, '--quiet'],
+    { stdio: ['ignore', 'pipe', 'pipe'] },
+  );
+  let output = '';
+  cli.stdout.on('data', (d: Buffer) => (output += d));
+  cli.stderr.on('data', (d: Buffer) => (output += d));
+  try {
+    await expect(page.locator('body')).toHaveAttribute('data-connected', 'true', { timeout: 30_000 });
+    await expect(page.locator('#status')).toHaveAttribute('data-generation', String(generations), { timeout: 90_000 });
+    await expect(page.locator('#status')).toContainText(`The run ended after generation ${generations}`);
+    await expect.poll(() => output).toContain('still serving it');
+    const run = JSON.parse(readFileSync(out, 'utf8')) as { best: { fitness: number; url: string }; history: unknown[] };
+    expect(run.history).toHaveLength(generations + 1);
+    expect(Number(await page.locator('body').getAttribute('data-best-fitness'))).toBe(run.best.fitness);
+    // One message per generation, 0 … generations, live or from the backlog.
+    expect(Number(await page.locator('body').getAttribute('data-messages'))).toBe(generations + 1);
+    await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+    await expect(page.locator('#error')).toBeEmpty();
+
+  } finally {
+    cli.kill('SIGTERM');
+  }
+  test.info().annotations.push({ type: 'evolve --serve output', description: output.trim() });
+});
+
+test('Enter VR shows only where WebXR offers immersive VR', async ({ page, context }) => {
+  await openApp(page);
+  await page.waitForTimeout(300); // the support check is asynchronous
+  await expect(page.locator('#VRButton')).toHaveCount(0);
+
+  // A browser with a headset: WebXR says immersive VR is supported (no session is started).
+  const vr = await context.newPage();
+  await vr.addInitScript(() => {
+    const xr = new EventTarget() as EventTarget & { isSessionSupported(mode: string): Promise<boolean> };
+    xr.isSessionSupported = async (mode: string) => mode === 'immersive-vr';
+    Object.defineProperty(navigator, 'xr', { value: xr, configurable: true });
+  });
+  await openApp(vr);
+  await expect(vr.locator('#VRButton')).toHaveText('ENTER VR');
+});

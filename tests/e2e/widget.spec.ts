@@ -1,0 +1,195 @@
+/**
+ * `<evogait-player>` in a plain page on another origin (tests/e2e/embed/, a second local port)
+ * under a strict Content-Security-Policy (no 'unsafe-eval', no inline script or style): two
+ * players render and play on one MuJoCo module, bad attributes show why inside the element
+ * and dispatch `error`, markup in attributes stays text, and the network view follows the replay.
+ */
+import { expect, test, type Locator, type Page } from '@playwright/test';
+import { getCharacter } from '../../src/characters/registry.ts';
+import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
+import { centerCrossingGenome } from '../../src/core/init.ts';
+import { createRng } from '../../src/core/random.ts';
+import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
+import { characterShape } from '../../src/sim/sensors.ts';
+import { collectErrors } from './helpers.ts';
+
+const APP_PORT = Number(process.env.E2E_PORT ?? 4173);
+const EMBED = `http://localhost:${APP_PORT + 1}/`;
+
+type Attrs = Record<string, string | true>;
+
+/** A center-crossing (oscillating) genome for `character`, as a share link's fragment. */
+function fragment(character: string, seed: number): string {
+  const settings = cloneSettings(DEFAULT_SETTINGS);
+  settings.character = character;
+  const shape = characterShape(getCharacter(character), settings.controller.neurons);
+  const genome = centerCrossingGenome(shape, createRng(seed).fork('init'), { targetPeriod: settings.controller.cpgPeriod });
+  return encodeGenomeFragment(settings, genome);
+}
+
+async function openEmbed(page: Page, players: Attrs[]): Promise<void> {
+  await page.goto(`${EMBED}?players=${encodeURIComponent(JSON.stringify(players))}`);
+}
+
+const player = (page: Page, i: number): Locator => page.locator('evogait-player').nth(i);
+const shadowText = (p: Locator) => p.evaluate((el) => el.shadowRoot!.querySelector('.message')!.textContent);
+const currentTime = (p: Locator) => p.evaluate((el) => (el as HTMLElement & { currentTime: number }).currentTime);
+
+interface SceneStats {
+  /** Distinct RGB colours in the player's scene. */
+  colours: number;
+  /** Share of warm (character-coloured) pixels: the floor and sky are grey-blue. */
+  warm: number;
+  /** The scene's pixels, to tell frames apart. */
+  pixels: string;
+}
+
+/** One screenshot of the page (slow under software WebGL: one for all players), cut into each player's scene. */
+async function sceneStats(decoder: Page, page: Page, count: number): Promise<SceneStats[]> {
+  const boxes = [];
+  for (let i = 0; i < count; i++) boxes.push((await player(page, i).locator('canvas.scene').boundingBox())!);
+  const png = (await page.screenshot()).toString('base64');
+  return decoder.evaluate(
+    async ({ base64, boxes }) => {
+      const img = new Image();
+      img.src = `data:image/png;base64,${base64}`;
+      await img.decode();
+      const ctx = new OffscreenCanvas(img.width, img.height).getContext('2d')!;
+      ctx.drawImage(img, 0, 0);
+      return boxes.map((b) => {
+        const px = ctx.getImageData(Math.round(b.x), Math.round(b.y), Math.round(b.width), Math.round(b.height)).data;
+        const colours = new Set<number>();
+        let warm = 0;
+        let hash = 0;
+        for (let i = 0; i < px.length; i += 4) {
+          const rgb = (px[i] << 16) | (px[i + 1] << 8) | px[i + 2];
+          colours.add(rgb);
+          hash = (Math.imul(hash, 31) + rgb) | 0;
+          if (px[i] - px[i + 2] > 50) warm++;
+        }
+        return { colours: colours.size, warm: warm / (px.length / 4), pixels: `${px.length}:${hash}` };
+      });
+    },
+    { base64: png, boxes },
+  );
+}
+
+test.describe('the embeddable player', () => {
+  test('two players on a plain page of another origin render and play on one MuJoCo module, under a strict CSP', async ({ page }) => {
+    const errors = collectErrors(page);
+    const wasm: string[] = [];
+    page.on('request', (r) => {
+      if (r.url().endsWith('.wasm')) wasm.push(r.url());
+    });
+    const started = Date.now();
+    await openEmbed(page, [
+      { genome: fragment('monoped', 1), autoplay: true, controls: 'minimal' },
+      { genome: fragment('biped', 2), autoplay: true, controls: 'minimal', camera: 'fixed' },
+    ]);
+    for (const i of [0, 1]) await expect(player(page, i)).toHaveAttribute('data-state', 'ready');
+    test.info().annotations.push({ type: 'both players ready', description: `${Date.now() - started} ms after navigation` });
+    await expect(page.locator('#log')).toContainText('ready #0');
+    await expect(page.locator('#log')).toContainText('ready #1');
+    expect(wasm, 'one MuJoCo module for both players').toHaveLength(1);
+    expect(new URL(wasm[0]).port).toBe(String(APP_PORT));
+    expect(await page.evaluate(() => crossOriginIsolated), 'no COOP/COEP headers needed').toBe(false);
+
+    // Both play: simulated time advances, and what they draw changes.
+    const t0 = [await currentTime(player(page, 0)), await currentTime(player(page, 1))];
+    // Screenshots are decoded in a blank page: the embed page's CSP refuses data: images, as it should.
+    const decoder = await page.context().newPage();
+    const before = await sceneStats(decoder, page, 2);
+    // (An episode that ends early restarts, so the time is only ever said to change.)
+    await expect.poll(() => currentTime(player(page, 0))).not.toBe(t0[0]);
+    await expect.poll(() => currentTime(player(page, 1))).not.toBe(t0[1]);
+    const after = await sceneStats(decoder, page, 2);
+    for (const i of [0, 1]) {
+      expect(before[i].colours, `player ${i} draws a scene`).toBeGreaterThan(20);
+      expect(before[i].warm, `player ${i} draws its character`).toBeGreaterThan(0.002);
+      expect(after[i].pixels, `player ${i} moves`).not.toBe(before[i].pixels);
+    }
+
+    // pause() holds the pose, play() goes on, reset() starts the episode again.
+    const first = player(page, 0);
+    await first.evaluate((el) => (el as HTMLElement & { pause(): void }).pause());
+    const held = await currentTime(first);
+    await page.waitForTimeout(400);
+    expect(await currentTime(first)).toBe(held);
+    await expect(first.locator('button.play')).toHaveText('Play');
+    await first.locator('button.play').click();
+    await expect(first.locator('button.play')).toHaveText('Pause');
+    await expect.poll(() => currentTime(first)).not.toBe(held);
+    await first.locator('button.play').click();
+    await first.locator('button.reset').click();
+    expect(await currentTime(first)).toBe(0);
+    await first.evaluate((el) => (el as HTMLElement & { play(): void }).play());
+    await expect.poll(() => currentTime(first)).toBeGreaterThan(0);
+    await expect(page.locator('#log')).not.toContainText('csp:');
+    await expect(page.locator('#log')).not.toContainText('error');
+    expect(errors).toEqual([]);
+  });
+
+  test('a bad genome attribute shows why inside the element and dispatches error; a good one then plays', async ({ page }) => {
+    const good = fragment('monoped', 3);
+    const tampered = good.slice(0, 30) + (good[30] === 'A' ? 'B' : 'A') + good.slice(31);
+    await openEmbed(page, [{ genome: tampered, autoplay: true }, { genome: good, character: 'biped' }, { controls: 'sideways', character: 'monoped' }]);
+    await expect(player(page, 0)).toHaveAttribute('data-state', 'error');
+    expect(await shadowText(player(page, 0))).toMatch(/^genome: .*checksum does not match/);
+    await expect(page.locator('#log')).toContainText('error #0: genome:');
+    await expect(player(page, 1)).toHaveAttribute('data-state', 'error');
+    expect(await shadowText(player(page, 1))).toBe('the genome is for the monoped, but character says biped');
+    await expect(player(page, 2)).toHaveAttribute('data-state', 'error');
+    expect(await shadowText(player(page, 2))).toBe('controls must be none, minimal, full; got "sideways"');
+    expect(await player(page, 0).evaluate((el) => el.shadowRoot!.querySelector('[role="alert"]') !== null)).toBe(true);
+
+    // The element recovers when its attribute is fixed; nothing else on the page was lost.
+    await player(page, 0).evaluate((el, g) => el.setAttribute('genome', g), good);
+    await expect(player(page, 0)).toHaveAttribute('data-state', 'ready');
+    await expect.poll(() => currentTime(player(page, 0))).toBeGreaterThan(0.2);
+    await expect(page.locator('#log')).toContainText('ready #0');
+  });
+
+  test('markup in attributes never runs and is shown as text', async ({ page }) => {
+    const dialogs: string[] = [];
+    page.on('dialog', (d) => {
+      dialogs.push(d.message());
+      void d.dismiss();
+    });
+    const payload = '<img src=x onerror="window.pwned=1;alert(1)">';
+    const script = '"><script>window.pwned=2</script>';
+    await openEmbed(page, [{ genome: payload }, { character: payload }, { genome: `genome=${script}` }, { camera: script, character: 'monoped' }]);
+    for (const i of [0, 1, 2, 3]) await expect(player(page, i)).toHaveAttribute('data-state', 'error');
+    expect(await shadowText(player(page, 1))).toBe(`character must be one of monoped, biped, quadruped; got ${JSON.stringify(payload.slice(0, 40) + '…')}`);
+    expect(await shadowText(player(page, 3))).toContain('<script>');
+    for (const i of [0, 1, 2, 3]) {
+      const markup = await player(page, i).evaluate((el) => el.shadowRoot!.querySelectorAll('img, script, [onerror]').length);
+      expect(markup, `player ${i} made no element from its attributes`).toBe(0);
+    }
+    expect(await page.evaluate(() => (window as { pwned?: number }).pwned)).toBeUndefined();
+    expect(dialogs).toEqual([]);
+    await expect(page.locator('#log')).not.toContainText('csp:');
+  });
+
+  test('with controls=full the network view follows the replay: activations, traces and live terms', async ({ page }) => {
+    const errors = collectErrors(page);
+    await openEmbed(page, [{ genome: fragment('monoped', 4), autoplay: true, controls: 'full' }]);
+    const p = player(page, 0);
+    await expect(p).toHaveAttribute('data-state', 'ready');
+    const view = () =>
+      p.evaluate((el) => {
+        const v = el.shadowRoot!.querySelector('.network-view') as HTMLElement;
+        return { frames: Number(v.dataset.frames ?? 0), neurons: v.dataset.neurons ?? '', terms: v.dataset.terms ?? '', text: v.querySelector('.live-terms')!.textContent ?? '' };
+      });
+    await expect.poll(async () => (await view()).neurons).not.toBe('');
+    const a = await view();
+    await expect.poll(async () => (await view()).neurons).not.toBe(a.neurons);
+    const b = await view();
+    expect(b.frames).toBeGreaterThan(a.frames);
+    expect(JSON.parse(b.neurons)).toHaveLength(3);
+    const terms = JSON.parse(b.terms) as { d: number; e: number; p: number; steps: number };
+    expect(Object.keys(terms)).toEqual(['d', 'e', 'p', 'steps']);
+    expect(terms.d).toBeGreaterThan(0);
+    expect(b.text).toMatch(/^d \d+\.\d\d s · e \d+\.\d · p \d+\.\d\d s · steps \d+ · t \d+\.\d\d s$/);
+    expect(errors).toEqual([]);
+  });
+});
