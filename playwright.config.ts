@@ -8,6 +8,8 @@ import { defineConfig } from '@playwright/test';
 // Overridable so that two checkouts (or two sessions) can run their e2e tests side by side.
 const PORT = Number(process.env.E2E_PORT ?? 4173);
 const OUT_DIR = process.env.E2E_OUT_DIR ?? 'dist';
+// The embed tests' plain page, on another origin (tests/e2e/embed/); `evolve --serve` uses PORT + 2.
+const EMBED_PORT = PORT + 1;
 
 export default defineConfig({
   testDir: 'tests/e2e',
@@ -31,10 +33,18 @@ export default defineConfig({
       ],
     },
   },
-  webServer: {
-    command: `npx vite build --outDir ${OUT_DIR} && npx vite preview --outDir ${OUT_DIR} --port ${PORT} --strictPort`,
-    url: `http://localhost:${PORT}/`,
-    reuseExistingServer: !process.env.CI,
-    timeout: 120_000,
-  },
+  webServer: [
+    {
+      command: `npx vite build --outDir ${OUT_DIR} && npx vite preview --outDir ${OUT_DIR} --port ${PORT} --strictPort --bypass-lock`,
+      url: `http://localhost:${PORT}/`,
+      reuseExistingServer: !process.env.CI,
+      timeout: 120_000,
+    },
+    {
+      command: `node tests/e2e/embed/server.mjs ${EMBED_PORT} http://localhost:${PORT}`,
+      url: `http://localhost:${EMBED_PORT}/`,
+      reuseExistingServer: !process.env.CI,
+      timeout: 20_000,
+    },
+  ],
 });

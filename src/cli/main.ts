@@ -7,6 +7,8 @@ import { readFileSync, renameSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter } from '../characters/registry.ts';
+import { applyPreset } from '../characters/presets.ts';
+import { COMMANDS } from '../core/fitness.ts';
 import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, withSetting, type Settings } from '../core/settings.ts';
 import { EvolutionRun, continueRun, type RunStopReason, type SavedRun } from '../evaluate/evolution.ts';
 import { NodeWorkerPool } from '../evaluate/node-pool.ts';
@@ -14,8 +16,12 @@ import { InlineEvaluator } from '../evaluate/inline.ts';
 import { nodeCharacterSource } from '../characters/model-xml-node.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { progressReporter } from './progress.ts';
+import { ViewServer, generationMessage, untilStopped } from './serve.ts';
 import { formatTerms, readGenomeSource, replay, writeTrajectory } from './replay.ts';
-import { parseRunFile, savedRun, stringifyRunFile, toRunFile } from './run-file.ts';
+import { exportMotion } from './export.ts';
+import { motionFormatOf } from '../export/format.ts';
+import { DEFAULT_MOTION_FPS } from '../export/motion.ts';
+import { parseRunFile, savedRun, stringifyRunFile, toRunFile } from '../evaluate/run-file.ts';
 
 const program = new Command('evogait')
   .description('Evolve locomotion for simulated characters (MuJoCo, CPG networks, an evolution strategy).')
@@ -28,6 +34,12 @@ const integer = (name: string, min: number) => (value: string) => {
   return n;
 };
 
+const port = (name: string) => (value: string) => {
+  const n = Number(value);
+  if (!Number.isInteger(n) || n < 1 || n > 65535) throw new InvalidArgumentError(`${name} must be a port number from 1 to 65535`);
+  return n;
+};
+
 const evolveCommand = program
   .command('evolve')
   .description('evolve a controller and write the run to a JSON file')
@@ -36,7 +48,9 @@ const evolveCommand = program
   .option('--out <file>', 'where to write the run (rewritten after every generation, so it can be resumed)')
   .option('--resume <file>', 'continue the run saved in this file (its settings; --generations may raise the cap)')
   .option('--deadline <ms>', 'abandon and retry a batch that runs longer than this (0 = never)', integer('--deadline', 0), 0)
-  .option('--quiet', 'no progress output');
+  .option('--serve <port>', 'serve the run live to browser views at ws://127.0.0.1:PORT (the app\'s view.html?serve=ws://127.0.0.1:PORT); after the run it goes on serving until Ctrl-C', port('--serve'))
+  .option('--quiet', 'no progress output')
+  .option('--no-preset', "start from the bare defaults, not the character × command preset");
 for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
   if (name === 'character') continue;
   const flag = spec.kind === 'flag' ? `--${name} <true|false>` : `--${name} <value>`;
@@ -49,6 +63,15 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   const resumed = opts.resume ? loadRun(opts.resume as string, opts, cmd) : undefined;
   const settings = resumed?.settings ?? settingsFromFlags(opts, cmd);
   const out = (opts.out as string | undefined) ?? (opts.resume as string | undefined) ?? 'run.json';
+  let server: ViewServer | undefined;
+  if (opts.serve !== undefined) {
+    try {
+      server = await ViewServer.start(opts.serve as number);
+    } catch (err) {
+      fail(err instanceof Error ? err.message : String(err));
+    }
+    console.log(`serving the run to views at ${server.url}`);
+  }
   const evaluator = opts.workers === 0
     ? new InlineEvaluator(await loadMujoco(), nodeCharacterSource)
     : new NodeWorkerPool({ workers: opts.workers as number, deadlineMs: opts.deadline as number });
@@ -68,10 +91,12 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
       onGeneration: (p) => {
         progress.update(p);
         save([]);
+        server?.publish(generationMessage(settings, p));
       },
     });
     progress.stop();
     save(result.stopReasons);
+    server?.publish({ kind: 'end', reasons: result.stopReasons.map((r) => r.message) });
     const s = result.stats;
     console.log(`${settings.character} · ${settings.fitness.command} · seed ${settings.seed}: best fitness ${result.best.fitness.toFixed(4)} after ${result.history.length - 1} generations`);
     console.log(`stopped: ${result.stopReasons.map((r) => r.message).join('; ')}`);
@@ -81,6 +106,13 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   } finally {
     progress.stop();
     await evaluator.close();
+    if (server && abort.signal.aborted) await server.close();
+  }
+  // Views that open after the run still get all of it, until the user stops the command.
+  if (server && !abort.signal.aborted) {
+    console.log(`the run is over; still serving it at ${server.url} (Ctrl-C stops)`);
+    await untilStopped();
+    await server.close();
   }
 });
 
@@ -89,7 +121,12 @@ program
   .description('re-run a genome and print its fitness terms')
   .argument('<source>', 'a run.json file, a genome URL, or a #genome=… fragment')
   .option('--trajectory <file>', 'also write {timestep, model, qpos, ctrl} per step to this JSON file')
-  .action(async (source: string, opts: { trajectory?: string }) => {
+  .option('--export <file>', 'also write the motion for animation software: .glb (glTF 2.0, meshes + animation) or .bvh (skeleton)')
+  .option('--fps <n>', 'frames per second of --export (the nearest whole number of physics steps per frame)', Number, DEFAULT_MOTION_FPS)
+  .action(async (source: string, opts: { trajectory?: string; export?: string; fps: number }) => {
+    const format = opts.export === undefined ? undefined : motionFormatOf(opts.export);
+    if (format && !format.ok) fail(format.error);
+    if (!(opts.fps > 0)) fail(`--fps must be a positive number; got ${opts.fps}`);
     const input = readGenomeSource(source);
     if (!input.ok) fail(input.error);
     const { settings, genome } = input.value;
@@ -105,12 +142,29 @@ program
       writeTrajectory(opts.trajectory, replayed.trajectory);
       console.log(`wrote ${opts.trajectory} (${replayed.trajectory.qpos.length} steps)`);
     }
+    if (opts.export && format?.ok) {
+      let written;
+      try {
+        written = await exportMotion(settings, genome, format.value, opts.export, opts.fps);
+      } catch (err) {
+        fail(`cannot export the motion to ${opts.export}: ${err instanceof Error ? err.message : String(err)}`);
+      }
+      console.log(`wrote ${opts.export} (${written.frames} frames at ${Number(written.fps.toFixed(3))} fps, ${written.bytes} bytes)`);
+    }
   });
 
 /** Flags → settings, each value checked against the schema; errors name the flag and its range. */
 function settingsFromFlags(opts: Record<string, unknown>, cmd: Command): Settings {
   let settings = cloneSettings(DEFAULT_SETTINGS);
   settings.character = opts.character as string;
+  if (opts.preset !== false) {
+    // The preset of the character × command first (the command may come from a flag), then every flag over it.
+    const command = COMMANDS.find((c) => c === opts.command); // a bad one is refused below, with its choices
+    if (command) settings.fitness.command = command;
+    const preset = applyPreset(settings);
+    if (!preset.ok) cmd.error(`error: ${preset.error}`, { exitCode: 2 });
+    settings = preset.value;
+  }
   for (const name of Object.keys(SETTINGS_SCHEMA)) {
     const value = opts[camel(name)];
     if (value === undefined) continue;

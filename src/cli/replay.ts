@@ -10,7 +10,7 @@ import type { Result, Settings } from '../core/settings.ts';
 import { EpisodeRunner, type EpisodeResult } from '../sim/episode.ts';
 import { characterShape } from '../sim/sensors.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
-import { parseRunFile } from './run-file.ts';
+import { parseRunFile } from '../evaluate/run-file.ts';
 
 export interface Trajectory {
   timestep: number;

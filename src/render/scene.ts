@@ -60,6 +60,13 @@ export class CharacterScene {
     }
   }
 
+  /** The body whose mesh a ray meets first, and where; undefined for none (or the world's geoms). */
+  pick(raycaster: THREE.Raycaster): { body: number; point: THREE.Vector3 } | undefined {
+    const hit = raycaster.intersectObjects(this.characterMeshes, false)[0];
+    const body = hit ? this.bodies.indexOf(hit.object.parent as THREE.Group) : -1;
+    return body > 0 ? { body, point: hit.point.clone() } : undefined;
+  }
+
   /** The group of body `b`, for markers that move with it. */
   bodyGroup(b: number): THREE.Group {
     return this.bodies[b];

@@ -57,7 +57,9 @@ export class Controls {
     view: ViewOptions,
     reframe: () => void,
   ) {
-    this.gui = new GUI({ container, title: 'settings', width: 270 });
+    // lil-gui would inject its styles as a <style> element, which the Content-Security-Policy
+    // refuses (no 'unsafe-inline'); page.css imports them as a file instead.
+    this.gui = new GUI({ container, title: 'settings', width: 270, injectStyles: false });
     if (matchMedia(NARROW).matches) this.gui.close();
     const s = store.get().settings;
 

@@ -119,7 +119,10 @@ export class Hud {
         const same = Object.is(finished.result.fitness, expected);
         const which = best && finished.item.genome !== best.genome ? 'replay of an earlier best' : 'replay';
         this.check.dataset.matches = String(same);
-        this.check.textContent = Number.isNaN(expected)
+        this.check.dataset.perturbed = String(finished.perturbed);
+        this.check.textContent = finished.perturbed
+          ? `${which} ended: Z = ${finished.result.fitness}, perturbed by a push (its evaluation gave ${expected})`
+          : Number.isNaN(expected)
           ? `${which} ended: Z = ${finished.result.fitness}`
           : same
             ? `${which} ended: Z = ${finished.result.fitness}, equal to its evaluation`
@@ -128,6 +131,7 @@ export class Hud {
         delete this.table.dataset.replayFitness;
         delete this.table.dataset.replayTerms;
         delete this.check.dataset.matches;
+        delete this.check.dataset.perturbed;
         this.check.textContent = best ? 'replaying the best…' : 'No genome yet: press Start to evolve one.';
       }
     }
@@ -151,7 +155,7 @@ function statusText(s: AppState): string {
     case 'loading':
       return 'Loading MuJoCo…';
     case 'idle':
-      return s.bestSource === 'link' ? 'Replaying the genome of the link. “Evolve from here” goes on from it.' : `Ready: press Start (or space) to evolve${workers}.`;
+      return s.bestSource === 'link' ? `Replaying the genome of ${s.sharedFrom}. “Evolve from here” goes on from it.` : `Ready: press Start (or space) to evolve${workers}.`;
     case 'running':
       return s.generation < 0 ? `Evaluating the first population${workers}…` : `Running · generation ${s.generation}${rate}${workers}`;
     case 'pausing':

@@ -9,21 +9,28 @@
 import { loadMujocoInBrowser } from '../../wasm/browser.ts';
 import { browserCharacterSource, modelsBaseOf } from '../characters/model-xml-browser.ts';
 import { getCharacter } from '../characters/registry.ts';
+import { score } from '../core/fitness.ts';
 import { checkGenome } from '../core/genome-url.ts';
 import { DEFAULT_SETTINGS, type Result } from '../core/settings.ts';
 import { WebWorkerPool, defaultWorkerCount } from '../evaluate/web-pool.ts';
 import { characterShape } from '../sim/sensors.ts';
 import { FitnessChart } from './chart.ts';
+import { Autosave } from './autosave.ts';
 import { Controls } from './controls.ts';
+import { Gallery } from './gallery.ts';
 import { Hud } from './hud.ts';
 import { installKeys } from './keys.ts';
+import { installViews } from './app-views.ts';
 import { settingsFromQuery } from './query.ts';
 import { Replay } from './replay.ts';
+import { genomeFileText, readRunFile, type LoadedRun } from './run-files.ts';
+import { SavedRuns, type SavedEntry } from './saved-runs.ts';
 import { EvolutionSession } from './session.ts';
 import { copyText, readLink, shareLink } from './share.ts';
 import { initialState, type AppState } from './state.ts';
 import { createStore } from './store.ts';
 import { Viewer } from './viewer.ts';
+import { ExportPanel } from './export-panel.ts';
 
 function byId<T extends HTMLElement>(id: string, type: new () => T): T {
   const el = document.getElementById(id);
@@ -42,7 +49,9 @@ const buttons = {
   reset: byId('reset', HTMLButtonElement),
   share: byId('share', HTMLButtonElement),
   evolveHere: byId('evolve-here', HTMLButtonElement),
+  resumeSaved: byId('resume-saved', HTMLButtonElement),
 };
+const savedLine = byId('saved', HTMLElement);
 const shareBox = byId('share-box', HTMLElement);
 const shareUrl = byId('share-url', HTMLInputElement);
 
@@ -53,10 +62,32 @@ async function main(): Promise<void> {
   store.subscribe((s) => (errorBox.textContent = s.error));
   if (query.errors.length) store.set({ error: `Some settings in the address were left out:\n${query.errors.join('\n')}` });
 
+  // Browser storage opens while MuJoCo loads; without it the page works, but keeps nothing.
+  const storageOpening = SavedRuns.open().then(
+    (storage) => ({ storage, unavailable: '' }),
+    (err: unknown) => ({ storage: undefined, unavailable: `browser storage is unavailable here (${messageOf(err)})` }),
+  );
+
+  const { storage, unavailable } = await storageOpening;
+  const autosave = new Autosave(
+    storage,
+    unavailable,
+    () => {
+      const run = session.currentRun;
+      const result = session.snapshot();
+      return run && result ? { run, result, workers: store.get().workers } : undefined;
+    },
+    (saved) => store.set({ saved }),
+    () => {
+      if (gallery.isOpen) void gallery.refresh();
+    },
+  );
+
   const modelsBase = modelsBaseOf(document.baseURI);
   const session = new EvolutionSession({
     store,
     createEvaluator: (workers, onProgress) => new WebWorkerPool({ modelsBase, workers, onProgress }),
+    onRunChanged: (run) => autosave.save(run),
   });
 
   let replay: Replay;
@@ -86,6 +117,7 @@ async function main(): Promise<void> {
     else store.set({ error: r.error });
   };
   new Controls(byId('gui', HTMLElement), store, session, report, viewer.options, () => viewer.reframe());
+  new ExportPanel(replay, viewer, byId('view', HTMLCanvasElement), byId('hud', HTMLElement), report);
 
   /** The error of the latest character load, cleared once a character loads. */
   let loadError = '';
@@ -110,7 +142,8 @@ async function main(): Promise<void> {
       return;
     }
     if (s.bestSettings.character !== replay.spec?.id) return;
-    replay.play({ genome: s.best.genome, settings: s.bestSettings, expected: s.best.fitness }, now);
+    // The replay is the nominal episode: with several trials, the fitness is their mean, so compare with the nominal score.
+    replay.play({ genome: s.best.genome, settings: s.bestSettings, expected: score(s.best.terms, s.bestSettings.fitness) }, now);
   };
 
   store.subscribe((s, prev) => {
@@ -119,6 +152,85 @@ async function main(): Promise<void> {
     renderButtons(s);
     if (s.settings.character !== prev.settings.character) void showCharacter(s.settings.character);
     else if (s.best !== prev.best || s.bestSettings !== prev.bestSettings) feedReplay(s, s.bestSource === 'link' || !replay.item);
+  });
+
+  if (!storage) store.set({ notice: `Runs are not saved: ${unavailable}.` });
+  /** The run this browser saved last, offered by “Resume saved run” while no run goes on. */
+  let offer: SavedEntry | undefined;
+  const gallery = new Gallery(storage, unavailable, {
+    replay: (run, label) => openRun(run, label),
+    resume: (run, entry) => resumeRun(run, entry.id, entry.name),
+    currentGenome: () => {
+      const { best, bestSettings, bestSource, history } = store.get();
+      if (!best || !bestSettings || !Number.isFinite(best.fitness)) return { ok: false, error: 'There is no genome to save yet: evolve one, or open a link or a run file.' };
+      const s = bestSettings;
+      const name = `${s.character}-${s.fitness.command}-Z${Number(best.fitness.toPrecision(4))}`;
+      return { ok: true, value: { text: genomeFileText(s, best, bestSource === 'run' ? history : []), name } };
+    },
+    report,
+  });
+  // Leaving would lose a generation that is not in storage yet (or at all): ask first.
+  window.addEventListener('beforeunload', (e) => {
+    if (autosave.unsaved) e.preventDefault();
+  });
+
+  /** Replays a run file's best genome, evaluated in this page, as a link's would be. */
+  const openRun = async (run: LoadedRun, label: string): Promise<void> => {
+    const { settings, best } = run;
+    try {
+      if (!(await replay.showCharacter(settings.character))) return;
+      const result = replay.evaluate(best.genome, settings);
+      session.showShared({ genome: best.genome, fitness: result.fitness, terms: result.terms }, settings);
+      const same = Object.is(result.fitness, best.fitness) || !Number.isFinite(best.fitness);
+      store.set({
+        shared: { settings, genome: best.genome },
+        sharedFrom: label,
+        error: '',
+        // The status line names the file; a notice only where the page's evaluation disagrees with it.
+        notice: same ? '' : `The file gives Z = ${best.fitness} for its best; this page's evaluation gives ${result.fitness} (another evogait or MuJoCo version?).`,
+      });
+      gallery.close();
+    } catch (err) {
+      store.set({ error: `The best genome of ${label} cannot be replayed: ${messageOf(err)}` });
+    }
+  };
+
+  /** Goes on with a saved run, writing on into the entry it came from. */
+  const resumeRun = (run: LoadedRun, id: string, name: string): void => {
+    if (!run.resume) return;
+    try {
+      autosave.adoptNext(id, name);
+      session.resume(run.resume);
+      buttons.resumeSaved.hidden = true;
+      offer = undefined;
+    } catch (err) {
+      store.set({ error: `“${name}” cannot be resumed: ${messageOf(err)}` });
+    }
+  };
+
+  offer = await autosave.latest().catch(() => undefined);
+  buttons.resumeSaved.addEventListener('click', () => void resumeOffer());
+  const resumeOffer = async (): Promise<void> => {
+    if (!offer || !storage) return;
+    const entry = offer;
+    const text = await storage.read(entry.id);
+    const read = text === undefined ? { ok: false as const, error: 'it is no longer in storage' } : readRunFile(text);
+    if (!read.ok) store.set({ error: `The saved run “${entry.name}” cannot be resumed: ${read.error}` });
+    else resumeRun(read.value, entry.id, entry.name);
+  };
+  if (offer) {
+    const when = new Date(offer.savedAt).toLocaleString();
+    buttons.resumeSaved.title = `${offer.name}: ${offer.character} · ${offer.command} · generation ${offer.generation}, saved ${when}`;
+    store.set({ notice: `A run saved in this browser (${offer.character} · ${offer.command} · generation ${offer.generation}, ${when}) can be resumed.` });
+  }
+  store.subscribe((s, prev) => {
+    buttons.resumeSaved.hidden = !offer || s.phase === 'loading' || s.generation >= 0;
+    if (s.generation < 0 && prev.generation >= 0) autosave.clear();
+    if (s.saved !== prev.saved) {
+      savedLine.textContent = s.saved.note;
+      savedLine.dataset.generation = String(s.saved.generation);
+      savedLine.dataset.failed = String(s.saved.failed);
+    }
   });
 
   const openLink = async (hash: string): Promise<void> => {
@@ -133,7 +245,7 @@ async function main(): Promise<void> {
       if (!(await replay.showCharacter(settings.character))) return;
       const result = replay.evaluate(genome, settings);
       session.showShared({ genome, fitness: result.fitness, terms: result.terms }, settings);
-      store.set({ shared: link.value, error: '' });
+      store.set({ shared: link.value, sharedFrom: 'the link', error: '' });
     } catch (err) {
       store.set({ error: `This link's genome cannot be replayed: ${messageOf(err)}` });
     }
@@ -161,6 +273,7 @@ async function main(): Promise<void> {
     if (!copied) shareUrl.select();
   };
   installKeys({ toggle: () => session.toggle(), reset: () => session.reset() });
+  installViews(store, replay, viewer);
 
   await showCharacter(store.get().settings.character);
   await openLink(location.hash);

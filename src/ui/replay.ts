@@ -8,6 +8,7 @@
  */
 import type { CharacterSpec } from '../core/character.ts';
 import type { Settings } from '../core/settings.ts';
+import { describeModel, recordMotion, type MotionFrames, type MotionModel } from '../export/motion.ts';
 import { EpisodeRunner, type Episode, type EpisodeResult } from '../sim/episode.ts';
 import { Sim } from '../sim/sim.ts';
 import type { Mujoco } from '../../wasm/mujoco.ts';
@@ -36,8 +37,15 @@ export class Replay {
   spec: CharacterSpec | undefined;
   item: ReplayItem | undefined;
   episode: Episode | undefined;
-  /** The result of the latest episode that ran to its end, with the item it replayed. */
-  finished: { item: ReplayItem; result: EpisodeResult } | undefined;
+  /** The result of the latest episode that ran to its end, with the item it replayed (and whether a push disturbed it). */
+  finished: { item: ReplayItem; result: EpisodeResult; perturbed: boolean } | undefined;
+  /**
+   * Called before every physics step of the replay (not of `evaluate` or `record`); it returns
+   * true when it disturbed the episode (a push writing `xfrc_applied`, src/ui/push.ts).
+   */
+  disturb: ((sim: Sim) => boolean) | undefined;
+  /** The episode playing was disturbed, so it is not its genome's evaluation; a new episode clears it. */
+  perturbed = false;
   /** Counts episode starts, so a view can tell a new episode from the one it drew. */
   episodeNumber = 0;
 
@@ -97,13 +105,31 @@ export class Replay {
     return result;
   }
 
+  /** Plays the current item again from its start: the exact replay, whatever disturbed the last. */
+  replayFromStart(): void {
+    if (this.item) this.begin();
+  }
+
+  /**
+   * Records the current item's episode for export (src/export/), on this thread's Sim, every
+   * physics step nearest 1/`fps` s. The replay restarts afterwards, since the episode ran on its Sim.
+   */
+  record(fps?: number): { model: MotionModel; frames: MotionFrames } | undefined {
+    const item = this.item;
+    if (!item || !this.sim || !this.spec) return undefined;
+    const model = describeModel(this.sim, this.spec.id);
+    const frames = recordMotion(this.runnerFor(item.settings), item.genome, fps);
+    this.begin();
+    return { model, frames };
+  }
+
   /** Advances the episode to wall-clock time `nowMs` (rAF clock). */
   advance(nowMs: number): void {
     const episode = this.episode;
     if (!episode || !this.sim) return;
     if (episode.done) {
       if (!this.holdUntil) {
-        this.finished = { item: this.item!, result: episode.result() };
+        this.finished = { item: this.item!, result: episode.result(), perturbed: this.perturbed };
         this.holdUntil = nowMs + HOLD_MS;
       } else if (nowMs >= this.holdUntil) {
         if (this.queued) this.item = this.queued;
@@ -115,7 +141,10 @@ export class Replay {
     this.startMs ??= nowMs;
     const target = (nowMs - this.startMs) / 1000;
     const maxSteps = Math.ceil(MAX_CATCH_UP_SECONDS / this.sim.timestep);
-    for (let n = 0; episode.time < target && !episode.done && n < maxSteps; n++) episode.step();
+    for (let n = 0; episode.time < target && !episode.done && n < maxSteps; n++) {
+      if (this.disturb?.(this.sim)) this.perturbed = true;
+      episode.step();
+    }
     if (!episode.done && episode.time < target) this.startMs = nowMs - episode.time * 1000;
   }
 
@@ -134,6 +163,7 @@ export class Replay {
     // An ineligible genome is never simulated: show the initial pose, not the previous episode's last.
     if (this.episode.done) this.sim!.reset();
     this.episodeNumber++;
+    this.perturbed = false;
     this.startMs = undefined;
     this.holdUntil = 0;
   }

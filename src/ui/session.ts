@@ -13,7 +13,7 @@
 import { getCharacter } from '../characters/registry.ts';
 import { score } from '../core/fitness.ts';
 import { EPISODE_SETTING_NAMES, cloneSettings, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
-import { EvolutionRun, type Best } from '../evaluate/evolution.ts';
+import { EvolutionRun, type Best, type EvolutionResult, type SavedRun } from '../evaluate/evolution.ts';
 import type { Evaluation, Evaluator } from '../evaluate/types.ts';
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
 import { applyPreset } from './presets.ts';
@@ -25,6 +25,8 @@ export interface SessionOptions {
   store: Store<AppState>;
   /** The evaluator for `workers` workers; it reports finished individuals through `onProgress`. */
   createEvaluator(workers: number, onProgress: (done: number, total: number) => void): Evaluator;
+  /** Called whenever the run's state changed (a generation, a re-scoring, a resume): the moment to save it. */
+  onRunChanged?(run: EvolutionRun): void;
 }
 
 /** Most workers a page may ask for. */
@@ -65,6 +67,34 @@ export class EvolutionSession {
 
   get running(): boolean {
     return this.wantRunning;
+  }
+
+  /** The run going on (or paused), if any. */
+  get currentRun(): EvolutionRun | undefined {
+    return this.run;
+  }
+
+  /**
+   * The run as plain data, for a run file. Its settings are those its scores mean now (the
+   * page's episode settings once they applied), so a resumed run compares parents and children fairly.
+   */
+  snapshot(): EvolutionResult | undefined {
+    if (!this.run || !this.ledger) return undefined;
+    return { ...this.run.result(this.run.stopReasons()), settings: cloneSettings(this.ledger.settings) };
+  }
+
+  /** Drops the current run and goes on with a saved one, paused at its last generation; the page takes over its settings. */
+  resume(saved: SavedRun): EvolutionRun {
+    const spec = getCharacter(saved.settings.character);
+    this.sharedBest = undefined;
+    this.store.set({ settings: cloneSettings(saved.settings), shared: undefined });
+    this.reset();
+    const ledger = new TermsLedger(this.evaluatorFor(this.store.get().workers), cloneSettings(saved.settings));
+    const run = EvolutionRun.resume(saved, spec, ledger);
+    this.run = run;
+    this.ledger = ledger;
+    this.publishRun({ phase: 'paused', error: '', notice: `Resumed at generation ${run.state.generation}: Start or Step goes on.` });
+    return run;
   }
 
   start(): void {
@@ -195,7 +225,7 @@ export class EvolutionSession {
   private applyOrDefer(what: string): string {
     const changes = this.pendingChanges();
     if (!changes.length) return '';
-    if (changes.every((n) => RESCORABLE.has(n))) {
+    if (this.canRescore()) {
       if (!this.busy) this.rescore();
       return `${what}: the population was re-scored from its fitness terms${this.busy ? ' once this generation ends' : ''}.`;
     }
@@ -286,7 +316,7 @@ export class EvolutionSession {
     }
     this.publishRun({ notice, ...(error ? { error } : {}), evaluationsPerSecond: report.seconds > 0 ? report.evaluations / report.seconds : NaN });
     // A change of s_max or the fall cost made while the generation ran applies now.
-    if (this.pendingChanges().length && this.pendingChanges().every((n) => RESCORABLE.has(n))) this.rescore();
+    if (this.pendingChanges().length && this.canRescore()) this.rescore();
   }
 
   private publishRun(extra: Partial<AppState> = {}): void {
@@ -299,6 +329,13 @@ export class EvolutionSession {
       bestSource: 'run',
       ...extra,
     });
+    this.options.onRunChanged?.(run);
+  }
+
+  /** Whether the pending changes can be applied from recorded terms: only s_max and the fall cost, and a resumed run has no terms of its population yet. */
+  private canRescore(): boolean {
+    const changes = this.pendingChanges();
+    return changes.every((n) => RESCORABLE.has(n)) && this.run!.state.population.every((g) => this.ledger!.termsOf(g) !== undefined);
   }
 
   /** The settings the run's evaluations should use now: the run's own, with the page's episode settings. */
@@ -336,7 +373,7 @@ export class EvolutionSession {
   private async applyPendingChanges(epoch: number): Promise<void> {
     const changes = this.pendingChanges();
     if (!changes.length) return;
-    if (changes.every((n) => RESCORABLE.has(n))) {
+    if (this.canRescore()) {
       this.rescore();
       return;
     }

@@ -2,6 +2,7 @@
 import type { SharedGenome } from '../core/genome-url.ts';
 import type { Settings } from '../core/settings.ts';
 import type { Best, GenerationRecord } from '../evaluate/evolution.ts';
+import type { SaveStatus } from './autosave.ts';
 
 export type Phase = 'loading' | 'idle' | 'running' | 'pausing' | 'paused';
 
@@ -28,8 +29,12 @@ export interface AppState {
   error: string;
   /** Shown in the status line; '' for none. */
   notice: string;
-  /** The genome the page was opened with, if its link was valid. */
+  /** The genome the page was opened with, if its link was valid, or one replayed from a run file. */
   shared: SharedGenome | undefined;
+  /** Where `shared` came from, for the status line ("the link", "the run file “x”"). */
+  sharedFrom: string;
+  /** Whether and when the run was last saved in browser storage. */
+  saved: SaveStatus;
 }
 
 export function initialState(settings: Settings, workers: number): AppState {
@@ -47,5 +52,7 @@ export function initialState(settings: Settings, workers: number): AppState {
     error: '',
     notice: '',
     shared: undefined,
+    sharedFrom: 'the link',
+    saved: { generation: -1, note: '', failed: false },
   };
 }

@@ -9,6 +9,7 @@ import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { targetAt } from '../core/fitness.ts';
 import { FootLights } from '../render/feet.ts';
 import { FollowCamera } from '../render/follow.ts';
+import { placeForVr } from '../render/vr.ts';
 import { createRenderer } from '../render/renderer.ts';
 import { CharacterScene } from '../render/scene.ts';
 import { TargetMarker } from '../render/target.ts';
@@ -45,15 +46,19 @@ export interface ViewOptions {
 export class Viewer {
   /** Read every frame; the settings panel toggles them. */
   readonly options: ViewOptions = { followCamera: true, showTarget: true };
-  private readonly renderer: THREE.WebGLRenderer;
+  /** Drawn through `setAnimationLoop`, so a WebXR session (src/render/vr.ts) drives the frames while it presents. */
+  readonly renderer: THREE.WebGLRenderer;
   private built: Built | undefined;
-  private frameRequest = 0;
   private width = 0;
   private height = 0;
   private lastMs: number | undefined;
   private fpsWindow = { startMs: 0, frames: 0, fps: NaN };
   private readonly targetPoint = new Float64Array(3);
   private disposed = false;
+  /** While set, the drawing buffer's size in pixels whatever the canvas's CSS size (video recording). */
+  private fixedSize: { width: number; height: number; pixelRatio: number } | undefined;
+  /** Called right after each frame is drawn, while its pixels can still be copied (video recording). */
+  readonly afterRender = new Set<() => void>();
 
   constructor(
     private readonly canvas: HTMLCanvasElement,
@@ -61,7 +66,20 @@ export class Viewer {
     private readonly onFrame: (info: FrameInfo) => void = () => {},
   ) {
     this.renderer = createRenderer(canvas);
-    this.frameRequest = requestAnimationFrame(this.tick);
+    this.renderer.setAnimationLoop(this.tick);
+  }
+
+  /** What a push needs (src/ui/push.ts): the scene drawn, its orbit controls and its Sim. */
+  get shown(): { scene: CharacterScene; controls: OrbitControls; sim: Sim } | undefined {
+    return this.built && { scene: this.built.scene, controls: this.built.controls, sim: this.built.sim };
+  }
+
+  /** Draws `width` × `height` pixels from the next frame on, whatever the canvas's size; no size goes back to it. */
+  setDrawingSize(size?: { width: number; height: number }): void {
+    const pixelRatio = this.fixedSize?.pixelRatio ?? this.renderer.getPixelRatio();
+    this.fixedSize = size && { ...size, pixelRatio };
+    this.renderer.setPixelRatio(size ? 1 : pixelRatio);
+    this.width = this.height = 0;
   }
 
   /** Points the camera at the character again. */
@@ -76,13 +94,12 @@ export class Viewer {
   dispose(): void {
     if (this.disposed) return;
     this.disposed = true;
-    cancelAnimationFrame(this.frameRequest);
+    this.renderer.setAnimationLoop(null);
     this.teardown();
     this.renderer.dispose();
   }
 
   private readonly tick = (nowMs: number): void => {
-    this.frameRequest = requestAnimationFrame(this.tick);
     const dt = this.lastMs === undefined ? 0 : (nowMs - this.lastMs) / 1000;
     this.lastMs = nowMs;
     this.replay.advance(nowMs);
@@ -97,10 +114,12 @@ export class Viewer {
     const head = 3 * b.headBody;
     b.follow.enabled = this.options.followCamera;
     b.follow.update(xpos[head], xpos[head + 1], dt);
+    placeForVr(b.scene.scene, this.renderer.xr.isPresenting, b.follow.point.x, b.follow.point.y);
     b.scene.setFocus(b.follow.point.x, b.follow.point.y);
     b.controls.update();
     this.fitToCanvas(b.scene);
     b.scene.render(this.renderer);
+    for (const f of this.afterRender) f();
     this.countFrame(nowMs);
     this.onFrame({ fps: this.fpsWindow.fps, character: sim.name });
   };
@@ -176,7 +195,7 @@ export class Viewer {
 
   /** Matches the drawing buffer and the camera to the canvas's CSS size when it changes. */
   private fitToCanvas(scene: CharacterScene): void {
-    const { clientWidth: w, clientHeight: h } = this.canvas;
+    const { width: w, height: h } = this.fixedSize ?? { width: this.canvas.clientWidth, height: this.canvas.clientHeight };
     if (w === this.width && h === this.height) return;
     this.width = w;
     this.height = h;

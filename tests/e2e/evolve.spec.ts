@@ -21,7 +21,7 @@ test('evolves the monoped; the share link replays the same terms, bit for bit, i
   await typeSetting(page, 'seconds', '2');
   await expect(page.locator('#error')).toBeEmpty();
 
-  await page.getByRole('button', { name: 'Start' }).click();
+  await page.getByRole('button', { name: 'Start', exact: true }).click();
   await waitForGeneration(page, 3);
   await page.getByRole('button', { name: 'Pause' }).click();
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
@@ -80,7 +80,7 @@ test('a malformed, truncated, tampered or oversized link says why, and the app s
     await expect(page.getByRole('alert')).toContainText(why);
     await page.evaluate(() => (document.getElementById('error')!.textContent = '')); // so the next message is new
   }
-  await page.getByRole('button', { name: 'Start' }).click();
+  await page.getByRole('button', { name: 'Start', exact: true }).click();
   await waitForGeneration(page, 1);
   expect(errors).toEqual([]);
 });
@@ -131,7 +131,7 @@ test('a worker that cannot load MuJoCo: the run stops and says why', async ({ pa
   // The page's own MuJoCo loads; every worker's fails.
   await page.route('**/*.wasm', (route) => (++requests === 1 ? route.continue() : route.fulfill({ status: 404, body: 'not here' })));
   await openApp(page, './?population=4&seconds=1&workers=1');
-  await page.getByRole('button', { name: 'Start' }).click();
+  await page.getByRole('button', { name: 'Start', exact: true }).click();
   await expect(page.getByRole('alert')).toContainText('Every evaluation of generation 0 failed, so the run stopped', { timeout: 30_000 });
   await expect(page.getByRole('alert')).toContainText('A worker could not load MuJoCo');
   await expect(page.locator('#status')).not.toHaveAttribute('data-phase', 'running');

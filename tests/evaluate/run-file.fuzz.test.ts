@@ -2,7 +2,7 @@
 import fc from 'fast-check';
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
-import { parseRunFile } from '../../src/cli/run-file.ts';
+import { parseRunFile } from '../../src/evaluate/run-file.ts';
 import { validateSettings } from '../../src/core/settings.ts';
 
 const known = ['monoped', 'biped', 'quadruped'];

@@ -6,7 +6,7 @@ import { emptyTerms, type FitnessTerms } from '../core/fitness.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
 import { validateSettings, type Result, type Settings } from '../core/settings.ts';
 import { esStateFromJSON, esStateToJSON, type EsStateJSON } from '../core/es/index.ts';
-import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun } from '../evaluate/evolution.ts';
+import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun } from './evolution.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
 
 export const RUN_FILE_FORMAT = 'evogait-run';
@@ -24,8 +24,8 @@ export interface RunFile {
   best: { genome: number[]; fitness: number; terms: FitnessTerms; url: string };
   stats: { evaluations: number; steps: number; wallSeconds: number; workers: number };
   stopReasons: RunStopReason[];
-  /** The strategy's whole state, so `evolve --resume` continues exactly. */
-  state: EsStateJSON;
+  /** The strategy's whole state, so `evolve --resume` continues exactly; absent in a file of a lone genome. */
+  state?: EsStateJSON;
 }
 
 export function toRunFile(result: EvolutionResult, workers: number): RunFile {

@@ -1,0 +1,255 @@
+/**
+ * The gallery: runs and genomes kept in this browser, imported from run files (those the CLI
+ * writes, `evogait evolve --out run.json`) and exported as such. An entry replays its best
+ * genome; one that holds the strategy's state can be resumed.
+ *
+ * Everything from a file or from storage goes through `readRunFile` before the page uses it,
+ * and is shown as text, never markup. A file that is refused changes nothing.
+ *
+ * For tests: `#gallery-list > li[data-id]` with `data-name`, `data-origin`, `data-resumable`.
+ */
+import type { Result } from '../core/settings.ts';
+import { MAX_RUN_FILE_BYTES, fileNameOf, readRunFile, type LoadedRun } from './run-files.ts';
+import type { SavedEntry, SavedRuns } from './saved-runs.ts';
+
+export interface GalleryActions {
+  /** Replays a run's best genome; `label` names where it came from. */
+  replay(run: LoadedRun, label: string): Promise<void>;
+  /** Goes on with a saved run from its last generation. */
+  resume(run: LoadedRun, entry: SavedEntry): void;
+  /** The genome the page shows now, as a run file's text, with a name for it; or why there is none. */
+  currentGenome(): Result<{ text: string; name: string }>;
+  /** Shows an error ('' clears it) or, when it is fine, a notice. */
+  report(result: Result<string>): void;
+}
+
+function byId<T extends HTMLElement>(id: string, type: new () => T): T {
+  const el = document.getElementById(id);
+  if (!(el instanceof type)) throw new Error(`index.html lacks #${id}`);
+  return el;
+}
+
+function messageOf(err: unknown): string {
+  return err instanceof Error ? err.message : String(err);
+}
+
+function button(label: string, action: () => void): HTMLButtonElement {
+  const b = document.createElement('button');
+  b.type = 'button';
+  b.textContent = label;
+  b.addEventListener('click', action);
+  return b;
+}
+
+const ORIGIN_LABEL: Record<SavedEntry['origin'], string> = { autosave: 'run in this browser', import: 'imported file', genome: 'genome' };
+
+export class Gallery {
+  private readonly panel = byId('gallery', HTMLElement);
+  private readonly list = byId('gallery-list', HTMLUListElement);
+  private readonly empty = byId('gallery-empty', HTMLElement);
+  private readonly input = byId('gallery-import', HTMLInputElement);
+  private refreshing: Promise<void> = Promise.resolve();
+
+  constructor(
+    private readonly storage: SavedRuns | undefined,
+    /** Why there is no storage, when there is none. */
+    private readonly unavailable: string,
+    private readonly actions: GalleryActions,
+  ) {
+    byId('gallery-open', HTMLButtonElement).addEventListener('click', () => this.toggle());
+    byId('gallery-close', HTMLButtonElement).addEventListener('click', () => this.close());
+    byId('gallery-import-button', HTMLButtonElement).addEventListener('click', () => this.input.click());
+    byId('gallery-save-genome', HTMLButtonElement).addEventListener('click', () => void this.saveGenome());
+    this.input.addEventListener('change', () => {
+      const files = [...(this.input.files ?? [])];
+      this.input.value = ''; // the same file can be picked again
+      void this.importFiles(files);
+    });
+  }
+
+  get isOpen(): boolean {
+    return !this.panel.hidden;
+  }
+
+  toggle(): void {
+    if (this.isOpen) this.close();
+    else this.open();
+  }
+
+  open(): void {
+    this.panel.hidden = false;
+    void this.refresh();
+  }
+
+  close(): void {
+    this.panel.hidden = true;
+  }
+
+  /** Re-reads the list from storage (calls are queued, so the last one wins). */
+  refresh(): Promise<void> {
+    this.refreshing = this.refreshing.then(() => this.render()).catch((err: unknown) => console.warn(err));
+    return this.refreshing;
+  }
+
+  /**
+   * Imports run files: each is read and checked, and only one that passes is stored. The last
+   * one imported is replayed. A refused file is named with the reason.
+   */
+  async importFiles(files: readonly File[]): Promise<void> {
+    const refused: string[] = [];
+    let last: { run: LoadedRun; name: string } | undefined;
+    for (const file of files) {
+      const read = await this.readFile(file);
+      if (!read.ok) {
+        refused.push(`“${file.name}” was not imported: ${read.error}`);
+        continue;
+      }
+      const name = file.name.replace(/\.json$/i, '');
+      if (this.storage) {
+        try {
+          await this.storage.put({ ...read.value.run.summary, id: crypto.randomUUID(), name, origin: 'import', savedAt: Date.now() }, read.value.text);
+        } catch (err) {
+          refused.push(`“${file.name}” could not be stored in this browser: ${messageOf(err)}`);
+        }
+      }
+      last = { run: read.value.run, name };
+    }
+    await this.refresh();
+    if (last) await this.actions.replay(last.run, `the run file “${last.name}”`);
+    if (refused.length) this.actions.report({ ok: false, error: refused.join('\n') });
+    else if (last && !this.storage) this.actions.report({ ok: true, value: `Replaying “${last.name}”; it was not kept: ${this.unavailable}` });
+  }
+
+  private async readFile(file: File): Promise<Result<{ run: LoadedRun; text: string }>> {
+    if (file.size > MAX_RUN_FILE_BYTES) return { ok: false, error: `it is ${file.size} bytes; a run file has at most ${MAX_RUN_FILE_BYTES}` };
+    let text: string;
+    try {
+      text = await file.text();
+    } catch (err) {
+      return { ok: false, error: `it could not be read (${messageOf(err)})` };
+    }
+    const read = readRunFile(text);
+    return read.ok ? { ok: true, value: { run: read.value, text } } : read;
+  }
+
+  private async saveGenome(): Promise<void> {
+    if (!this.storage) {
+      this.actions.report({ ok: false, error: `Cannot save: ${this.unavailable}` });
+      return;
+    }
+    const genome = this.actions.currentGenome();
+    if (!genome.ok) {
+      this.actions.report(genome);
+      return;
+    }
+    const read = readRunFile(genome.value.text);
+    if (!read.ok) {
+      this.actions.report({ ok: false, error: `The genome could not be saved: ${read.error}` });
+      return;
+    }
+    try {
+      await this.storage.put({ ...read.value.summary, id: crypto.randomUUID(), name: genome.value.name, origin: 'genome', savedAt: Date.now() }, genome.value.text);
+      this.actions.report({ ok: true, value: `Saved the genome as “${genome.value.name}”.` });
+    } catch (err) {
+      this.actions.report({ ok: false, error: `The genome could not be saved: ${messageOf(err)}` });
+    }
+    await this.refresh();
+  }
+
+  /** An entry's file, read and checked again: storage may hold what an older page wrote. */
+  private async load(entry: SavedEntry): Promise<{ run: LoadedRun; text: string } | undefined> {
+    const text = await this.storage?.read(entry.id);
+    if (text === undefined) {
+      this.actions.report({ ok: false, error: `“${entry.name}” is no longer in this browser's storage.` });
+      await this.refresh();
+      return undefined;
+    }
+    const read = readRunFile(text);
+    if (!read.ok) {
+      this.actions.report({ ok: false, error: `“${entry.name}” cannot be loaded: ${read.error}` });
+      return undefined;
+    }
+    return { run: read.value, text };
+  }
+
+  private async render(): Promise<void> {
+    if (!this.storage) {
+      this.list.replaceChildren();
+      this.empty.textContent = `Nothing can be saved: ${this.unavailable}`;
+      this.empty.hidden = false;
+      return;
+    }
+    const entries = await this.storage.list();
+    this.empty.textContent = 'Nothing saved yet. Runs are saved here as they evolve; import run files written by evogait evolve --out.';
+    this.empty.hidden = entries.length > 0;
+    this.list.replaceChildren(...entries.map((e) => this.item(e)));
+  }
+
+  private item(entry: SavedEntry): HTMLLIElement {
+    const li = document.createElement('li');
+    li.dataset.id = entry.id;
+    li.dataset.name = entry.name;
+    li.dataset.origin = entry.origin;
+    li.dataset.resumable = String(entry.resumable);
+    const name = document.createElement('span');
+    name.className = 'name';
+    name.textContent = entry.name;
+    const meta = document.createElement('span');
+    meta.className = 'meta';
+    const fitness = Number.isFinite(entry.fitness) ? `Z ${Number(entry.fitness.toPrecision(4))}` : 'Z –';
+    const generation = entry.generation >= 0 ? `generation ${entry.generation}` : 'no history';
+    meta.textContent = [entry.character, entry.command, `seed ${entry.seed}`, generation, fitness, ORIGIN_LABEL[entry.origin], new Date(entry.savedAt).toLocaleString()].join(' · ');
+    const actions = document.createElement('span');
+    actions.className = 'actions';
+    actions.append(
+      button('Replay', () => void this.replayEntry(entry)),
+      ...(entry.resumable ? [button('Resume', () => void this.resumeEntry(entry))] : []),
+      button('Export', () => void this.exportEntry(entry)),
+      button('Delete', () => void this.deleteEntry(entry)),
+    );
+    li.append(name, meta, actions);
+    return li;
+  }
+
+  private async replayEntry(entry: SavedEntry): Promise<void> {
+    const loaded = await this.load(entry);
+    if (loaded) await this.actions.replay(loaded.run, `“${entry.name}”`);
+  }
+
+  private async resumeEntry(entry: SavedEntry): Promise<void> {
+    const loaded = await this.load(entry);
+    if (!loaded) return;
+    if (!loaded.run.resume) {
+      this.actions.report({ ok: false, error: `“${entry.name}” holds no strategy state to resume from.` });
+      return;
+    }
+    this.actions.resume(loaded.run, entry);
+    this.close();
+  }
+
+  private async exportEntry(entry: SavedEntry): Promise<void> {
+    const text = await this.storage?.read(entry.id);
+    if (text === undefined) {
+      this.actions.report({ ok: false, error: `“${entry.name}” is no longer in this browser's storage.` });
+      return;
+    }
+    const url = URL.createObjectURL(new Blob([text], { type: 'application/json' }));
+    const a = document.createElement('a');
+    a.href = url;
+    a.download = fileNameOf(entry.name);
+    document.body.append(a);
+    a.click();
+    a.remove();
+    // The download has taken the blob by the next task; the URL is not needed after.
+    setTimeout(() => URL.revokeObjectURL(url), 0);
+  }
+
+  private async deleteEntry(entry: SavedEntry): Promise<void> {
+    try {
+      await this.storage?.delete(entry.id);
+    } catch (err) {
+      this.actions.report({ ok: false, error: `“${entry.name}” could not be deleted: ${messageOf(err)}` });
+    }
+    await this.refresh();
+  }
+}
