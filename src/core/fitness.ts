@@ -14,6 +14,7 @@
  * (otherwise a dive after earning the step factor outranks a walker that never fell, and a
  * quadruped that rests a knee on the floor now and then loses only those instants).
  */
+import * as dm from './detmath.ts';
 
 export type Command = 'forward' | 'left' | 'right' | 'still';
 export const COMMANDS: readonly Command[] = ['forward', 'left', 'right', 'still'];
@@ -77,8 +78,8 @@ export function targetAt(s: Pick<FitnessSettings, 'command' | 'speed' | 'turnRad
       // An arc of radius R that starts heading +x and curves toward +y (left) or −y (right).
       const side = s.command === 'left' ? 1 : -1;
       const phi = travelled / s.turnRadius;
-      out[0] = x0 + s.turnRadius * Math.sin(phi);
-      out[1] = y0 + side * s.turnRadius * (1 - Math.cos(phi));
+      out[0] = x0 + s.turnRadius * dm.sin(phi);
+      out[1] = y0 + side * s.turnRadius * (1 - dm.cos(phi));
       break;
     }
   }
@@ -217,7 +218,7 @@ export class FitnessAccumulator {
     const dz = s.hz - this.target[2];
     const dist = Math.sqrt(dx * dx + dy * dy + dz * dz);
     const d = dt / (1 + Math.max(0, dist - st.radius));
-    const e = Math.log1p(s.sumSqAcc);
+    const e = dm.log1p(s.sumSqAcc);
     const p = inPenalty ? 0 : 1;
     terms.sumD += d;
     terms.sumE += e;
@@ -235,21 +236,21 @@ export class FitnessAccumulator {
     const st = this.settings;
     const terms = this.terms;
     targetAt(st, this.t, this.x0, this.y0, this.z0, this.target);
-    terms.finalError = Math.hypot(hx - this.target[0], hy - this.target[1], hz - this.target[2]);
+    terms.finalError = dm.hypot3(hx - this.target[0], hy - this.target[1], hz - this.target[2]);
     const mx = hx - this.x0;
     const my = hy - this.y0;
     if (st.command === 'left' || st.command === 'right') {
       // Progress along the arc: the angle the head has swept about the arc's centre.
       const side = st.command === 'left' ? 1 : -1;
       const cy = this.y0 + side * st.turnRadius;
-      const swept = Math.atan2(hx - this.x0, side * (cy - hy));
+      const swept = dm.atan2(hx - this.x0, side * (cy - hy));
       terms.distance = swept * st.turnRadius;
       // Off the arc: the displacement against the chord to the arc's point at the same swept
       // angle (a walker that goes straight for 3 m is 28° off on a 2 m arc; one on it, 0°).
-      terms.headingError = angleDegrees(Math.atan2(my, mx), (side * swept) / 2);
+      terms.headingError = angleDegrees(dm.atan2(my, mx), (side * swept) / 2);
     } else {
-      terms.distance = st.command === 'still' ? -Math.hypot(mx, my) : mx;
-      terms.headingError = st.command === 'still' || Math.hypot(mx, my) < 1e-6 ? 0 : angleDegrees(Math.atan2(my, mx), 0);
+      terms.distance = st.command === 'still' ? -dm.hypot3(mx, my, 0) : mx;
+      terms.headingError = st.command === 'still' || dm.hypot3(mx, my, 0) < 1e-6 ? 0 : angleDegrees(dm.atan2(my, mx), 0);
     }
     terms.stepPeriod = this.periodCount > 0 ? this.periodSum / this.periodCount : NaN;
     return { ...terms };

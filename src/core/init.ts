@@ -4,6 +4,7 @@
  * period. (Random initialisation, for the paper's ablation, is `randomPopulation` in es/.)
  */
 import { centerCrossingBiases, geneLayout, GENE_LIMITS, measureOscillation, type NetworkShape } from './network.ts';
+import * as dm from './detmath.ts';
 
 /** The part of the seeded generator that initialisation needs. */
 export interface Uniform {
@@ -50,7 +51,7 @@ export function centerCrossingGenome(shape: NetworkShape, rng: Uniform, options:
     // The dynamics are homogeneous in τ: scaling every τ by k scales the period by k.
     const tau = targetPeriod / unitTau.period;
     if (tau < GENE_LIMITS.tau.min || tau > GENE_LIMITS.tau.max) continue;
-    g.fill(Math.log(tau), layout.logTau.offset, layout.logTau.offset + n);
+    g.fill(dm.log(tau), layout.logTau.offset, layout.logTau.offset + n);
     const scaled = fround(g);
     if (measureOscillation(shape, scaled, { dt, seconds: Math.max(10, 8 * targetPeriod) }).oscillates) return scaled;
   }

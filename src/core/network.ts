@@ -15,6 +15,8 @@
  * ln τ (N), U (N×inputs), V (outputs×N), b (outputs). Layout (N = 0): U (outputs×inputs), b.
  */
 
+import * as dm from './detmath.ts';
+
 export type CpgSize = 0 | 2 | 3 | 4;
 export const CPG_SIZES: readonly CpgSize[] = [0, 2, 3, 4];
 
@@ -84,14 +86,15 @@ export function geneBounds(shape: NetworkShape): { lower: Float32Array; upper: F
   const L = GENE_LIMITS;
   fill(layout.weights, -L.weight.bound, L.weight.bound, L.weight.scale);
   fill(layout.biases, -L.bias.bound, L.bias.bound, L.bias.scale);
-  fill(layout.logTau, Math.log(L.tau.min), Math.log(L.tau.max), L.tau.logScale);
+  fill(layout.logTau, dm.log(L.tau.min), dm.log(L.tau.max), L.tau.logScale);
   fill(layout.inputWeights, -L.inputWeight.bound, L.inputWeight.bound, L.inputWeight.scale);
   fill(layout.outputWeights, -L.outputWeight.bound, L.outputWeight.bound, L.outputWeight.scale);
   fill(layout.outputBiases, -L.outputBias.bound, L.outputBias.bound, L.outputBias.scale);
   return { lower, upper, scales };
 }
 
-const sigmoid = (x: number) => 1 / (1 + Math.exp(-x));
+// Engine-independent bits (detmath.ts): a link evolved under Node replays exactly in a browser.
+const { sigmoid, tanh } = dm;
 
 /**
  * A decoded network with its state. `step` allocates nothing; call `reset` between episodes.
@@ -120,7 +123,7 @@ export class Network {
     const slice = (r: GeneRange) => Float64Array.from({ length: r.length }, (_, i) => genome[r.offset + i]);
     this.w = slice(layout.weights);
     this.theta = slice(layout.biases);
-    this.invTau = slice(layout.logTau).map((g) => 1 / Math.exp(g));
+    this.invTau = slice(layout.logTau).map((g) => 1 / dm.exp(g));
     this.u = slice(layout.inputWeights);
     this.v = slice(layout.outputWeights);
     this.b = slice(layout.outputBiases);
@@ -149,7 +152,7 @@ export class Network {
       for (let m = 0; m < nOut; m++) {
         let a = b[m];
         for (let k = 0; k < nIn; k++) a += u[m * nIn + k] * inputs[k];
-        outputs[m] = Math.tanh(a);
+        outputs[m] = tanh(a);
       }
       return outputs;
     }
@@ -164,7 +167,7 @@ export class Network {
     for (let m = 0; m < nOut; m++) {
       let a = b[m];
       for (let i = 0; i < n; i++) a += v[m * n + i] * s[i];
-      outputs[m] = Math.tanh(a);
+      outputs[m] = tanh(a);
     }
     return outputs;
   }
@@ -249,7 +252,7 @@ export function freeRunTrace(shape: NetworkShape, genome: ArrayLike<number>, dt:
   for (let i = 0; i < n * n; i++) w[i] = genome[layout.weights.offset + i];
   for (let i = 0; i < n; i++) {
     theta[i] = genome[layout.biases.offset + i];
-    invTau[i] = 1 / Math.exp(genome[layout.logTau.offset + i]);
+    invTau[i] = 1 / dm.exp(genome[layout.logTau.offset + i]);
     y[i] = 0.1 * (i + 1); // as Network.reset
     s[i] = sigmoid(y[i] + theta[i]);
   }

@@ -11,6 +11,7 @@
  * seed and resumable from a saved state. The whole state is the four words returned by
  * `getState()` — `normal()` caches nothing, so there is no hidden spare value to lose.
  */
+import * as dm from './detmath.ts';
 
 /** The complete generator state: four unsigned 32-bit integers, not all zero. */
 export type RngState = number[];
@@ -113,7 +114,7 @@ export class Rng {
   normal(): number {
     const u1 = 1 - this.next(); // in (0, 1]: log is finite
     const u2 = this.next();
-    return Math.sqrt(-2 * Math.log(u1)) * Math.cos(2 * Math.PI * u2);
+    return Math.sqrt(-2 * dm.log(u1)) * dm.cos(2 * Math.PI * u2);
   }
 
   /** A copy of the full state, as plain numbers (JSON-safe). */

@@ -3,6 +3,7 @@
  * trained (several trials per evaluation) and tested (the gait assessment) without noise.
  */
 import type { Rng } from '../core/random.ts';
+import { cos, sin } from '../core/detmath.ts';
 import type { StartPerturbation } from './episode.ts';
 import type { SensorMap } from './sensors.ts';
 
@@ -15,5 +16,5 @@ export function perturbedStart(map: SensorMap, rng: Rng): StartPerturbation {
   const jointOffsets = new Float64Array(outputs);
   for (let k = 0; k < outputs; k++) jointOffsets[k] = (rng.next() * 2 - 1) * PERTURBATION.jointFraction * (ctrlHi[k] - ctrlLo[k]);
   const angle = rng.next() * 2 * Math.PI;
-  return { jointOffsets, push: [PERTURBATION.pushSpeed * Math.cos(angle), PERTURBATION.pushSpeed * Math.sin(angle), 0] };
+  return { jointOffsets, push: [PERTURBATION.pushSpeed * cos(angle), PERTURBATION.pushSpeed * sin(angle), 0] };
 }

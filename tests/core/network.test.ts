@@ -1,5 +1,6 @@
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
+import * as dm from '../../src/core/detmath.ts';
 import { randomPopulation } from '../../src/core/es/index.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
@@ -27,19 +28,19 @@ describe('Network.step', () => {
     // W, θ, ln τ, U, V, b
     const genome = [1, -1, 2, 0, /* θ */ 0.5, -0.5, /* ln τ */ 0, Math.log(0.5), /* U */ 1, 2, /* V */ 1, -1, /* b */ 0.25];
     const net = new Network(shape, genome);
-    const sig = (x: number) => 1 / (1 + Math.exp(-x));
+    const sig = (x: number) => 1 / (1 + dm.exp(-x)); // the engine-independent functions the network uses
     // By hand: y0 = (0.1, 0.2), one Euler step of dt = 0.01 with input 0.5.
     const s0 = [sig(0.1 + 0.5), sig(0.2 - 0.5)];
     const y1 = [0.1 + 0.01 * (-0.1 + 1 * s0[0] - 1 * s0[1] + 1 * 0.5), 0.2 + (0.01 / 0.5) * (-0.2 + 2 * s0[0] + 0 * s0[1] + 2 * 0.5)];
     const s1 = [sig(y1[0] + 0.5), sig(y1[1] - 0.5)];
     const out = net.step([0.5], 0.01);
-    expect(out[0]).toBe(Math.tanh(1 * s1[0] - 1 * s1[1] + 0.25));
+    expect(out[0]).toBe(dm.tanh(1 * s1[0] - 1 * s1[1] + 0.25));
     expect(Array.from(net.neuronOutputs)).toEqual(s1);
   });
 
   it('with no CPG the inputs drive the outputs directly (reflexes)', () => {
     const net = new Network({ inputs: 2, outputs: 1, neurons: 0 }, [0.5, -1, 0.1]);
-    expect(net.step([1, 2], 0.01)[0]).toBe(Math.tanh(0.5 - 2 + 0.1));
+    expect(net.step([1, 2], 0.01)[0]).toBe(dm.tanh(0.5 - 2 + 0.1));
   });
 
   it('refuses a genome of the wrong length', () => {
