@@ -23,6 +23,7 @@ import { installKeys } from './keys.ts';
 import { installViews } from './app-views.ts';
 import { settingsFromQuery } from './query.ts';
 import { Replay } from './replay.ts';
+import { DEMO_GAITS, loadDemoGait } from './demo-gaits.ts';
 import { genomeFileText, readRunFile, type LoadedRun } from './run-files.ts';
 import { SavedRuns, type SavedEntry } from './saved-runs.ts';
 import { EvolutionSession } from './session.ts';
@@ -50,6 +51,7 @@ const buttons = {
   share: byId('share', HTMLButtonElement),
   evolveHere: byId('evolve-here', HTMLButtonElement),
   resumeSaved: byId('resume-saved', HTMLButtonElement),
+  demo: byId('demo', HTMLSelectElement),
 };
 const savedLine = byId('saved', HTMLElement);
 const shareBox = byId('share-box', HTMLElement);
@@ -275,8 +277,22 @@ async function main(): Promise<void> {
   installKeys({ toggle: () => session.toggle(), reset: () => session.reset() });
   installViews(store, replay, viewer);
 
+  for (const gait of DEMO_GAITS) buttons.demo.add(new Option(gait.label, gait.character));
+  const playDemo = async (character: string): Promise<void> => {
+    const run = await loadDemoGait(character);
+    if (!run.ok) store.set({ error: `${run.error[0].toUpperCase()}${run.error.slice(1)}.` });
+    else await openRun(run.value, `the evolved ${character}`);
+  };
+  buttons.demo.addEventListener('change', () => {
+    const character = buttons.demo.value;
+    buttons.demo.value = '';
+    if (character) void playDemo(character);
+  });
+
   await showCharacter(store.get().settings.character);
   await openLink(location.hash);
+  // A visitor at the bare address (no link, no settings, no run to resume) first sees a gait.
+  if (!location.hash && !location.search && !offer) await playDemo(store.get().settings.character);
   window.addEventListener('hashchange', () => void openLink(location.hash));
   store.set({ phase: 'idle' });
 }
