@@ -20,7 +20,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // 0.2 the same seed hopped 4.9 m in 120 (runs/tune, EXPERIMENTS.md).
   monoped: { 'step-size': 0.2, 'min-step-size': 0.2, generations: 300, 'stall-window': 60 },
   biped: {},
-  quadruped: {},
+  // μ 100 rather than the paper's 250 (2.5× the generations in the same time) and σ ≥ 0.2: seed 1
+  // walked 3.7 m, straight (8°) and penalty-free, in 150 generations (EXPERIMENTS.md, tuning log).
+  quadruped: { population: 100, 'step-size': 0.2, 'min-step-size': 0.2, generations: 150, 'stall-window': 60 },
 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {};
 

@@ -12,12 +12,8 @@ import { copyText } from './share.ts';
 import type { AppState } from './state.ts';
 import type { Store } from './store.ts';
 import type { Viewer } from './viewer.ts';
+import { byId } from './dom.ts';
 
-function byId<T extends HTMLElement>(id: string, type: new () => T): T {
-  const el = document.getElementById(id);
-  if (!(el instanceof type)) throw new Error(`index.html lacks #${id}`);
-  return el;
-}
 
 const hasBest = (s: AppState): boolean => Boolean(s.best && s.bestSettings && Number.isFinite(s.best.fitness));
 

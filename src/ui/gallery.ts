@@ -11,6 +11,7 @@
 import type { Result } from '../core/settings.ts';
 import { MAX_RUN_FILE_BYTES, fileNameOf, readRunFile, type LoadedRun } from './run-files.ts';
 import type { SavedEntry, SavedRuns } from './saved-runs.ts';
+import { byId, messageOf } from './dom.ts';
 
 export interface GalleryActions {
   /** Replays a run's best genome; `label` names where it came from. */
@@ -23,15 +24,7 @@ export interface GalleryActions {
   report(result: Result<string>): void;
 }
 
-function byId<T extends HTMLElement>(id: string, type: new () => T): T {
-  const el = document.getElementById(id);
-  if (!(el instanceof type)) throw new Error(`index.html lacks #${id}`);
-  return el;
-}
 
-function messageOf(err: unknown): string {
-  return err instanceof Error ? err.message : String(err);
-}
 
 function button(label: string, action: () => void): HTMLButtonElement {
   const b = document.createElement('button');

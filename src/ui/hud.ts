@@ -8,6 +8,7 @@
 import { score, type FitnessTerms } from '../core/fitness.ts';
 import type { Replay } from './replay.ts';
 import type { AppState } from './state.ts';
+import { byId } from './dom.ts';
 
 interface Row {
   label: string;
@@ -40,11 +41,6 @@ function termsJson(terms: FitnessTerms): string {
   return JSON.stringify(terms, (_k, v: unknown) => (typeof v === 'number' && !Number.isFinite(v) ? String(v) : v));
 }
 
-function byId(id: string): HTMLElement {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`index.html lacks #${id}`);
-  return el;
-}
 
 export class Hud {
   private readonly status = byId('status');

@@ -32,16 +32,9 @@ import { initialState, type AppState } from './state.ts';
 import { createStore } from './store.ts';
 import { Viewer } from './viewer.ts';
 import { ExportPanel } from './export-panel.ts';
+import { byId, messageOf } from './dom.ts';
 
-function byId<T extends HTMLElement>(id: string, type: new () => T): T {
-  const el = document.getElementById(id);
-  if (!(el instanceof type)) throw new Error(`index.html lacks #${id}`);
-  return el;
-}
 
-function messageOf(err: unknown): string {
-  return err instanceof Error ? err.message : String(err);
-}
 
 const errorBox = byId('error', HTMLElement);
 const buttons = {

@@ -17,21 +17,14 @@ import { Replay } from './replay.ts';
 import { readLink } from './share.ts';
 import { checkServeUrl, listenToApp, listenToServer } from './view-source.ts';
 import { Viewer } from './viewer.ts';
+import { byId, messageOf } from './dom.ts';
 
-function byId(id: string): HTMLElement {
-  const el = document.getElementById(id);
-  if (!el) throw new Error(`view.html lacks #${id}`);
-  return el;
-}
 
-const status = byId('status');
-const bestLine = byId('best');
-const errorBox = byId('error');
+const status = byId('status', HTMLElement, 'view.html');
+const bestLine = byId('best', HTMLElement, 'view.html');
+const errorBox = byId('error', HTMLElement, 'view.html');
 const body = document.body;
 
-function messageOf(err: unknown): string {
-  return err instanceof Error ? err.message : String(err);
-}
 
 async function main(): Promise<void> {
   const serve = new URLSearchParams(location.search).get('serve');
@@ -49,12 +42,12 @@ async function main(): Promise<void> {
     throw err;
   }
   const network = new NetworkView();
-  byId('network').append(network.element);
-  const viewer = new Viewer(byId('view') as HTMLCanvasElement, replay, () => {
+  byId('network', HTMLElement, 'view.html').append(network.element);
+  const viewer = new Viewer(byId('view', HTMLElement, 'view.html') as HTMLCanvasElement, replay, () => {
     body.dataset.ready = 'true';
     network.update(replayFrame(replay), performance.now());
   });
-  void addVrButton(viewer.renderer, byId('vr'));
+  void addVrButton(viewer.renderer, byId('vr', HTMLElement, 'view.html'));
 
   let messages = 0;
   let shownGenome = '';

@@ -24,12 +24,10 @@ import { PLAYER_ATTRIBUTES, readPlayerAttributes, type ControlsMode } from './at
 import { PlayerReplay } from './player-replay.ts';
 import { sharedCharacterSource, sharedMujoco } from './shared.ts';
 import { playerStyles } from './style.ts';
+import { messageOf } from '../ui/dom.ts';
 
 export type PlayerState = 'loading' | 'ready' | 'error';
 
-function messageOf(err: unknown): string {
-  return err instanceof Error ? err.message : String(err);
-}
 
 export class EvogaitPlayer extends HTMLElement {
   static readonly observedAttributes = PLAYER_ATTRIBUTES;
