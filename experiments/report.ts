@@ -54,15 +54,15 @@ export function summaryTable(records: readonly RunRecord[]): string {
 /** Every run: its seed and how its best individual fared against each criterion. */
 export function runTable(records: readonly RunRecord[]): string {
   const rows = [
-    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | penalty-free | disturbed starts ≥ 3 m | success (at gen.) |',
-    '|---|---|---|---|---|---|---|---|---|---|---|---|---|',
+    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | penalty-free | disturbed starts ≥ 3 m | exploit signs | success (at gen.) |',
+    '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|',
   ];
   for (const cell of groupCells(records)) {
     for (const r of [...cell.runs].sort((a, b) => a.plan.seed - b.plan.seed)) {
       const f = r.final;
       rows.push(
         `| ${cell.character} | ${cell.variant} | ${r.plan.seed} | ${r.history.length - 1} | ${fmt(r.stats.wallSeconds, 0)} | ${fmt(f.distance)} | ${fmt(f.headingError, 1)} | ${fmt(f.period)} | ` +
-          `${f.touchdowns} | ${fmt(f.maxGap)} | ${f.noPenalty ? 'yes' : f.fell ? 'no (fell)' : 'no'} | ${f.perturbed.filter((d) => d >= 3).length}/${f.perturbed.length} | ` +
+          `${f.touchdowns} | ${fmt(f.maxGap)} | ${f.noPenalty ? 'yes' : f.fell ? 'no (fell)' : 'no'} | ${f.perturbed.filter((d) => d >= 3).length}/${f.perturbed.length} | ${f.exploits?.length ? f.exploits.join('; ') : 'none'} | ` +
           `${f.success ? 'yes' : 'no'}${r.successAt !== null ? ` (${r.successAt})` : ''} |`,
       );
     }

@@ -11,6 +11,7 @@ import { evolve, type EvolutionResult, type GenerationRecord } from '../src/eval
 import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { assessGait, defaultCriteria, type GaitAssessment } from '../src/sim/assess.ts';
 import { EpisodeRunner } from '../src/sim/episode.ts';
+import { scanForExploits } from '../src/sim/exploits.ts';
 import type { Mujoco } from '../wasm/mujoco.ts';
 import { getVariant } from './variants.ts';
 
@@ -37,6 +38,8 @@ export interface AssessmentSummary {
   /** Distances of the disturbed starts. */
   perturbed: number[];
   fitness: number;
+  /** Signs of an exploit (src/sim/exploits.ts), empty when none. */
+  exploits: string[];
 }
 
 export interface RunRecord {
@@ -68,7 +71,7 @@ export function planSettings(plan: RunPlan): Settings {
   return s;
 }
 
-export function summarise(a: GaitAssessment): AssessmentSummary {
+export function summarise(a: GaitAssessment, exploits: string[] = []): AssessmentSummary {
   const n = a.nominal;
   return {
     success: a.success,
@@ -82,6 +85,7 @@ export function summarise(a: GaitAssessment): AssessmentSummary {
     fell: n.terms.fell,
     perturbed: a.perturbed.map((p) => p.terms.distance),
     fitness: n.fitness,
+    exploits,
   };
 }
 
@@ -105,7 +109,7 @@ export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => v
         }
       },
     });
-    const final = summarise(assessGait(runner, result.best.genome, criteria));
+    const final = summarise(assessGait(runner, result.best.genome, criteria), scanForExploits(runner, result.best.genome).flags);
     const record: RunRecord = {
       plan,
       settings,
