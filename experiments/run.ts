@@ -33,7 +33,7 @@ const positive = (value: string) => {
 
 const program = new Command('experiments')
   .description('rerun the results table of EXPERIMENTS.md from seeds')
-  .option('--quick', 'small, short runs (2 seeds, μ = 12, 12 generations): the whole pipeline in minutes')
+  .option('--quick', 'small, short runs (2 seeds, μ = 20, 24 generations): the whole pipeline in minutes')
   .option('--characters <list>', 'characters', list(characterIds), [...characterIds])
   .option('--variants <list>', 'variants', list(VARIANTS.map((v) => v.id)), VARIANTS.map((v) => v.id))
   .option('--seeds <n>', 'seeds 1 … n (default 5, quick 2)', positive)
@@ -47,7 +47,7 @@ const opts = program.opts<{ quick?: boolean; characters: string[]; variants: str
 const quick = !!opts.quick;
 const seeds = opts.seeds ?? (quick ? 2 : 5);
 const outDir = opts.out ?? (quick ? 'experiments/quick' : 'experiments/results');
-const QUICK_OVERRIDES = { population: 12, generations: 12, 'stall-window': 10000 };
+const QUICK_OVERRIDES = { population: 20, generations: 24, 'stall-window': 10000 };
 
 const commit = (() => {
   try {
