@@ -67,6 +67,12 @@ export const VARIANTS: readonly Variant[] = [
     paper: { monoped: 'cheated (explosive contacts)', biped: 'cheated (explosive contacts)', quadruped: 'cheated through a collision flaw (run 1)' },
   },
   {
+    id: 'assist',
+    label: 'assist: head held up (½ body weight, fading over 20 generations)',
+    change: set({ assist: 0.5, 'assist-generations': 20 }),
+    paper: { monoped: 'proposed (§5), not tried', biped: 'proposed (§5), not tried', quadruped: 'proposed (§5), not tried' },
+  },
+  {
     id: 'eta-x10',
     label: 'η × 10',
     change: (s) => set({ eta: Math.min(10, s.fitness.eta * 10) })(s),
