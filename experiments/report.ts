@@ -36,16 +36,17 @@ export function groupCells(records: readonly RunRecord[]): Cell[] {
 /** The summary table: one row per character × variant. */
 export function summaryTable(records: readonly RunRecord[]): string {
   const rows = [
-    '| character | variant | success | median distance (m) | median generations to success | median wall time (s) | what the paper saw |',
-    '|---|---|---|---|---|---|---|',
+    '| character | variant | success | median distance (m) | median generations to success | … to all but robustness | median wall time (s) | what the paper saw |',
+    '|---|---|---|---|---|---|---|---|',
   ];
   for (const cell of groupCells(records)) {
     const v = VARIANTS.find((x) => x.id === cell.variant)!;
     const ok = cell.runs.filter((r) => r.final.success).length;
     const reached = cell.runs.map((r) => r.successAt).filter((g): g is number => g !== null);
+    const nominal = cell.runs.map((r) => r.nominalAt ?? null).filter((g): g is number => g !== null);
     rows.push(
       `| ${cell.character} | ${v.label} | ${ok}/${cell.runs.length} | ${fmt(median(cell.runs.map((r) => r.final.distance)))} | ` +
-        `${reached.length ? `${median(reached)} (${reached.length} reached)` : '–'} | ${fmt(median(cell.runs.map((r) => r.stats.wallSeconds)), 0)} | ${v.paper[cell.character] || 'not tried'} |`,
+        `${reached.length ? `${median(reached)} (${reached.length} reached)` : '–'} | ${nominal.length ? `${median(nominal)} (${nominal.length} reached)` : '–'} | ${fmt(median(cell.runs.map((r) => r.stats.wallSeconds)), 0)} | ${v.paper[cell.character] || 'not tried'} |`,
     );
   }
   return rows.join('\n');

@@ -48,6 +48,8 @@ export interface RunRecord {
   history: GenerationRecord[];
   /** First generation whose best individual met every criterion, or null. */
   successAt: number | null;
+  /** First generation whose best met every criterion but robustness, or null. */
+  nominalAt: number | null;
   final: AssessmentSummary;
   stats: EvolutionResult['stats'];
   stopReasons: string[];
@@ -97,13 +99,19 @@ export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => v
   const runner = new EpisodeRunner(sim, spec, settings);
   const pool = new NodeWorkerPool({ workers: plan.workers });
   let successAt: number | null = null;
+  let nominalAt: number | null = null;
   let lastAssessed = NaN;
   try {
     const result = await evolve(settings, spec, pool, {
       onGeneration: (p) => {
         if (successAt !== null || Object.is(p.bestSoFar.fitness, lastAssessed)) return;
         lastAssessed = p.bestSoFar.fitness;
-        if (assessGait(runner, p.bestSoFar.genome, criteria).success) {
+        const a = assessGait(runner, p.bestSoFar.genome, criteria);
+        if (nominalAt === null && a.passes.distance && a.passes.noPenalty && a.passes.rhythmic && a.passes.straight) {
+          nominalAt = p.generation;
+          log(`  all but robustness at generation ${p.generation}`);
+        }
+        if (a.success) {
           successAt = p.generation;
           log(`  success at generation ${p.generation}`);
         }
@@ -115,6 +123,7 @@ export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => v
       settings,
       history: result.history,
       successAt,
+      nominalAt,
       final,
       stats: result.stats,
       stopReasons: result.stopReasons.map((r) => r.reason),

@@ -6,7 +6,8 @@
  *
  * Each run is kept in <out>/runs/ and reused by a later invocation with identical settings
  * (so an interrupted table continues), unless --fresh. The table goes between the markers of
- * EXPERIMENTS.md (full mode) or into <out>/RESULTS.md (quick mode); plots go to <out>/plots/.
+ * EXPERIMENTS.md (full mode), into <out>/RESULTS.md (quick mode) or into --table FILE; plots go
+ * to <out>/plots/.
  */
 import { execFileSync } from 'node:child_process';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
@@ -40,10 +41,11 @@ const program = new Command('experiments')
   .option('--workers <n>', 'worker threads per run', positive, 2)
   .option('--out <dir>', 'where runs, plots and (quick) the table go (default experiments/results, quick experiments/quick)')
   .option('--fresh', 'rerun every run, even one already in <out>/runs with identical settings')
+  .option('--table <file>', 'where the table goes (default: between the markers of EXPERIMENTS.md; quick: <out>/RESULTS.md)')
   .option('--ship', "write the best default run of each character as public/genomes/<character>-forward.json")
   .parse();
 
-const opts = program.opts<{ quick?: boolean; characters: string[]; variants: string[]; seeds?: number; workers: number; out?: string; fresh?: boolean; ship?: boolean }>();
+const opts = program.opts<{ quick?: boolean; characters: string[]; variants: string[]; seeds?: number; workers: number; out?: string; table?: string; fresh?: boolean; ship?: boolean }>();
 const quick = !!opts.quick;
 const seeds = opts.seeds ?? (quick ? 2 : 5);
 const outDir = opts.out ?? (quick ? 'experiments/quick' : 'experiments/results');
@@ -108,12 +110,13 @@ const header = [
     `(≥ 6 touchdowns, no second without one), and from 5 disturbed starts (joint offsets ±5 % of range, a 0.2 m/s push) still travels ≥ 3 m in 4; ` +
     `the quadruped also ends within 10° of the target's heading. Generations to success: the first generation whose best met all of it.`,
 ].join('\n');
-const plotLinks = opts.characters.map((c) => `![${c}](${path.relative(quick ? outDir : '.', path.join(outDir, 'plots', `${c}.svg`))})`).join('\n');
+const tableFile = opts.table ?? (quick ? path.join(outDir, 'RESULTS.md') : 'EXPERIMENTS.md');
+const plotLinks = opts.characters.map((c) => `![${c}](${path.relative(path.dirname(tableFile), path.join(outDir, 'plots', `${c}.svg`))})`).join('\n');
 const body = `${header}\n\n${summaryTable(records)}\n\n### Every run\n\n${runTable(records)}\n\n### Fitness per generation\n\n${plotLinks}\n`;
 
-if (quick) {
-  writeFileSync(path.join(outDir, 'RESULTS.md'), `# Quick experiments\n\n${body}`);
-  console.log(`wrote ${path.join(outDir, 'RESULTS.md')} and ${path.join(outDir, 'plots')}/`);
+if (tableFile !== 'EXPERIMENTS.md') {
+  writeFileSync(tableFile, `# ${quick ? 'Quick experiments' : 'Experiments'}\n\n${body}`);
+  console.log(`wrote ${tableFile} and ${path.join(outDir, 'plots')}/`);
 } else {
   const doc = readFileSync('EXPERIMENTS.md', 'utf8');
   const begin = '<!-- results:begin -->';
