@@ -103,7 +103,7 @@ for (const character of opts.characters) {
 
 const machine = `${os.cpus()[0]?.model.trim() ?? 'unknown CPU'}, ${os.availableParallelism()} cores, Node ${process.version}`;
 const header = [
-  `Made by \`npm run experiments${quick ? ' -- --quick' : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}; ${machine}; ` +
+  `Made by \`npm run experiments${process.argv.length > 2 ? ` -- ${process.argv.slice(2).join(' ')}` : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}; ${machine}; ` +
     `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings.`,
   '',
   `Success = the best individual of the run travels ≥ 3 m along the target in a 10 s episode, never enters a penalty state, touches down rhythmically ` +
