@@ -39,7 +39,8 @@ export const VARIANTS: readonly Variant[] = [
   {
     id: 'random-init',
     label: 'random initialisation',
-    change: set({ init: 'random' }),
+    // Eligibility off: most random CPGs do not oscillate, and the test would reject them all.
+    change: set({ init: 'random', eligibility: false }),
     paper: { monoped: 'no locomotion', biped: '', quadruped: 'unable to move (run 4)' },
   },
   {
