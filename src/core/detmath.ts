@@ -232,7 +232,7 @@ export function atan(x: number): number {
 }
 
 const PI = 3.1415926535897931160e0;
-const PI_LO = 1.2246467991473531772e-16;
+const PI_LO = 1.2246467991473532e-16; // fdlibm's pi_lo, 1.2246467991473531772e-16, written as the double it rounds to
 
 /** The angle of (x, y), in (−π, π]. */
 export function atan2(y: number, x: number): number {
