@@ -13,7 +13,8 @@ const EMBED_PORT = PORT + 1;
 
 export default defineConfig({
   testDir: 'tests/e2e',
-  timeout: 60_000,
+  // Software WebGL on 2 shared cores: a page that evolves, replays and renders two views can take a minute.
+  timeout: 120_000,
   expect: { timeout: 20_000 },
   fullyParallel: true,
   forbidOnly: !!process.env.CI,

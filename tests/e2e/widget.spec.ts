@@ -183,12 +183,14 @@ test.describe('the embeddable player', () => {
     await expect.poll(async () => (await view()).neurons).not.toBe('');
     const a = await view();
     await expect.poll(async () => (await view()).neurons).not.toBe(a.neurons);
+    // The replay restarts after each episode, when d is 0 again: wait for a moment inside one.
+    const liveD = async () => (JSON.parse((await view()).terms || '{}') as { d?: number }).d ?? 0;
+    await expect.poll(liveD).toBeGreaterThan(0);
     const b = await view();
     expect(b.frames).toBeGreaterThan(a.frames);
     expect(JSON.parse(b.neurons)).toHaveLength(3);
     const terms = JSON.parse(b.terms) as { d: number; e: number; p: number; steps: number };
     expect(Object.keys(terms)).toEqual(['d', 'e', 'p', 'steps']);
-    expect(terms.d).toBeGreaterThan(0);
     expect(b.text).toMatch(/^d \d+\.\d\d s · e \d+\.\d · p \d+\.\d\d s · steps \d+ · t \d+\.\d\d s$/);
     expect(errors).toEqual([]);
   });
