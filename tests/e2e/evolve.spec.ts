@@ -136,3 +136,15 @@ test('a worker that cannot load MuJoCo: the run stops and says why', async ({ pa
   await expect(page.getByRole('alert')).toContainText('A worker could not load MuJoCo');
   await expect(page.locator('#status')).not.toHaveAttribute('data-phase', 'running');
 });
+
+test('a worker that cannot load MuJoCo beside ones that can: the run goes on', async ({ page }) => {
+  let requests = 0;
+  // The page's own MuJoCo loads; after it, every other worker's load fails, replacements included.
+  await page.route('**/*.wasm', (route) => (++requests === 1 || requests % 2 === 0 ? route.continue() : route.fulfill({ status: 404, body: 'not here' })));
+  await openApp(page, './?population=4&seconds=1&workers=2');
+  await page.getByRole('button', { name: 'Start', exact: true }).click();
+  await expect.poll(async () => Number(await page.locator('#status').getAttribute('data-generation')), { timeout: 90_000 }).toBeGreaterThanOrEqual(2);
+  await expect(page.locator('#error')).not.toContainText('so the run stopped');
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'running');
+  expect(requests).toBeGreaterThan(2); // a worker did fail to load
+});
