@@ -9,12 +9,10 @@
  */
 import type { EpisodeRunner } from '../sim/episode.ts';
 import type { Sim } from '../sim/sim.ts';
-import { geomTypes, shapeGeometry } from '../render/geometry.ts';
+import { geomTypes, isVisibleGeom, readGeoms, shapeGeometry } from '../render/geometry.ts';
 
 /** Frames per second the writers aim at by default: the usual rate of animation software. */
 export const DEFAULT_MOTION_FPS = 60;
-/** MuJoCo's viewers hide geom groups 3 and above; so do the scene and the export. */
-const FIRST_HIDDEN_GROUP = 3;
 
 export type JointKind = 'free' | 'ball' | 'slide' | 'hinge';
 
@@ -108,17 +106,12 @@ export function describeModel(sim: Sim, character: string): MotionModel {
   }
 
   const types = geomTypes(mj);
-  const type = model.geom_type as Int32Array;
-  const size = model.geom_size as Float64Array;
-  const pos = model.geom_pos as Float64Array;
-  const quat = model.geom_quat as Float64Array;
-  const bodyId = model.geom_bodyid as Int32Array;
-  const group = model.geom_group as Int32Array;
-  const rgba = geomColours(sim);
+  const read = readGeoms(model);
+  const { type, size, pos, quat, bodyId, rgba } = read;
   const geoms: MotionGeom[] = [];
-  for (let g = 0; g < model.ngeom; g++) {
+  for (let g = 0; g < read.count; g++) {
+    if (bodyId[g] === 0 || !isVisibleGeom(read, g)) continue;
     const colour = quad(rgba, g);
-    if (bodyId[g] === 0 || group[g] >= FIRST_HIDDEN_GROUP || colour[3] === 0) continue;
     const shape = shapeGeometry(types, type[g], triple(size, g));
     if (!shape) continue; // meshes, height fields: the characters have none
     const index = shape.getIndex();
@@ -158,16 +151,6 @@ export function recordMotion(runner: EpisodeRunner, genome: ArrayLike<number>, f
 }
 
 /** Per-geom rgba, the material's where a geom has one (as MuJoCo draws it). */
-function geomColours(sim: Sim): Float32Array {
-  const { model } = sim;
-  const rgba = Float32Array.from(model.geom_rgba as Float32Array);
-  if (model.nmat === 0) return rgba;
-  const matId = model.geom_matid as Int32Array;
-  const matRgba = model.mat_rgba as Float32Array;
-  for (let g = 0; g < model.ngeom; g++) if (matId[g] >= 0) rgba.set(matRgba.subarray(4 * matId[g], 4 * matId[g] + 4), 4 * g);
-  return rgba;
-}
-
 function triple(a: ArrayLike<number>, i: number): [number, number, number] {
   return [a[3 * i], a[3 * i + 1], a[3 * i + 2]];
 }

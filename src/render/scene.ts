@@ -9,13 +9,11 @@
  */
 import * as THREE from 'three';
 import type { MjModel, Mujoco } from '../../wasm/mujoco.ts';
-import { geomTypes, shapeGeometry, type GeomTypes } from './geometry.ts';
+import { geomTypes, isVisibleGeom, readGeoms, shapeGeometry, type GeomTypes } from './geometry.ts';
 
 /** Ground grid: cell size and how far it reaches (m). */
 const GRID_CELL = 0.5;
 const GRID_HALF_EXTENT = 10;
-/** MuJoCo's viewers hide geom groups 3 and above by default; so do we. */
-const FIRST_HIDDEN_GROUP = 3;
 /** Half-width (m) of the square the sun's shadow camera covers around its target. */
 const SHADOW_HALF_EXTENT = 4;
 /** The sun's place relative to the point it shines at: high, to the front-left. */
@@ -141,17 +139,12 @@ export class CharacterScene {
 
   private addGeoms(types: GeomTypes, model: MjModel): void {
     // Model arrays are live views into the WebAssembly heap: read them here, keep nothing.
-    const type = model.geom_type as Int32Array;
-    const size = model.geom_size as Float64Array;
-    const pos = model.geom_pos as Float64Array;
-    const quat = model.geom_quat as Float64Array;
-    const bodyId = model.geom_bodyid as Int32Array;
-    const group = model.geom_group as Int32Array;
-    const rgba = this.geomColours(model);
+    const geoms = readGeoms(model);
+    const { type, size, pos, quat, bodyId, rgba } = geoms;
 
-    for (let i = 0; i < model.ngeom; i++) {
+    for (let i = 0; i < geoms.count; i++) {
+      if (!isVisibleGeom(geoms, i)) continue;
       const alpha = rgba[4 * i + 3];
-      if (group[i] >= FIRST_HIDDEN_GROUP || alpha === 0) continue;
       const s: [number, number, number] = [size[3 * i], size[3 * i + 1], size[3 * i + 2]];
       const made = shapeGeometry(types, type[i], s);
       const geometry = made && this.own(made);
@@ -185,18 +178,6 @@ export class CharacterScene {
   }
 
   /** Per-geom rgba, taking the material's colour where a geom has one (as MuJoCo does). */
-  private geomColours(model: MjModel): Float32Array {
-    const rgba = Float32Array.from(model.geom_rgba as Float32Array);
-    if (model.nmat === 0) return rgba;
-    const matId = model.geom_matid as Int32Array;
-    const matRgba = model.mat_rgba as Float32Array;
-    for (let i = 0; i < model.ngeom; i++) {
-      const m = matId[i];
-      if (m >= 0) rgba.set(matRgba.subarray(4 * m, 4 * m + 4), 4 * i);
-    }
-    return rgba;
-  }
-
   /**
    * Grid lines on a plane, a millimetre above it so they do not flicker against it. Each line
    * is cut into cell-long segments: SwiftShader (headless Chromium) drops a whole line that
