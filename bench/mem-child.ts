@@ -14,7 +14,7 @@ import type { MemoryReport, MemoryRequest } from './mem-worker.ts';
 
 const request = JSON.parse(readFileSync(0, 'utf8')) as MemoryRequest & { workers?: number };
 const rssBefore = process.memoryUsage.rss();
-const workers = Array.from({ length: request.workers ?? 1 }, () => new Worker(new URL('./mem-worker-entry.mjs', import.meta.url), { workerData: request }));
+const workers = Array.from({ length: request.workers ?? 1 }, () => new Worker(new URL('./ts-worker-entry.mjs', import.meta.url), { workerData: { ...request, module: new URL('./mem-worker.ts', import.meta.url).href } }));
 const reports = await Promise.all(
   workers.map(
     (worker) =>

@@ -16,6 +16,7 @@ import { writeSection } from './results.ts';
 import { fmt, fmtSummary, fmtTarget, meets } from './stats.ts';
 import { renderTable, type Table } from './table.ts';
 import type { MemoryReport } from './mem-worker.ts';
+import { measureCeiling, type CeilingRow } from './ceiling.ts';
 import { generationSettings, measureWorkers, type WorkerRow } from './workers.ts';
 
 const DEFAULT_OUT = new URL('./results.json', import.meta.url).pathname;
@@ -47,16 +48,20 @@ async function main(): Promise<void> {
     memory.set(workload.character, measureMemory(workload));
   }
   const scaling = new Map<string, WorkerRow[]>();
+  const ceiling = new Map<string, CeilingRow[]>();
   if (config.scaling) {
-    for (const id of config.characters) {
+    for (const { workload } of node) {
+      const id = workload.character;
       const spec = getCharacter(id);
+      log(`${id}: machine ceiling, ${config.workers.join(', ')} threads of bare stepping at once`);
+      ceiling.set(id, await measureCeiling(workload, config.workers, { warmupSeconds: config.warmupSeconds, seconds: config.quick ? 0.2 : 4 }));
       scaling.set(id, await measureWorkers(spec, generationSettings(spec, config.seconds, config.population), config.workers, config.generations, config.quick ? 1 : 40, log));
     }
   }
   m.loadAverageEnd = os.loadavg().map((x) => Math.round(x * 100) / 100);
 
   const targets = targetChecks(config, node, native, scaling);
-  const tables = [steppingTable(config, node, native), episodeTable(config, node, native), ...(config.scaling ? [scalingTable(config, scaling)] : []), memoryTable(node, memory)];
+  const tables = [steppingTable(config, node, native), episodeTable(config, node, native), ...(config.scaling ? [scalingTable(config, scaling, ceiling)] : []), memoryTable(node, memory)];
   for (const t of tables) console.log(`${renderTable(t)}\n`);
   console.log(`load average at end ${m.loadAverageEnd.join(' ')} (${m.availableParallelism} cores): a load near or above the core count means other jobs shared the machine and the figures are noisy.`);
 
@@ -74,6 +79,7 @@ async function main(): Promise<void> {
           native: native.ok ? native.characters[measure.character] : null,
           memory: memory.get(measure.character) ?? null,
           workers: scaling.get(measure.character) ?? [],
+          ceiling: ceiling.get(measure.character) ?? [],
         },
       ]),
     ),
@@ -135,25 +141,27 @@ function episodeTable(config: BenchConfig, node: NodeCharacter[], native: Native
   };
 }
 
-function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>): Table {
+function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ceiling: Map<string, CeilingRow[]>): Table {
   const rows: string[][] = [];
   for (const [id, list] of scaling) {
     for (const w of list) {
+      const c = ceiling.get(id)?.find((r) => r.threads === w.workers);
       let target = '';
       if (w.workers === 2 && list[0]?.workers === 1) target = `speedup ${fmtTarget(w.speedup, '≥', TARGETS.twoWorkerSpeedup)}`;
       if (id === 'biped' && w.workers === 2) {
         const applies = w.population === 100 && w.seconds === 10;
         target += `${target ? '; ' : ''}s/gen ${applies ? fmtTarget(w.secondsPerGeneration.median, '≤', TARGETS.bipedGenerationSeconds) : `n/a (μ=${w.population}, ${w.seconds} s)`}`;
       }
-      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.population), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
+      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.population), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, c ? fmt(c.speedup) : '–', c ? fmt(w.speedup / c.speedup) : '–', `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
     }
   }
   return {
     title: `Generations on NodeWorkerPool: ask + evaluate + tell, ${config.seconds} s episodes, median of ${config.generations} generations after a warm-up and generation 0`,
-    header: ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'worker WASM / JS heap', 'target'],
+    header: ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target'],
     rows,
     notes: [
       'Every worker count runs the same seed, so the same genomes; speedup = evals/s ÷ that of 1 worker, efficiency = speedup ÷ workers.',
+      `machine ceiling: as many threads stepping the model bare at once, for ${config.quick ? 0.2 : 4} s, ÷ one thread (no evogait code, no pool): what the cores themselves give.`,
       'worker WASM / JS heap: the largest over the pool\'s workers after the run (NodeWorkerPool.memory(), after a full GC).',
     ],
   };

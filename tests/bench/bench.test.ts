@@ -58,9 +58,9 @@ describe('npm run bench --quick', () => {
     const episodes = table(s, ['character', 'episodes/s (default)', 'steps/s (default)', 'steps/ep', 'full-length steps/s', 'replay steps/s', 'full ÷ bare', 'overhead µs/step', 'per core ÷ native']);
     expectRows(episodes, 9);
     for (const r of episodes) expect(r[6]).toMatch(/[✓✗] \(≥ 0\.95\) \[.+–.+\]$/);
-    const workers = table(s, ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'worker WASM / JS heap', 'target']);
+    const workers = table(s, ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target']);
     const counts = new Set(workers.map((r) => r[1]));
-    expectRows(workers, 10, counts.size);
+    expectRows(workers, 12, counts.size);
     const memory = table(s, ['character', 'WASM heap', 'V8 heap (peak)', 'V8 external', 'RSS, 1st worker', 'RSS, 2nd worker']);
     expectRows(memory, 6);
     for (const r of memory) for (const cell of r.slice(1)) expect(cell).toMatch(/MiB$/);
@@ -110,6 +110,8 @@ describe('npm run bench --quick', () => {
         for (const key of ['population', 'seconds', 'generations', 'evaluationsPerSecond', 'stepsPerGeneration', 'speedup', 'efficiency', 'workerWasmHeapBytes', 'workerJsHeapUsedBytes']) expect(w[key]).toBeGreaterThan(0);
         expect(w.secondsPerGeneration.n).toBe(node.config.generations);
       }
+      expect(c.ceiling.map((r: { threads: number }) => r.threads)).toEqual(node.config.workers);
+      for (const r of c.ceiling) for (const key of ['stepsPerSecond', 'speedup']) expect(r[key]).toBeGreaterThan(0);
     }
     const measures = new Set(node.targets.map((t: { measure: string }) => t.measure));
     expect(measures.has('full-episode throughput ÷ bare stepping')).toBe(true);
