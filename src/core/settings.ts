@@ -44,6 +44,11 @@ export interface EvolutionSettings {
    * fitness is their mean (robust gaits). Replays and shared links show the nominal episode.
    */
   trials: number;
+  /**
+   * The disturbed trials count from this generation on (0 = from the start): a curriculum, so
+   * that a gait is found from the nominal start first and made robust afterwards.
+   */
+  trialsFrom: number;
   /** A helping hand: an upward force on the head, this fraction of the body weight at generation 0 … */
   assist: number;
   /** … fading linearly to none at this generation. */
@@ -78,6 +83,7 @@ export const DEFAULT_SETTINGS: Settings = {
     maxGenerations: 100,
     stallWindow: 20,
     trials: 1,
+    trialsFrom: 0,
     assist: 0,
     assistGenerations: 20,
   },
@@ -150,6 +156,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   assist: { kind: 'number', section: 'evolution', key: 'assist', min: 0, max: 1, since: 2, help: 'upward force on the head at generation 0, a fraction of the body weight, fading out (0 = none)' },
   'assist-generations': { kind: 'number', section: 'evolution', key: 'assistGenerations', min: 1, max: 10000, integer: true, since: 2, help: 'generation at which the assist has faded to none' },
   trials: { kind: 'number', section: 'evolution', key: 'trials', min: 1, max: 10, integer: true, since: 2, help: 'episodes per evaluation, from the nominal and disturbed starts (fitness = their mean)' },
+  'trials-from': { kind: 'number', section: 'evolution', key: 'trialsFrom', min: 0, max: 1000000, integer: true, since: 2, help: 'generation from which the disturbed trials count (0 = from the start)' },
 };
 
 export type Result<T> = { ok: true; value: T } | { ok: false; error: string };

@@ -85,6 +85,15 @@ export function assistAt(settings: Settings, g: number): number {
   return assist > 0 ? assist * Math.max(0, 1 - g / assistGenerations) : 0;
 }
 
+/**
+ * The settings generation `g` is evaluated under: the disturbed trials only from `trialsFrom`
+ * on (before, the nominal episode alone).
+ */
+export function evaluationSettingsAt(settings: Settings, g: number): Settings {
+  const e = settings.evolution;
+  return e.trials > 1 && g < e.trialsFrom ? { ...settings, evolution: { ...e, trials: 1 } } : settings;
+}
+
 /** The initial population: oscillating center-crossing CPGs, or uniform random genes. */
 export function initialPopulation(settings: Settings, shape: NetworkShape, config: EsConfig): Float32Array[] {
   const rng = createRng(settings.seed).fork('init');
@@ -122,7 +131,7 @@ export class EvolutionRun {
   static async start(settings: Settings, spec: CharacterSpec, evaluator: Evaluator): Promise<EvolutionRun> {
     const run = new EvolutionRun(settings, spec, evaluator);
     const population = initialPopulation(settings, run.shape, run.config);
-    const results = await run.evaluate(population, assistAt(settings, 0));
+    const results = await run.evaluate(population, 0);
     run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork('es'));
     run.best = bestOf(population, results) ?? { genome: population[0], fitness: NaN, terms: results[0].terms };
     run.history.push({ generation: 0, best: run.state.bestFitness, mean: meanOf(results), sigma: run.state.stepSize });
@@ -152,16 +161,17 @@ export class EvolutionRun {
 
   /** Runs one generation: ask, evaluate, tell. */
   async next(): Promise<Progress> {
-    const assist = assistAt(this.settings, this.state.generation + 1);
-    if (assist !== assistAt(this.settings, this.state.generation)) {
-      // The assist faded: the parents' scores were earned with more help than their children get.
+    const g = this.state.generation + 1;
+    if (assistAt(this.settings, g) !== assistAt(this.settings, g - 1) || evaluationSettingsAt(this.settings, g).evolution.trials !== evaluationSettingsAt(this.settings, g - 1).evolution.trials) {
+      // The test changed (the assist faded, or the disturbed trials began): the parents' scores
+      // were earned under easier conditions than their children meet.
       const parents = this.state.population;
-      const rescored = await this.evaluate(parents, assist);
+      const rescored = await this.evaluate(parents, g);
       this.state = rescoreParents(this.state, rescored.map((r) => r.fitness));
       this.best = bestOf(parents, rescored) ?? this.best;
     }
     const asked = ask(this.config, this.state);
-    const results = await this.evaluate(asked.offspring, assist);
+    const results = await this.evaluate(asked.offspring, g);
     const told = tell(this.config, asked.state, asked.offspring, asked.parentIndex, results.map((r) => r.fitness));
     this.state = told.state;
     const challenger = bestOf(asked.offspring, results);
@@ -180,9 +190,10 @@ export class EvolutionRun {
     return { settings, shape, history, best, stopReasons, stats: { ...this.stats }, state };
   }
 
-  private async evaluate(genomes: Float32Array[], assist: number): Promise<Evaluation[]> {
+  /** Evaluates `genomes` under the conditions of generation `g`. */
+  private async evaluate(genomes: Float32Array[], g: number): Promise<Evaluation[]> {
     const started = performance.now();
-    const results = await this.evaluator.evaluate(this.settings, genomes.map((genome, id) => ({ id, genome })), assist);
+    const results = await this.evaluator.evaluate(evaluationSettingsAt(this.settings, g), genomes.map((genome, id) => ({ id, genome })), assistAt(this.settings, g));
     this.stats.evaluations += results.length;
     for (const r of results) this.stats.physicsSteps += r.terms.physicsSteps;
     this.stats.wallSeconds += (performance.now() - started) / 1000;

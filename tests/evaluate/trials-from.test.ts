@@ -1,0 +1,51 @@
+import { afterAll, describe, expect, it } from 'vitest';
+import { createCharacterSim, nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
+import { getCharacter } from '../../src/characters/registry.ts';
+import { evaluationSettingsAt, evolve } from '../../src/evaluate/evolution.ts';
+import { InlineEvaluator } from '../../src/evaluate/inline.ts';
+import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
+import { EpisodeRunner } from '../../src/sim/episode.ts';
+import type { Sim } from '../../src/sim/sim.ts';
+import { loadMujoco } from '../../wasm/mujoco.ts';
+import { testSettings } from '../fixtures/settings.ts';
+
+const sims: Sim[] = [];
+afterAll(() => sims.forEach((s) => s.dispose()));
+
+function curriculum() {
+  const s = testSettings('monoped', { seed: 5, population: 6, generations: 3, seconds: 1 });
+  s.evolution.trials = 2;
+  s.evolution.trialsFrom = 2;
+  return s;
+}
+
+describe('disturbed trials from a later generation', () => {
+  it('evaluates the nominal episode alone before trialsFrom, every trial from then on', () => {
+    const s = curriculum();
+    expect([0, 1, 2, 3].map((g) => evaluationSettingsAt(s, g).evolution.trials)).toEqual([1, 1, 2, 2]);
+    expect(evaluationSettingsAt(s, 0).fitness).toBe(s.fitness);
+    s.evolution.trialsFrom = 0;
+    expect(evaluationSettingsAt(s, 0)).toBe(s);
+  });
+
+  it('rescores the parents once the trials begin; the best is scored over every trial, alike with workers', async () => {
+    const mj = await loadMujoco();
+    const spec = getCharacter('monoped');
+    const inline = new InlineEvaluator(mj, nodeCharacterSource);
+    const a = await evolve(curriculum(), spec, inline);
+    await inline.close();
+    const pool = new NodeWorkerPool({ workers: 2 });
+    const b = await evolve(curriculum(), spec, pool);
+    await pool.close();
+    expect(b.best).toEqual(a.best);
+    expect(b.state).toEqual(a.state);
+    // 6 initial + 3 × 6 offspring + one rescoring of the 6 parents, at generation 2.
+    expect(a.stats.evaluations).toBe(6 + 3 * 6 + 6);
+
+    const sim = createCharacterSim(mj, spec);
+    sims.push(sim);
+    const runner = new EpisodeRunner(sim, spec, curriculum());
+    expect(runner.trialStarts).toHaveLength(1);
+    expect(runner.evaluate(a.best.genome).fitness).toBe(a.best.fitness);
+  }, 240_000);
+});
