@@ -83,8 +83,9 @@ export function initState(
 }
 
 /**
- * The parents scored anew (the fitness changed meaning: an assisting force faded), re-ranked.
- * The best so far restarts from them, since older scores were earned under other conditions.
+ * The parents scored anew (the fitness changed meaning: an assisting force faded, disturbed
+ * trials began), re-ranked. The best so far and its history (the stall test's) restart from
+ * them, since older scores were earned under other conditions.
  */
 export function rescoreParents(state: EsState, fitness: ArrayLike<number>): EsState {
   if (fitness.length !== state.population.length) {
@@ -101,7 +102,8 @@ export function rescoreParents(state: EsState, fitness: ArrayLike<number>): EsSt
     bestGenome: sorted[0] > -Infinity ? population[0] : null,
     bestFitness: sorted[0],
     generationsSinceImprovement: 0,
-    bestHistory: [...state.bestHistory.slice(0, -1), sorted[0]],
+    // The stall test compares windows of the best under one test only: the history restarts.
+    bestHistory: [sorted[0]],
     evaluations: state.evaluations + f.length,
   };
 }

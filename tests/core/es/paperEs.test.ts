@@ -9,6 +9,7 @@ import {
   paperEs,
   populationAround,
   randomPopulation,
+  rescoreParents,
   stop,
   tell,
   type EsState,
@@ -188,6 +189,21 @@ describe('paper ES', () => {
     const sphereConfig = makeEsConfig({ numDims: 10, populationSize: 20, stallWindow: 10 });
     const running = evolve(sphereConfig, startAt(sphereConfig, 1, sphere), sphere, 40);
     expect(stop(sphereConfig, running)).toEqual([]);
+  });
+
+  it('rescores parents: re-ranked, the best and the stall history restart from them', () => {
+    const config = makeEsConfig({ numDims: 3, populationSize: 6, stallWindow: 10, maxGenerations: 100 });
+    const stalled = evolve(config, startAt(config, 0, constant), constant, 30);
+    expect(stop(config, stalled).map((r) => r.reason)).toEqual(['stalled']);
+    const rescored = rescoreParents(stalled, [1, 5, 2, 5, 3, 0]);
+    expect(Array.from(rescored.fitness)).toEqual([5, 5, 3, 2, 1, 0]);
+    expect(rescored.population[0]).toBe(stalled.population[1]);
+    expect(rescored.bestFitness).toBe(5);
+    expect(rescored.bestHistory).toEqual([5]);
+    expect(rescored.evaluations).toBe(stalled.evaluations + 6);
+    // Not stalled again until two windows under the new test have passed.
+    expect(stop(config, rescored)).toEqual([]);
+    expect(() => rescoreParents(stalled, [1, 2])).toThrow(/need 6 fitness values/);
   });
 
   it('offers the same operations through the Strategy interface', () => {
