@@ -95,7 +95,7 @@ export function makeWorkload(sim: Sim, spec: CharacterSpec, opts: { seconds: num
       ctrl[i * nu + k] = lo + (hi - lo) * (0.5 + 0.45 * u);
     }
   }
-  const shape = characterShape(spec, settings.controller.neurons);
+  const shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
   const grng = createRng(opts.seed ?? 1).fork(`bench-genomes-${spec.id}`);
   const genomes = Array.from({ length: opts.genomes }, () => Array.from(centerCrossingGenome(shape, grng, { targetPeriod: settings.controller.cpgPeriod })));
   return { character: spec.id, settings, steps, nu, ctrl, genomes };

@@ -49,7 +49,7 @@ export async function measureWorkers(
   warmupEpisodes: number,
   onProgress?: (line: string) => void,
 ): Promise<WorkerRow[]> {
-  const shape = characterShape(spec, settings.controller.neurons);
+  const shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
   const rng = createRng(settings.seed).fork('bench-warmup');
   const warmGenomes = Array.from({ length: 8 }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod }));
   const warmSettings = cloneSettings(settings);

@@ -39,7 +39,7 @@ export function readGenomeSource(source: string): Result<{ settings: Settings; g
 
 export async function replay(settings: Settings, genome: Float32Array, record: boolean): Promise<{ result: EpisodeResult; trajectory?: Trajectory }> {
   const spec = getCharacter(settings.character);
-  const problem = checkGenome(characterShape(spec, settings.controller.neurons), genome);
+  const problem = checkGenome(characterShape(spec, settings.controller.neurons, settings.controller.reflexes), genome);
   if (problem) throw new Error(problem);
   const sim = createCharacterSim(await loadMujoco(), spec);
   try {

@@ -8,7 +8,8 @@
 import { CPG_SIZES, geneBounds, geneLayout, type NetworkShape } from './network.ts';
 import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, checkSetting, cloneSettings, getSetting, withSetting, type Result, type Settings } from './settings.ts';
 
-export const GENOME_URL_VERSION = 1;
+/** 2 added the episode settings whose schema entry has `since: 2` (links of version 1 still read). */
+export const GENOME_URL_VERSION = 2;
 /** Far above any of our genomes (a few hundred genes), far below what would hang a decoder. */
 export const MAX_FRAGMENT_LENGTH = 32_768;
 const MAX_GENES = 4096;
@@ -19,6 +20,11 @@ export interface SharedGenome {
   genome: Float32Array;
 }
 
+/** The episode settings a link of format `version` carries, in order (a newer setting: its default in older links). */
+function episodeSettingsOf(version: number): string[] {
+  return EPISODE_SETTING_NAMES.filter((name) => (SETTINGS_SCHEMA[name].since ?? 1) <= version);
+}
+
 /** `genome=…` for `location.hash` (without the `#`). */
 export function encodeGenomeFragment(settings: Settings, genome: Float32Array): string {
   const w = new ByteWriter();
@@ -27,7 +33,7 @@ export function encodeGenomeFragment(settings: Settings, genome: Float32Array): 
   if (name.length > 64) throw new Error('character id too long for a genome URL');
   w.u8(name.length);
   w.bytes(name);
-  for (const key of EPISODE_SETTING_NAMES) {
+  for (const key of episodeSettingsOf(GENOME_URL_VERSION)) {
     const spec = SETTINGS_SCHEMA[key];
     const value = getSetting(settings, key);
     if (spec.kind === 'choice') w.u8(spec.choices.findIndex((c) => c === value));
@@ -71,7 +77,7 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   const stored = new DataView(bytes.buffer, bytes.byteOffset + body.length, 4).getUint32(0, true);
   const r = new ByteReader(body);
   const version = r.u8();
-  if (version !== GENOME_URL_VERSION) return { ok: false, error: `the genome link has format version ${version}; this evogait reads version ${GENOME_URL_VERSION}` };
+  if (version < 1 || version > GENOME_URL_VERSION) return { ok: false, error: `the genome link has format version ${version}; this evogait reads versions 1 to ${GENOME_URL_VERSION}` };
   if (crc32(body) !== stored) return { ok: false, error: 'the genome link is damaged: its checksum does not match (truncated or altered?)' };
 
   const nameLength = r.u8();
@@ -83,7 +89,7 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   }
   let settings = cloneSettings(DEFAULT_SETTINGS);
   settings.character = character;
-  for (const key of EPISODE_SETTING_NAMES) {
+  for (const key of episodeSettingsOf(version)) {
     const spec = SETTINGS_SCHEMA[key];
     let value: unknown;
     if (spec.kind === 'choice') {

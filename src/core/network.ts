@@ -8,11 +8,15 @@
  *   out_m = tanh(Σ_i V_mi σ(y_i + θ_i) + b_m)
  *
  * integrated by forward Euler with the physics time step. With N = 0 ("reflexes only") the
- * inputs drive the outputs directly: out_m = tanh(Σ_k U_mk in_k + b_m).
+ * inputs drive the outputs directly: out_m = tanh(Σ_k U_mk in_k + b_m). With `reflexes`
+ * (N > 0, beyond the paper) the outputs also get the inputs directly, the union of the
+ * paper's two controllers: out_m = tanh(Σ_i V_mi σ(y_i + θ_i) + Σ_k R_mk in_k + b_m), so a
+ * sensor can act on a motor within one step (balance) while the CPG keeps the rhythm.
  *
  * Genes are the parameters in physical units except the time constants, kept as ln τ so that
  * one mutation step size suits every τ. Layout (N > 0): W (N×N, row i = into neuron i), θ (N),
- * ln τ (N), U (N×inputs), V (outputs×N), b (outputs). Layout (N = 0): U (outputs×inputs), b.
+ * ln τ (N), U (N×inputs), V (outputs×N), b (outputs), then R (outputs×inputs) with reflexes.
+ * Layout (N = 0): U (outputs×inputs), b.
  */
 
 import * as dm from './detmath.ts';
@@ -24,6 +28,8 @@ export interface NetworkShape {
   inputs: number;
   outputs: number;
   neurons: CpgSize;
+  /** Direct input → output weights beside the CPG (N > 0 only; N = 0 is reflexes alone). */
+  reflexes?: boolean;
 }
 
 /** Where each parameter group lives in the genome. */
@@ -34,6 +40,8 @@ export interface GeneLayout {
   inputWeights: GeneRange;
   outputWeights: GeneRange;
   outputBiases: GeneRange;
+  /** Empty unless `shape.reflexes` (and N > 0). */
+  reflexWeights: GeneRange;
   size: number;
 }
 export interface GeneRange {
@@ -41,7 +49,7 @@ export interface GeneRange {
   length: number;
 }
 
-export function geneLayout({ inputs, outputs, neurons: n }: NetworkShape): GeneLayout {
+export function geneLayout({ inputs, outputs, neurons: n, reflexes = false }: NetworkShape): GeneLayout {
   let offset = 0;
   const take = (length: number): GeneRange => {
     const range = { offset, length };
@@ -54,7 +62,8 @@ export function geneLayout({ inputs, outputs, neurons: n }: NetworkShape): GeneL
   const inputWeights = take(n > 0 ? n * inputs : outputs * inputs);
   const outputWeights = take(n * outputs);
   const outputBiases = take(outputs);
-  return { weights, biases, logTau, inputWeights, outputWeights, outputBiases, size: offset };
+  const reflexWeights = take(reflexes && n > 0 ? outputs * inputs : 0);
+  return { weights, biases, logTau, inputWeights, outputWeights, outputBiases, reflexWeights, size: offset };
 }
 
 export function parameterCount(shape: NetworkShape): number {
@@ -90,6 +99,7 @@ export function geneBounds(shape: NetworkShape): { lower: Float32Array; upper: F
   fill(layout.inputWeights, -L.inputWeight.bound, L.inputWeight.bound, L.inputWeight.scale);
   fill(layout.outputWeights, -L.outputWeight.bound, L.outputWeight.bound, L.outputWeight.scale);
   fill(layout.outputBiases, -L.outputBias.bound, L.outputBias.bound, L.outputBias.scale);
+  fill(layout.reflexWeights, -L.inputWeight.bound, L.inputWeight.bound, L.inputWeight.scale);
   return { lower, upper, scales };
 }
 
@@ -111,13 +121,15 @@ export class Network {
   private readonly u: Float64Array;
   private readonly v: Float64Array;
   private readonly b: Float64Array;
+  /** Reflex weights (outputs×inputs); empty without reflexes. */
+  private readonly r: Float64Array;
   private readonly y: Float64Array;
   private readonly drive: Float64Array;
 
   constructor(shape: NetworkShape, genome: ArrayLike<number>) {
     const layout = geneLayout(shape);
     if (genome.length !== layout.size) {
-      throw new Error(`genome has ${genome.length} genes; a network with ${shape.inputs} inputs, ${shape.neurons} CPG neurons and ${shape.outputs} outputs needs ${layout.size}`);
+      throw new Error(`genome has ${genome.length} genes; a network with ${shape.inputs} inputs, ${shape.neurons} CPG neurons${layout.reflexWeights.length ? ', reflexes' : ''} and ${shape.outputs} outputs needs ${layout.size}`);
     }
     this.shape = shape;
     const slice = (r: GeneRange) => Float64Array.from({ length: r.length }, (_, i) => genome[r.offset + i]);
@@ -127,6 +139,7 @@ export class Network {
     this.u = slice(layout.inputWeights);
     this.v = slice(layout.outputWeights);
     this.b = slice(layout.outputBiases);
+    this.r = slice(layout.reflexWeights);
     this.y = new Float64Array(shape.neurons);
     this.drive = new Float64Array(shape.neurons);
     this.neuronOutputs = new Float64Array(shape.neurons);
@@ -147,7 +160,7 @@ export class Network {
   /** Advances the CPG by `dt` seconds under `inputs` and recomputes the outputs. */
   step(inputs: ArrayLike<number>, dt: number): Float64Array {
     const { inputs: nIn, outputs: nOut, neurons: n } = this.shape;
-    const { w, u, v, b, y, drive, neuronOutputs: s, outputs } = this;
+    const { w, u, v, b, r, y, drive, neuronOutputs: s, outputs } = this;
     if (n === 0) {
       for (let m = 0; m < nOut; m++) {
         let a = b[m];
@@ -164,9 +177,11 @@ export class Network {
     }
     for (let i = 0; i < n; i++) y[i] += dt * this.invTau[i] * drive[i];
     this.refreshNeuronOutputs();
+    const reflexes = r.length > 0;
     for (let m = 0; m < nOut; m++) {
       let a = b[m];
       for (let i = 0; i < n; i++) a += v[m * n + i] * s[i];
+      if (reflexes) for (let k = 0; k < nIn; k++) a += r[m * nIn + k] * inputs[k];
       outputs[m] = tanh(a);
     }
     return outputs;

@@ -23,6 +23,8 @@ export interface ControllerSettings {
   cpgPeriod: number;
   /** Skip the physics for genomes whose CPG does not oscillate (paper §5). */
   eligibility: boolean;
+  /** Direct input → output weights beside the CPG (network.ts), so sensors can act within a step. */
+  reflexes: boolean;
 }
 
 export interface EvolutionSettings {
@@ -67,7 +69,7 @@ export interface Settings {
 export const DEFAULT_SETTINGS: Settings = {
   character: 'monoped',
   seed: 1,
-  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true },
+  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true, reflexes: false },
   episode: { seconds: 10, fallGrace: 0.5 },
   fitness: { ...DEFAULT_FITNESS },
   evolution: {
@@ -115,6 +117,7 @@ interface ChoiceSpec {
 }
 interface FlagSpec {
   kind: 'flag';
+  since?: number;
   section: Section;
   key: string;
   episode?: boolean;
@@ -129,6 +132,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   init: { kind: 'choice', section: 'controller', key: 'init', choices: ['center-crossing', 'random'], help: 'initial genomes' },
   'cpg-period': { kind: 'number', section: 'controller', key: 'cpgPeriod', min: 0.1, max: 4, help: 'period of the initial CPGs (s)' },
   eligibility: { kind: 'flag', section: 'controller', key: 'eligibility', episode: true, help: 'skip genomes whose CPG does not oscillate' },
+  reflexes: { kind: 'flag', section: 'controller', key: 'reflexes', episode: true, since: 2, help: 'direct sensor → motor weights beside the CPG (beyond the paper)' },
   seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },
   'fall-grace': { kind: 'number', section: 'episode', key: 'fallGrace', min: 0, max: 10, episode: true, help: 'time an episode goes on after a fall (s)' },
   command: { kind: 'choice', section: 'fitness', key: 'command', choices: COMMANDS, episode: true, help: 'what the target does' },
@@ -237,7 +241,7 @@ export function validateSettings(input: unknown, knownCharacters?: readonly stri
   }
   for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
     const value = sectionOf(raw as unknown as Settings, spec.section)[spec.key];
-    if (value === undefined && spec.kind !== 'flag' && spec.since !== undefined) continue; // older file: the default stays
+    if (value === undefined && spec.since !== undefined) continue; // older file: the default stays
     if (value === undefined) return { ok: false, error: `setting ${name} is missing` };
     const checked = checkSetting(name, value);
     if (!checked.ok) return checked;

@@ -123,7 +123,7 @@ export class EvolutionRun {
     private readonly evaluator: Evaluator,
   ) {
     if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
-    this.shape = characterShape(spec, settings.controller.neurons);
+    this.shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
     this.config = esConfigFor(settings, spec, this.shape);
   }
 

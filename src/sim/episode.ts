@@ -59,7 +59,7 @@ export class EpisodeRunner {
     readonly settings: Settings,
   ) {
     this.map = mapSensors(sim, spec);
-    this.shape = characterShape(spec, settings.controller.neurons);
+    this.shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
     // Not the assessment's series: a gait is tested on starts it was not trained on.
     const rng = createRng(TRIAL_SEED).fork('training');
     this.trialStarts = Array.from({ length: settings.evolution.trials - 1 }, (_, i) => perturbedStart(this.map, rng.fork(i)));

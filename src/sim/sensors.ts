@@ -111,9 +111,9 @@ export function inputNames(spec: CharacterSpec): string[] {
   ];
 }
 
-/** The controller's shape for a character and a CPG size. */
-export function characterShape(spec: CharacterSpec, neurons: CpgSize): NetworkShape {
-  return { inputs: inputNames(spec).length, outputs: spec.actuators.length, neurons };
+/** The controller's shape for a character, a CPG size and whether it has reflexes beside the CPG. */
+export function characterShape(spec: CharacterSpec, neurons: CpgSize, reflexes = false): NetworkShape {
+  return { inputs: inputNames(spec).length, outputs: spec.actuators.length, neurons, ...(reflexes && neurons > 0 ? { reflexes: true } : {}) };
 }
 
 /** Fills `inputs` and `footForces` (fractions of body weight) from the current state. */

@@ -252,7 +252,7 @@ async function main(): Promise<void> {
   buttons.evolveHere.addEventListener('click', () => {
     const { shared, settings } = store.get();
     if (!shared) return;
-    const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons), shared.genome);
+    const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons, settings.controller.reflexes), shared.genome);
     if (problem) store.set({ error: `Cannot evolve from the link's genome with these settings: ${problem}` });
     else session.evolveFrom(shared.genome);
   });

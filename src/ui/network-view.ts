@@ -221,6 +221,9 @@ function drawDiagram(ctx: CanvasRenderingContext2D, f: NetworkFrame, x0: number,
   } else {
     for (let i = 0; i < n; i++) for (let k = 0; k < nIn; k++) edge(inputsAt[k], neuronsAt[i], g[layout.inputWeights.offset + i * nIn + k], GENE_LIMITS.inputWeight.bound);
     for (let m = 0; m < nOut; m++) for (let i = 0; i < n; i++) edge(neuronsAt[i], outputsAt[m], g[layout.outputWeights.offset + m * n + i], GENE_LIMITS.outputWeight.bound);
+    // Reflexes beside the CPG: straight input → output lines, under the CPG's.
+    const r = layout.reflexWeights;
+    if (r.length) for (let m = 0; m < nOut; m++) for (let k = 0; k < nIn; k++) edge(inputsAt[k], outputsAt[m], g[r.offset + m * nIn + k], GENE_LIMITS.inputWeight.bound);
     // Recurrent weights W[i][j] (j → i): arcs bulging to the right of the neuron column; self-weights as loops.
     for (let i = 0; i < n; i++) {
       for (let j = 0; j < n; j++) {

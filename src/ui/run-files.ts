@@ -35,7 +35,7 @@ export function readRunFile(text: string): Result<LoadedRun> {
   const file = parsed.value;
   const settings = file.settings;
   const spec = getCharacter(settings.character);
-  const shape = characterShape(spec, settings.controller.neurons);
+  const shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
   const problem = checkGenome(shape, file.best.genome);
   if (problem) return { ok: false, error: `its best genome does not fit the ${settings.character}: ${problem}` };
   const best: Best = { genome: Float32Array.from(file.best.genome), fitness: file.best.fitness, terms: file.best.terms };

@@ -13,7 +13,7 @@ import type { Evaluator } from '../evaluate/types.ts';
 import { characterShape } from '../sim/sensors.ts';
 
 export async function runAround(center: Float32Array, settings: Settings, spec: CharacterSpec, evaluator: Evaluator): Promise<EvolutionRun> {
-  const shape = characterShape(spec, settings.controller.neurons);
+  const shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
   const config = esConfigFor(settings, spec, shape);
   const { lower, upper, scales } = geneBounds(shape);
   const spread = Float64Array.from(scales, (s) => s * config.initialStepSize);

@@ -21,7 +21,7 @@ export function readLink(hash: string): Result<SharedGenome> {
   const decoded = decodeGenomeFragment(hash, characterIds);
   if (!decoded.ok) return decoded;
   const { settings, genome } = decoded.value;
-  const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons), genome);
+  const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons, settings.controller.reflexes), genome);
   return problem ? { ok: false, error: `the genome link does not fit its character: ${problem}` } : decoded;
 }
 

@@ -65,7 +65,7 @@ export function readPlayerAttributes(get: (name: string) => string | null): Resu
     const decoded = decodeGenomeFragment(hash, characterIds);
     if (!decoded.ok) return { ok: false, error: `genome: ${decoded.error}` };
     const { settings, genome } = decoded.value;
-    const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons), genome);
+    const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons, settings.controller.reflexes), genome);
     if (problem) return { ok: false, error: `genome: it does not fit its character: ${problem}` };
     if (character && character !== settings.character) {
       return { ok: false, error: `the genome is for the ${settings.character}, but character says ${character}` };

@@ -21,6 +21,21 @@ describe('genome URL', () => {
     expect(r.value.settings.episode).toEqual(settings.episode);
   });
 
+  it('carries the reflexes flag (format 2), and still reads a link of format 1', () => {
+    const withReflexes = { ...cloneSettings(settings), controller: { ...settings.controller, reflexes: true } };
+    const r = decodeGenomeFragment(encodeGenomeFragment(withReflexes, genome), known);
+    if (!r.ok) throw new Error(r.error);
+    expect(r.value.settings.controller.reflexes).toBe(true);
+    // Written by the format-1 encoder (before the reflexes setting): monoped, η 0.037, genes 0.5, −1.25, 3.
+    const v1 = 'genome=AQdtb25vcGVkAgEAAAAAAAAkQAAAAAAAAOA_AAAAAAAAAOA_MzMzMzMz0z-LbOf7qfGiPwAAAAAAADRAAAAAAAAAAEAAmpmZmZmZuT-amZmZmZmpPwAAAAAAAOA_AwAAAAA_AACgvwAAQECbcdhv';
+    const old = decodeGenomeFragment(v1, known);
+    if (!old.ok) throw new Error(old.error);
+    expect(old.value.settings.character).toBe('monoped');
+    expect(old.value.settings.fitness.eta).toBe(0.037);
+    expect(old.value.settings.controller.reflexes).toBe(false);
+    expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
+  });
+
   it('refuses truncation, tampering, a wrong version and junk with a reason', () => {
     const fragment = encodeGenomeFragment(settings, genome);
     const body = fragment.slice('genome='.length);
@@ -29,7 +44,7 @@ describe('genome URL', () => {
       ['genome=' + body.slice(0, body.length - 7), /truncated|checksum/],
       ['genome=' + body.slice(0, 3), /truncated/],
       ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
-      ['genome=' + 'Ag' + body.slice(2), /format version 2/],
+      ['genome=' + 'Aw' + body.slice(2), /format version 3/],
       ['genome=<script>alert(1)</script>', /characters that base64url does not use/],
       ['x'.repeat(MAX_FRAGMENT_LENGTH + 1), /too long/],
     ];

@@ -43,6 +43,31 @@ describe('Network.step', () => {
     expect(net.step([1, 2], 0.01)[0]).toBe(dm.tanh(0.5 - 2 + 0.1));
   });
 
+  it('with reflexes beside the CPG: zero reflex genes change nothing, others act on the outputs within a step', () => {
+    const shape: NetworkShape = { inputs: 3, outputs: 2, neurons: 3 };
+    const withReflexes: NetworkShape = { ...shape, reflexes: true };
+    const layout = geneLayout(withReflexes);
+    expect(layout.reflexWeights).toEqual({ offset: parameterCount(shape), length: 6 });
+    expect(layout.size).toBe(parameterCount(shape) + 6);
+    const base = centerCrossingGenome(shape, createRng(3), { targetPeriod: 0.8 });
+    const padded = new Float32Array(layout.size);
+    padded.set(base);
+    const a = new Network(shape, base);
+    const b = new Network(withReflexes, padded);
+    const inputs = [0.3, -0.7, 1.1];
+    for (let t = 0; t < 50; t++) expect(Array.from(b.step(inputs, 0.01))).toEqual(Array.from(a.step(inputs, 0.01)));
+    // R[1][2] = 2: output 1 gains 2 × input 2 before the tanh, at once.
+    padded[layout.reflexWeights.offset + 1 * 3 + 2] = 2;
+    const c = new Network(withReflexes, padded);
+    const fresh = new Network(shape, base);
+    const out = c.step(inputs, 0.01);
+    const ref = fresh.step(inputs, 0.01);
+    expect(out[0]).toBe(ref[0]);
+    expect(out[1]).toBeCloseTo(Math.tanh(Math.atanh(ref[1]) + 2 * 1.1), 12);
+    // No CPG: reflexes are the whole controller already; the flag adds no genes.
+    expect(parameterCount({ inputs: 3, outputs: 2, neurons: 0, reflexes: true })).toBe(parameterCount({ inputs: 3, outputs: 2, neurons: 0 }));
+  });
+
   it('refuses a genome of the wrong length', () => {
     expect(() => new Network({ inputs: 2, outputs: 1, neurons: 0 }, [1])).toThrow(/needs 3/);
   });
