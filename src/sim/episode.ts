@@ -73,7 +73,12 @@ export class EpisodeRunner {
     const nominal = this.run(genome, undefined, assist ? { assist } : undefined);
     if (this.trialStarts.length === 0 || nominal.terms.ineligible) return nominal;
     let sum = nominal.fitness;
-    for (const start of this.trialStarts) sum += this.run(genome, undefined, assist ? { ...start, assist } : start).fitness;
+    for (const start of this.trialStarts) {
+      // The nominal episode passed the eligibility test: the CPG is the same in every trial.
+      const trial = new Episode(this, genome, assist ? { ...start, assist } : start, true);
+      while (!trial.done) trial.step();
+      sum += trial.result().fitness;
+    }
     return { terms: nominal.terms, fitness: sum / (this.trialStarts.length + 1) };
   }
 
@@ -119,7 +124,8 @@ export class Episode {
   private unstable = '';
   private final: EpisodeResult | undefined;
 
-  constructor(runner: EpisodeRunner, genome: ArrayLike<number>, perturbation?: StartPerturbation) {
+  /** `eligible`: the genome is known to pass the eligibility test (another trial of it did). */
+  constructor(runner: EpisodeRunner, genome: ArrayLike<number>, perturbation?: StartPerturbation, eligible = false) {
     const { settings, sim, map, shape } = runner;
     this.runner = runner;
     this.network = new Network(shape, genome);
@@ -127,7 +133,7 @@ export class Episode {
     this.footForces = new Float64Array(map.touchAdr.length);
     this.maxSteps = Math.round(settings.episode.seconds / sim.timestep);
     this.graceSteps = Math.round(settings.episode.fallGrace / sim.timestep);
-    if (settings.controller.eligibility && shape.neurons > 0 && !measureOscillation(shape, genome, { dt: sim.timestep }).oscillates) {
+    if (!eligible && settings.controller.eligibility && shape.neurons > 0 && !measureOscillation(shape, genome, { dt: sim.timestep }).oscillates) {
       // Never simulated: the Sim is left as it was.
       const terms = emptyTerms({ ineligible: true });
       this.final = { terms, fitness: score(terms, settings.fitness) };
