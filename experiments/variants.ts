@@ -62,6 +62,12 @@ export const VARIANTS: readonly Variant[] = [
     paper: { monoped: 'no locomotion', biped: '', quadruped: '' },
   },
   {
+    id: 'reflexes',
+    label: 'CPG 3 + reflexes (direct sensor → motor weights; beyond the paper)',
+    change: set({ reflexes: true }),
+    paper: { monoped: 'not tried', biped: 'not tried', quadruped: 'not tried' },
+  },
+  {
     id: 'distance-only',
     label: 'distance-only fitness',
     change: set({ objective: 'distance' }),

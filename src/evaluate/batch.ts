@@ -28,7 +28,7 @@ export class BatchRunner {
     const fitness = new Float64Array(n);
     const terms = [];
     for (let i = 0; i < n; i++) {
-      const result = runner.evaluate(request.genes.subarray(i * len, (i + 1) * len), request.assist ?? 0);
+      const result = runner.evaluate(request.genes.subarray(i * len, (i + 1) * len), request.assist ?? 0, request.trialSeries ?? 0);
       fitness[i] = result.fitness;
       terms.push(result.terms);
     }

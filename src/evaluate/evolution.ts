@@ -11,7 +11,7 @@ import { geneBounds, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
 import { characterShape } from '../sim/sensors.ts';
-import type { Evaluation, Evaluator } from './types.ts';
+import type { Conditions, Evaluation, Evaluator } from './types.ts';
 
 export interface GenerationRecord {
   generation: number;
@@ -94,6 +94,15 @@ export function evaluationSettingsAt(settings: Settings, g: number): Settings {
   return e.trials > 1 && g < e.trialsFrom ? { ...settings, evolution: { ...e, trials: 1 } } : settings;
 }
 
+/**
+ * What generation `g` is evaluated under beyond its settings: the assist, and the series of
+ * disturbed starts (a fresh one each generation with `trialsResample`, once the trials count).
+ */
+export function conditionsAt(settings: Settings, g: number): Conditions {
+  const resample = settings.evolution.trialsResample && evaluationSettingsAt(settings, g).evolution.trials > 1;
+  return { assist: assistAt(settings, g), trialSeries: resample ? g : 0 };
+}
+
 /** The initial population: oscillating center-crossing CPGs, or uniform random genes. */
 export function initialPopulation(settings: Settings, shape: NetworkShape, config: EsConfig): Float32Array[] {
   const rng = createRng(settings.seed).fork('init');
@@ -162,9 +171,11 @@ export class EvolutionRun {
   /** Runs one generation: ask, evaluate, tell. */
   async next(): Promise<Progress> {
     const g = this.state.generation + 1;
-    if (assistAt(this.settings, g) !== assistAt(this.settings, g - 1) || evaluationSettingsAt(this.settings, g).evolution.trials !== evaluationSettingsAt(this.settings, g - 1).evolution.trials) {
-      // The test changed (the assist faded, or the disturbed trials began): the parents' scores
-      // were earned under easier conditions than their children meet.
+    const [now, before] = [conditionsAt(this.settings, g), conditionsAt(this.settings, g - 1)];
+    if (now.assist !== before.assist || now.trialSeries !== before.trialSeries || evaluationSettingsAt(this.settings, g).evolution.trials !== evaluationSettingsAt(this.settings, g - 1).evolution.trials) {
+      // The test changed (the assist faded, the disturbed trials began, or a fresh series of
+      // them was drawn): the parents' scores were earned under other conditions than their
+      // children meet.
       const parents = this.state.population;
       const rescored = await this.evaluate(parents, g);
       this.state = rescoreParents(this.state, rescored.map((r) => r.fitness));
@@ -193,7 +204,7 @@ export class EvolutionRun {
   /** Evaluates `genomes` under the conditions of generation `g`. */
   private async evaluate(genomes: Float32Array[], g: number): Promise<Evaluation[]> {
     const started = performance.now();
-    const results = await this.evaluator.evaluate(evaluationSettingsAt(this.settings, g), genomes.map((genome, id) => ({ id, genome })), assistAt(this.settings, g));
+    const results = await this.evaluator.evaluate(evaluationSettingsAt(this.settings, g), genomes.map((genome, id) => ({ id, genome })), conditionsAt(this.settings, g));
     this.stats.evaluations += results.length;
     for (const r of results) this.stats.physicsSteps += r.terms.physicsSteps;
     this.stats.wallSeconds += (performance.now() - started) / 1000;

@@ -4,7 +4,7 @@ import type { Mujoco } from '../../wasm/mujoco.ts';
 import { BatchRunner, type CharacterSource } from './batch.ts';
 import { packBatch } from './protocol.ts';
 import { collect } from './results.ts';
-import type { Evaluation, Evaluator, Individual } from './types.ts';
+import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 
 export class InlineEvaluator implements Evaluator {
   readonly workers = 0;
@@ -14,9 +14,9 @@ export class InlineEvaluator implements Evaluator {
     this.runner = new BatchRunner(mj, characters);
   }
 
-  async evaluate(settings: Settings, individuals: readonly Individual[], assist = 0): Promise<Evaluation[]> {
+  async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (individuals.length === 0) return [];
-    const result = await this.runner.run(packBatch(settings, individuals, assist));
+    const result = await this.runner.run(packBatch(settings, individuals, conditions));
     return collect(individuals, [result], new Map());
   }
 

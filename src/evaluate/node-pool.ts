@@ -10,7 +10,7 @@ import workerpool from 'workerpool';
 import type { Settings } from '../core/settings.ts';
 import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
 import { collect } from './results.ts';
-import type { Evaluation, Evaluator, Individual } from './types.ts';
+import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 
 export interface NodePoolOptions {
   /** Worker threads; default: the core count. */
@@ -42,13 +42,13 @@ export class NodeWorkerPool implements Evaluator {
     });
   }
 
-  async evaluate(settings: Settings, individuals: readonly Individual[], assist = 0): Promise<Evaluation[]> {
+  async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (this.closed) throw new Error('the worker pool was closed');
     const batches = splitBatches(individuals, this.workers * this.options.batchesPerWorker);
     const failures = new Map<number, string>();
     const results = await Promise.all(
       batches.map(async (batch) => {
-        const outcome = await this.runWithRetries(settings, batch, assist);
+        const outcome = await this.runWithRetries(settings, batch, conditions);
         if ('error' in outcome) for (const ind of batch) failures.set(ind.id, outcome.error);
         return 'error' in outcome ? undefined : outcome;
       }),
@@ -73,10 +73,10 @@ export class NodeWorkerPool implements Evaluator {
     await this.pool.terminate();
   }
 
-  private async runWithRetries(settings: Settings, batch: readonly Individual[], assist: number): Promise<BatchResult | { error: string }> {
+  private async runWithRetries(settings: Settings, batch: readonly Individual[], conditions: Conditions): Promise<BatchResult | { error: string }> {
     let lastError = '';
     for (let attempt = 0; attempt <= this.options.retries; attempt++) {
-      const request = packBatch(settings, batch, assist);
+      const request = packBatch(settings, batch, conditions);
       try {
         let task = this.pool.exec('evaluate', [request], { transfer: [request.genes.buffer, request.ids.buffer] });
         if (this.options.deadlineMs > 0) task = task.timeout(this.options.deadlineMs);

@@ -4,7 +4,7 @@
  */
 import type { FitnessTerms } from '../core/fitness.ts';
 import type { Settings } from '../core/settings.ts';
-import type { Individual } from './types.ts';
+import type { Conditions, Individual } from './types.ts';
 
 export interface BatchRequest {
   settings: Settings;
@@ -13,6 +13,8 @@ export interface BatchRequest {
   genes: Float32Array;
   /** Upward force on the head, as a fraction of the body weight (the fading assist); 0 = none. */
   assist: number;
+  /** Series of the trials' disturbed starts (0 = the fixed one). */
+  trialSeries: number;
 }
 
 export interface BatchResult {
@@ -21,7 +23,7 @@ export interface BatchResult {
   terms: FitnessTerms[];
 }
 
-export function packBatch(settings: Settings, individuals: readonly Individual[], assist = 0): BatchRequest {
+export function packBatch(settings: Settings, individuals: readonly Individual[], { assist = 0, trialSeries = 0 }: Conditions = {}): BatchRequest {
   const n = individuals.length;
   const len = n ? individuals[0].genome.length : 0;
   const genes = new Float32Array(n * len);
@@ -31,7 +33,7 @@ export function packBatch(settings: Settings, individuals: readonly Individual[]
     ids[i] = ind.id;
     genes.set(ind.genome, i * len);
   });
-  return { settings, ids, genes, assist };
+  return { settings, ids, genes, assist, trialSeries };
 }
 
 /** Splits `items` into at most `count` nearly equal batches. */

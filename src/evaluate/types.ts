@@ -22,14 +22,21 @@ export interface Evaluation {
   failed?: string;
 }
 
+/** What an evaluation is run under beyond the settings: it changes as a run goes on. */
+export interface Conditions {
+  /** An upward force on the head, a fraction of the body weight (the fading assist); 0 = none. */
+  assist?: number;
+  /** Which series of disturbed starts the trials use (0 = the fixed one). */
+  trialSeries?: number;
+}
+
 export interface Evaluator {
   /** Threads doing the work (0 for inline). */
   readonly workers: number;
   /**
    * Evaluates every individual; resolves in the order given, whatever order work finished in.
-   * `assist`: an upward force on the head, a fraction of the body weight (default 0).
    */
-  evaluate(settings: Settings, individuals: readonly Individual[], assist?: number): Promise<Evaluation[]>;
+  evaluate(settings: Settings, individuals: readonly Individual[], conditions?: Conditions): Promise<Evaluation[]>;
   /** Stops the workers; the evaluator cannot be used afterwards. A second call does nothing. */
   close(): Promise<void>;
 }

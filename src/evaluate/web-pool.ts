@@ -11,7 +11,7 @@ import type { Settings } from '../core/settings.ts';
 import type { LoadFailureEvent } from './web-worker.ts';
 import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
 import { collect } from './results.ts';
-import type { Evaluation, Evaluator, Individual } from './types.ts';
+import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 
 export interface WebPoolOptions {
   /** Where the workers fetch the MJCF files: the page's `models/` folder as an absolute URL. */
@@ -56,7 +56,7 @@ export class WebWorkerPool implements Evaluator {
     });
   }
 
-  async evaluate(settings: Settings, individuals: readonly Individual[], assist = 0): Promise<Evaluation[]> {
+  async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (this.closed) throw new Error('the worker pool was closed');
     const { batchesPerWorker, minBatchSize } = this.options;
     const count = Math.max(this.workers, Math.min(this.workers * batchesPerWorker, Math.ceil(individuals.length / minBatchSize)));
@@ -66,7 +66,7 @@ export class WebWorkerPool implements Evaluator {
     this.options.onProgress(0, individuals.length);
     const results = await Promise.all(
       batches.map(async (batch) => {
-        const outcome = await this.runWithRetries(settings, batch, assist);
+        const outcome = await this.runWithRetries(settings, batch, conditions);
         if ('error' in outcome) for (const ind of batch) failures.set(ind.id, outcome.error);
         done += batch.length;
         if (!this.closed) this.options.onProgress(done, individuals.length);
@@ -89,10 +89,10 @@ export class WebWorkerPool implements Evaluator {
     await this.pool.terminate(true);
   }
 
-  private async runWithRetries(settings: Settings, batch: readonly Individual[], assist: number): Promise<BatchResult | { error: string }> {
+  private async runWithRetries(settings: Settings, batch: readonly Individual[], conditions: Conditions): Promise<BatchResult | { error: string }> {
     let lastError = '';
     for (let attempt = 0; attempt <= this.options.retries && !this.closed; attempt++) {
-      const request = packBatch(settings, batch, assist);
+      const request = packBatch(settings, batch, conditions);
       let loadFailure = '';
       const on = (event: Partial<LoadFailureEvent>) => (loadFailure = event.loadFailure ?? loadFailure);
       try {

@@ -50,8 +50,9 @@ export type StepObserver = (sim: Sim, network: Network, inputs: Float64Array) =>
 export class EpisodeRunner {
   readonly map: SensorMap;
   readonly shape: NetworkShape;
-  /** The disturbed starts of trials 2, 3, …: fixed, so every genome meets the same ones. */
+  /** The disturbed starts of trials 2, 3, … (series 0): fixed, so every genome meets the same ones. */
   readonly trialStarts: readonly StartPerturbation[];
+  private series = { index: 0, starts: [] as readonly StartPerturbation[] };
 
   constructor(
     readonly sim: Sim,
@@ -60,26 +61,37 @@ export class EpisodeRunner {
   ) {
     this.map = mapSensors(sim, spec);
     this.shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
-    // Not the assessment's series: a gait is tested on starts it was not trained on.
-    const rng = createRng(TRIAL_SEED).fork('training');
-    this.trialStarts = Array.from({ length: settings.evolution.trials - 1 }, (_, i) => perturbedStart(this.map, rng.fork(i)));
+    this.trialStarts = this.trialStartsOf(0);
+    this.series.starts = this.trialStarts;
   }
 
   /**
-   * The fitness of a genome: the mean over its trials (one, the nominal episode, by default);
-   * the terms are those of the nominal episode.
+   * The disturbed starts of series `index`: 0 is the fixed one; others are drawn afresh (a
+   * run may draw a new series every generation, so a gait cannot fit a few fixed pushes).
    */
-  evaluate(genome: ArrayLike<number>, assist = 0): EpisodeResult {
+  trialStartsOf(index: number): readonly StartPerturbation[] {
+    // Not the assessment's series: a gait is tested on starts it was not trained on.
+    const base = createRng(TRIAL_SEED).fork('training');
+    const rng = index === 0 ? base : base.fork(`series ${index}`);
+    return Array.from({ length: this.settings.evolution.trials - 1 }, (_, i) => perturbedStart(this.map, rng.fork(i)));
+  }
+
+  /**
+   * The fitness of a genome: the mean over its trials (one, the nominal episode, by default)
+   * from the disturbed starts of series `trialSeries`; the terms are those of the nominal episode.
+   */
+  evaluate(genome: ArrayLike<number>, assist = 0, trialSeries = 0): EpisodeResult {
     const nominal = this.run(genome, undefined, assist ? { assist } : undefined);
     if (this.trialStarts.length === 0 || nominal.terms.ineligible) return nominal;
+    if (this.series.index !== trialSeries) this.series = { index: trialSeries, starts: this.trialStartsOf(trialSeries) };
     let sum = nominal.fitness;
-    for (const start of this.trialStarts) {
+    for (const start of this.series.starts) {
       // The nominal episode passed the eligibility test: the CPG is the same in every trial.
       const trial = new Episode(this, genome, assist ? { ...start, assist } : start, true);
       while (!trial.done) trial.step();
       sum += trial.result().fitness;
     }
-    return { terms: nominal.terms, fitness: sum / (this.trialStarts.length + 1) };
+    return { terms: nominal.terms, fitness: sum / (this.series.starts.length + 1) };
   }
 
   run(genome: ArrayLike<number>, observe?: StepObserver, perturbation?: StartPerturbation): EpisodeResult {

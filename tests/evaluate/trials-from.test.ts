@@ -1,7 +1,7 @@
 import { afterAll, describe, expect, it } from 'vitest';
 import { createCharacterSim, nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
-import { evaluationSettingsAt, evolve } from '../../src/evaluate/evolution.ts';
+import { conditionsAt, evaluationSettingsAt, evolve } from '../../src/evaluate/evolution.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
@@ -47,5 +47,31 @@ describe('disturbed trials from a later generation', () => {
     const runner = new EpisodeRunner(sim, spec, curriculum());
     expect(runner.trialStarts).toHaveLength(1);
     expect(runner.evaluate(a.best.genome).fitness).toBe(a.best.fitness);
+  }, 240_000);
+
+  it('draws fresh disturbed starts every generation with trialsResample, the parents scored on them too', async () => {
+    const s = curriculum();
+    s.evolution.trialsResample = true;
+    expect([0, 1, 2, 3].map((g) => conditionsAt(s, g).trialSeries)).toEqual([0, 0, 2, 3]);
+    const mj = await loadMujoco();
+    const spec = getCharacter('monoped');
+    const inline = new InlineEvaluator(mj, nodeCharacterSource);
+    const a = await evolve(s, spec, inline);
+    await inline.close();
+    const pool = new NodeWorkerPool({ workers: 2 });
+    const b = await evolve(s, spec, pool);
+    await pool.close();
+    expect(b.best).toEqual(a.best);
+    expect(b.state).toEqual(a.state);
+    // 6 initial + 3 × 6 offspring + the parents rescored at generations 2 and 3.
+    expect(a.stats.evaluations).toBe(6 + 3 * 6 + 2 * 6);
+
+    const sim = createCharacterSim(mj, spec);
+    sims.push(sim);
+    const runner = new EpisodeRunner(sim, spec, s);
+    expect(runner.trialStartsOf(3)).not.toEqual(runner.trialStartsOf(2));
+    expect(runner.trialStartsOf(0)).toEqual(runner.trialStarts);
+    // The best is scored on the last generation's series.
+    expect(runner.evaluate(a.best.genome, 0, 3).fitness).toBe(a.best.fitness);
   }, 240_000);
 });
