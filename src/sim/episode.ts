@@ -13,7 +13,7 @@ import { Network, measureOscillation, type NetworkShape } from '../core/network.
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
 import { perturbedStart } from './perturb.ts';
-import { characterShape, floorContact, mapSensors, readInputs, writeControls, type SensorMap } from './sensors.ts';
+import { characterShape, floorContact, GRAVITY, mapSensors, readInputs, writeControls, type SensorMap } from './sensors.ts';
 import type { Sim, SimViews } from './sim.ts';
 
 const TRIAL_SEED = 0x7e57;
@@ -234,7 +234,7 @@ export class Episode {
 function perturb(sim: Sim, map: SensorMap, { jointOffsets, push, assist }: StartPerturbation): void {
   const { qpos, qvel } = sim.views;
   // mj_resetData zeroes xfrc_applied and mj_step leaves it alone: set once, it holds all episode.
-  if (assist) sim.data.xfrc_applied[6 * map.headBody + 2] = assist * map.totalMass * 9.81;
+  if (assist) sim.data.xfrc_applied[6 * map.headBody + 2] = assist * map.totalMass * GRAVITY;
   if (jointOffsets) {
     if (jointOffsets.length !== map.outputs) throw new Error(`a start perturbation needs ${map.outputs} joint offsets, got ${jointOffsets.length}`);
     for (let k = 0; k < map.outputs; k++) qpos[map.actuatedQpos[k]] += jointOffsets[k];

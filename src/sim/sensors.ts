@@ -7,7 +7,8 @@ import type { CharacterSpec } from '../core/character.ts';
 import type { CpgSize, NetworkShape } from '../core/network.ts';
 import type { Sim } from './sim.ts';
 
-const GRAVITY = 9.81;
+/** Standard gravity (m/s²), as in every model's <option gravity>. */
+export const GRAVITY = 9.81;
 
 export interface SensorMap {
   /** Number of network inputs. */
