@@ -52,11 +52,11 @@ export interface EvolutionSettings {
    */
   trialsFrom: number;
   /**
-   * Draw the disturbed starts afresh every generation and score the parents on them anew (twice
-   * the evaluations), so that a gait cannot fit a few fixed pushes; the stall test then never
-   * fires (its history restarts with every rescoring).
+   * Draw the disturbed starts afresh every this many generations (0 = never) and score the
+   * parents on them anew, so that a gait cannot fit a few fixed pushes. Every generation doubles
+   * the evaluations; every k adds 1/k. The stall test restarts with every fresh series.
    */
-  trialsResample: boolean;
+  trialsResample: number;
   /** A helping hand: an upward force on the head, this fraction of the body weight at generation 0 … */
   assist: number;
   /** … fading linearly to none at this generation. */
@@ -92,7 +92,7 @@ export const DEFAULT_SETTINGS: Settings = {
     stallWindow: 20,
     trials: 1,
     trialsFrom: 0,
-    trialsResample: false,
+    trialsResample: 0,
     assist: 0,
     assistGenerations: 20,
   },
@@ -168,7 +168,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'assist-generations': { kind: 'number', section: 'evolution', key: 'assistGenerations', min: 1, max: 10000, integer: true, since: 2, help: 'generation at which the assist has faded to none' },
   trials: { kind: 'number', section: 'evolution', key: 'trials', min: 1, max: 10, integer: true, since: 2, help: 'episodes per evaluation, from the nominal and disturbed starts (fitness = their mean)' },
   'trials-from': { kind: 'number', section: 'evolution', key: 'trialsFrom', min: 0, max: 1000000, integer: true, since: 2, help: 'generation from which the disturbed trials count (0 = from the start)' },
-  'trials-resample': { kind: 'flag', section: 'evolution', key: 'trialsResample', since: 2, help: 'fresh disturbed starts every generation, the parents scored anew on them' },
+  'trials-resample': { kind: 'number', section: 'evolution', key: 'trialsResample', min: 0, max: 10000, integer: true, since: 2, help: 'fresh disturbed starts every N generations (0 = never), the parents scored anew on them' },
 };
 
 export type Result<T> = { ok: true; value: T } | { ok: false; error: string };

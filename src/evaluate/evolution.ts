@@ -96,11 +96,13 @@ export function evaluationSettingsAt(settings: Settings, g: number): Settings {
 
 /**
  * What generation `g` is evaluated under beyond its settings: the assist, and the series of
- * disturbed starts (a fresh one each generation with `trialsResample`, once the trials count).
+ * disturbed starts (a fresh one every `trialsResample` generations once the trials count; 0,
+ * the fixed series, otherwise).
  */
 export function conditionsAt(settings: Settings, g: number): Conditions {
-  const resample = settings.evolution.trialsResample && evaluationSettingsAt(settings, g).evolution.trials > 1;
-  return { assist: assistAt(settings, g), trialSeries: resample ? g : 0 };
+  const every = settings.evolution.trialsResample;
+  const resample = every > 0 && evaluationSettingsAt(settings, g).evolution.trials > 1;
+  return { assist: assistAt(settings, g), trialSeries: resample ? 1 + Math.floor(g / every) : 0 };
 }
 
 /** The initial population: oscillating center-crossing CPGs, or uniform random genes. */

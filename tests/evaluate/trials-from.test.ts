@@ -51,8 +51,10 @@ describe('disturbed trials from a later generation', () => {
 
   it('draws fresh disturbed starts every generation with trialsResample, the parents scored on them too', async () => {
     const s = curriculum();
-    s.evolution.trialsResample = true;
-    expect([0, 1, 2, 3].map((g) => conditionsAt(s, g).trialSeries)).toEqual([0, 0, 2, 3]);
+    s.evolution.trialsResample = 1;
+    expect([0, 1, 2, 3].map((g) => conditionsAt(s, g).trialSeries)).toEqual([0, 0, 3, 4]);
+    const every3 = { ...s, evolution: { ...s.evolution, trialsResample: 3 } };
+    expect([1, 2, 3, 5, 6, 9].map((g) => conditionsAt(every3, g).trialSeries)).toEqual([0, 1, 2, 2, 3, 4]);
     const mj = await loadMujoco();
     const spec = getCharacter('monoped');
     const inline = new InlineEvaluator(mj, nodeCharacterSource);
@@ -69,9 +71,9 @@ describe('disturbed trials from a later generation', () => {
     const sim = createCharacterSim(mj, spec);
     sims.push(sim);
     const runner = new EpisodeRunner(sim, spec, s);
-    expect(runner.trialStartsOf(3)).not.toEqual(runner.trialStartsOf(2));
+    expect(runner.trialStartsOf(4)).not.toEqual(runner.trialStartsOf(3));
     expect(runner.trialStartsOf(0)).toEqual(runner.trialStarts);
     // The best is scored on the last generation's series.
-    expect(runner.evaluate(a.best.genome, 0, 3).fitness).toBe(a.best.fitness);
+    expect(runner.evaluate(a.best.genome, 0, 4).fitness).toBe(a.best.fitness);
   }, 240_000);
 });
