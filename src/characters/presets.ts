@@ -17,20 +17,20 @@ const COMMON: Preset = {};
 const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // σ kept ≥ 0.2 (default floor 0.05): at 0.05 the 1/5 rule pins σ to the floor by generation
   // 20 and the hopper stays hopping on the spot (0.57 m after 300 generations, seed 1); with
-  // 0.2 the same seed hopped 4.9 m in 120. Those hops fell to any push: reflexes beside the CPG
-  // (foot placement from the head's velocity within a step), then from generation 30 five
-  // trials per evaluation from starts drawn afresh every generation (μ 30 to pay for them) made
-  // them robust: 4 of 5 unseen disturbed starts, 5.1 m, seed 1 in 538 s (EXPERIMENTS.md).
+  // 0.2 the same seed hopped 4.9 m in 120. Those hops fell to any push. Reflexes beside the CPG
+  // (foot placement from the head's velocity within a step), then from generation 50 two
+  // disturbed trials per evaluation, their starts drawn afresh every 5 generations, made them
+  // robust (EXPERIMENTS.md, "Robust hopping"); μ 50 pays for the trials and still finds the hop.
   monoped: {
     'step-size': 0.2,
     'min-step-size': 0.2,
     generations: 350,
     'stall-window': 60,
     reflexes: true,
-    population: 30,
-    trials: 5,
-    'trials-from': 30,
-    'trials-resample': 1,
+    population: 50,
+    trials: 3,
+    'trials-from': 50,
+    'trials-resample': 5,
   },
   biped: {},
   // μ 100 rather than the paper's 250 (2.5× the generations in the same time) and σ ≥ 0.2: seed 1

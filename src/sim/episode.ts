@@ -21,6 +21,14 @@ const TRIAL_SEED = 0x7e57;
 /** How often (in physics steps) MuJoCo's warning counters are read: a read costs about 16 µs. */
 const WARNING_CHECK_INTERVAL = 250;
 
+/**
+ * The guard against a vibrating controller: an episode whose actuator targets reverse direction
+ * more often than this, per actuator and second on average, is refused like an unstable one
+ * (score 0). Gaits at 1–4 Hz reverse a few times a second (≤ 16 in every evolved gait so far);
+ * a quadruped with reflexes found 34, a bang-bang chatter at a 10 ms step is near 50.
+ */
+export const MAX_CONTROL_REVERSALS = 25;
+
 export interface EpisodeResult {
   terms: FitnessTerms;
   fitness: number;
@@ -134,6 +142,9 @@ export class Episode {
   private readonly sample = { hx: 0, hy: 0, hz: 0, sumSqAcc: 0, fallen: false, floorContact: false };
   private fallStep = -1;
   private unstable = '';
+  /** Direction (−1, 0, 1) of each actuator target's latest change, and the reversals so far. */
+  private readonly ctrlDirection: Int8Array;
+  private ctrlReversals = 0;
   private final: EpisodeResult | undefined;
 
   /** `eligible`: the genome is known to pass the eligibility test (another trial of it did). */
@@ -143,6 +154,7 @@ export class Episode {
     this.network = new Network(shape, genome);
     this.inputs = new Float64Array(map.inputs);
     this.footForces = new Float64Array(map.touchAdr.length);
+    this.ctrlDirection = new Int8Array(map.outputs);
     this.maxSteps = Math.round(settings.episode.seconds / sim.timestep);
     this.graceSteps = Math.round(settings.episode.fallGrace / sim.timestep);
     if (!eligible && settings.controller.eligibility && shape.neurons > 0 && !measureOscillation(shape, genome, { dt: sim.timestep }).oscillates) {
@@ -178,7 +190,7 @@ export class Episode {
     const dt = sim.timestep;
     const step = this.stepsTaken;
 
-    writeControls(map, this.network.step(inputs, dt), ctrl);
+    this.ctrlReversals += writeControls(map, this.network.step(inputs, dt), ctrl, this.ctrlDirection);
     sim.step();
 
     let unstable = instability(qpos, qvel, spec.maxJointSpeed);
@@ -222,6 +234,8 @@ export class Episode {
     const { sim, map, settings } = this.runner;
     let unstable = this.unstable;
     if (!unstable) unstable = warningText(sim);
+    const reversalRate = this.stepsTaken > 0 ? this.ctrlReversals / map.outputs / (this.stepsTaken * sim.timestep) : 0;
+    if (!unstable && reversalRate > MAX_CONTROL_REVERSALS) unstable = `vibration: the actuator targets reversed ${reversalRate.toFixed(0)} times a second`;
     const head = 3 * map.headBody;
     const xpos = this.views!.xpos;
     const terms = this.fitness!.finish(xpos[head], xpos[head + 1], xpos[head + 2]);

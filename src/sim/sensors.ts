@@ -150,15 +150,28 @@ export function readInputs(sim: Sim, map: SensorMap, inputs: Float64Array, footF
 
 /**
  * Writes the network's outputs in [−1, 1] as actuator targets: 0 is the initial pose, ±1 the
- * ends of the range. (The ranges are not centred on the standing pose: a plain linear map
+ * ends of the range. With `direction` (each target's latest direction of change, updated), it
+ * returns how many targets reversed direction. (The ranges are not centred on the standing pose: a plain linear map
  * would send a silent network into a crouch.)
  */
-export function writeControls(map: SensorMap, outputs: Float64Array, ctrl: Float64Array): void {
+export function writeControls(map: SensorMap, outputs: Float64Array, ctrl: Float64Array, direction?: Int8Array): number {
+  let reversals = 0;
   for (let k = 0; k < map.outputs; k++) {
     const o = outputs[k];
     const mid = map.ctrlMid[k];
-    ctrl[k] = o >= 0 ? mid + o * (map.ctrlHi[k] - mid) : mid + o * (mid - map.ctrlLo[k]);
+    const c = o >= 0 ? mid + o * (map.ctrlHi[k] - mid) : mid + o * (mid - map.ctrlLo[k]);
+    if (direction) {
+      // Counted here, where the target is written: the vibration guard of the episode.
+      const delta = c - ctrl[k];
+      const d = delta > 1e-9 ? 1 : delta < -1e-9 ? -1 : 0;
+      if (d !== 0) {
+        if (direction[k] !== 0 && d !== direction[k]) reversals++;
+        direction[k] = d;
+      }
+    }
+    ctrl[k] = c;
   }
+  return reversals;
 }
 
 /** Whether any non-foot body touches the floor now. */
