@@ -197,7 +197,9 @@ export function checkSetting(name: string, value: unknown): Result<string | numb
       return { ok: true, value: v };
     }
     case 'choice': {
-      const match = spec.choices.find((c) => c === value || String(c) === String(value));
+      // Only primitives are compared as text: String() of an arbitrary object may throw.
+      const text = typeof value === 'string' || typeof value === 'number' ? String(value) : undefined;
+      const match = spec.choices.find((c) => c === value || String(c) === text);
       if (match === undefined) return { ok: false, error: `${name} must be one of ${spec.choices.join(', ')}; got ${JSON.stringify(value)}` };
       return { ok: true, value: match };
     }
