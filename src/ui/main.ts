@@ -176,13 +176,16 @@ async function main(): Promise<void> {
       if (!(await replay.showCharacter(settings.character))) return;
       const result = replay.evaluate(best.genome, settings);
       session.showShared({ genome: best.genome, fitness: result.fitness, terms: result.terms }, settings);
-      const same = Object.is(result.fitness, best.fitness) || !Number.isFinite(best.fitness);
+      // The replay is the nominal episode; with several trials the file's fitness is their mean,
+      // so the page's evaluation is compared with the score of the file's nominal terms.
+      const recorded = settings.evolution.trials > 1 ? score(best.terms, settings.fitness) : best.fitness;
+      const same = Object.is(result.fitness, recorded) || !Number.isFinite(recorded);
       store.set({
         shared: { settings, genome: best.genome },
         sharedFrom: label,
         error: '',
         // The status line names the file; a notice only where the page's evaluation disagrees with it.
-        notice: same ? '' : `The file gives Z = ${best.fitness} for its best; this page's evaluation gives ${result.fitness} (another evogait or MuJoCo version?).`,
+        notice: same ? '' : `The file gives Z = ${recorded} for its best's episode; this page's evaluation gives ${result.fitness} (another evogait or MuJoCo version?).`,
       });
       gallery.close();
     } catch (err) {

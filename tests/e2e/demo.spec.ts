@@ -4,11 +4,17 @@
  */
 import { readFileSync } from 'node:fs';
 import { expect, test } from '@playwright/test';
+import { score, type FitnessTerms } from '../../src/core/fitness.ts';
+import type { Settings } from '../../src/core/settings.ts';
 import { collectErrors, openApp } from './helpers.ts';
 
 test.use({ viewport: { width: 800, height: 500 } });
 
-const shipped = (character: string) => JSON.parse(readFileSync(`public/genomes/${character}-forward.json`, 'utf8')) as { best: { fitness: number } };
+/** The score of a shipped run's nominal episode, as its file records it (with several trials, its best.fitness is their mean). */
+const shipped = (character: string) => {
+  const run = JSON.parse(readFileSync(`public/genomes/${character}-forward.json`, 'utf8')) as { settings: Settings; best: { fitness: number; terms: FitnessTerms } };
+  return { best: { fitness: run.settings.evolution.trials > 1 ? score(run.best.terms, run.settings.fitness) : run.best.fitness } };
+};
 
 test('the bare address plays an evolved gait, and the menu plays the others', async ({ page }) => {
   const errors = collectErrors(page);
@@ -24,6 +30,7 @@ test('the bare address plays an evolved gait, and the menu plays the others', as
     await expect(terms).toHaveAttribute('data-best-fitness', String(shipped(character).best.fitness));
   }
   await expect(page.locator('#error')).toBeEmpty();
+  await expect(page.locator('#notice')).not.toContainText("this page's evaluation");
   expect(errors).toEqual([]);
 });
 
