@@ -7,7 +7,7 @@
 import type { EsState } from '../core/es/index.ts';
 import { score, type FitnessTerms, type ScoreWeights } from '../core/fitness.ts';
 import type { Settings } from '../core/settings.ts';
-import type { Evaluation, Evaluator, Individual } from '../evaluate/types.ts';
+import type { Conditions, Evaluation, Evaluator, Individual } from '../evaluate/types.ts';
 
 /** Settings whose change `score` can apply from the terms alone. */
 export const RESCORABLE: ReadonlySet<string> = new Set(['max-steps', 'fall-factor']);
@@ -43,9 +43,14 @@ export class TermsLedger implements Evaluator {
     return this.inner.workers;
   }
 
-  async evaluate(_runSettings: Settings, individuals: readonly Individual[]): Promise<Evaluation[]> {
+  /**
+   * Evaluates under the session's settings, with the run's trial count of this generation
+   * (`evaluationSettingsAt`: the disturbed trials may not have begun) and its conditions.
+   */
+  async evaluate(runSettings: Settings, individuals: readonly Individual[], conditions?: Conditions): Promise<Evaluation[]> {
     const started = performance.now();
-    const results = await this.inner.evaluate(this.settings, individuals);
+    const settings = runSettings.evolution.trials === this.settings.evolution.trials ? this.settings : { ...this.settings, evolution: { ...this.settings.evolution, trials: runSettings.evolution.trials } };
+    const results = await this.inner.evaluate(settings, individuals, conditions);
     let failed = 0;
     let failure = '';
     results.forEach((r, i) => {

@@ -8,7 +8,7 @@ import { initState, populationAround } from '../core/es/index.ts';
 import { geneBounds } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
-import { EvolutionRun, esConfigFor, type Best } from '../evaluate/evolution.ts';
+import { conditionsAt, EvolutionRun, esConfigFor, evaluationSettingsAt, type Best } from '../evaluate/evolution.ts';
 import type { Evaluator } from '../evaluate/types.ts';
 import { characterShape } from '../sim/sensors.ts';
 
@@ -21,7 +21,8 @@ export async function runAround(center: Float32Array, settings: Settings, spec: 
   for (const g of population) for (let i = 0; i < g.length; i++) g[i] = Math.min(upper[i], Math.max(lower[i], g[i]));
 
   const started = performance.now();
-  const results = await evaluator.evaluate(settings, population.map((genome, id) => ({ id, genome })));
+  // Generation 0 under its own conditions, as EvolutionRun.start evaluates it.
+  const results = await evaluator.evaluate(evaluationSettingsAt(settings, 0), population.map((genome, id) => ({ id, genome })), conditionsAt(settings, 0));
   const wallSeconds = (performance.now() - started) / 1000;
   const state = initState(config, population, results.map((r) => r.fitness), createRng(settings.seed).fork('es'));
 
