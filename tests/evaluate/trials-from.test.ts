@@ -7,10 +7,26 @@ import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
+import type { Settings } from '../../src/core/settings.ts';
 import { testSettings } from '../fixtures/settings.ts';
 
 const sims: Sim[] = [];
 afterAll(() => sims.forEach((s) => s.dispose()));
+
+/** Evolves `settings` inline and on 2 workers; the two runs must end alike, bit for bit. */
+async function evolvedAlike(settings: Settings) {
+  const mj = await loadMujoco();
+  const spec = getCharacter('monoped');
+  const inline = new InlineEvaluator(mj, nodeCharacterSource);
+  const a = await evolve(settings, spec, inline);
+  await inline.close();
+  const pool = new NodeWorkerPool({ workers: 2 });
+  const b = await evolve(settings, spec, pool);
+  await pool.close();
+  expect(b.best).toEqual(a.best);
+  expect(b.state).toEqual(a.state);
+  return { mj, spec, a };
+}
 
 function curriculum() {
   const s = testSettings('monoped', { seed: 5, population: 6, generations: 3, seconds: 1 });
@@ -29,16 +45,7 @@ describe('disturbed trials from a later generation', () => {
   });
 
   it('rescores the parents once the trials begin; the best is scored over every trial, alike with workers', async () => {
-    const mj = await loadMujoco();
-    const spec = getCharacter('monoped');
-    const inline = new InlineEvaluator(mj, nodeCharacterSource);
-    const a = await evolve(curriculum(), spec, inline);
-    await inline.close();
-    const pool = new NodeWorkerPool({ workers: 2 });
-    const b = await evolve(curriculum(), spec, pool);
-    await pool.close();
-    expect(b.best).toEqual(a.best);
-    expect(b.state).toEqual(a.state);
+    const { mj, spec, a } = await evolvedAlike(curriculum());
     // 6 initial + 3 × 6 offspring + one rescoring of the 6 parents, at generation 2.
     expect(a.stats.evaluations).toBe(6 + 3 * 6 + 6);
 
@@ -55,16 +62,7 @@ describe('disturbed trials from a later generation', () => {
     expect([0, 1, 2, 3].map((g) => conditionsAt(s, g).trialSeries)).toEqual([0, 0, 3, 4]);
     const every3 = { ...s, evolution: { ...s.evolution, trialsResample: 3 } };
     expect([1, 2, 3, 5, 6, 9].map((g) => conditionsAt(every3, g).trialSeries)).toEqual([0, 1, 2, 2, 3, 4]);
-    const mj = await loadMujoco();
-    const spec = getCharacter('monoped');
-    const inline = new InlineEvaluator(mj, nodeCharacterSource);
-    const a = await evolve(s, spec, inline);
-    await inline.close();
-    const pool = new NodeWorkerPool({ workers: 2 });
-    const b = await evolve(s, spec, pool);
-    await pool.close();
-    expect(b.best).toEqual(a.best);
-    expect(b.state).toEqual(a.state);
+    const { mj, spec, a } = await evolvedAlike(s);
     // 6 initial + 3 × 6 offspring + the parents rescored at generations 2 and 3.
     expect(a.stats.evaluations).toBe(6 + 3 * 6 + 2 * 6);
 
