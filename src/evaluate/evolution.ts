@@ -105,6 +105,12 @@ export function conditionsAt(settings: Settings, g: number): Conditions {
   return { assist: assistAt(settings, g), trialSeries: resample ? 1 + Math.floor(g / every) : 0 };
 }
 
+/** Whether generations `a` and `b` are evaluated alike: the same trials, assist and series of starts. */
+function evaluatedAlike(settings: Settings, a: number, b: number): boolean {
+  const [x, y] = [conditionsAt(settings, a), conditionsAt(settings, b)];
+  return x.assist === y.assist && x.trialSeries === y.trialSeries && evaluationSettingsAt(settings, a).evolution.trials === evaluationSettingsAt(settings, b).evolution.trials;
+}
+
 /** The initial population: oscillating center-crossing CPGs, or uniform random genes. */
 export function initialPopulation(settings: Settings, shape: NetworkShape, config: EsConfig): Float32Array[] {
   const rng = createRng(settings.seed).fork('init');
@@ -173,8 +179,7 @@ export class EvolutionRun {
   /** Runs one generation: ask, evaluate, tell. */
   async next(): Promise<Progress> {
     const g = this.state.generation + 1;
-    const [now, before] = [conditionsAt(this.settings, g), conditionsAt(this.settings, g - 1)];
-    if (now.assist !== before.assist || now.trialSeries !== before.trialSeries || evaluationSettingsAt(this.settings, g).evolution.trials !== evaluationSettingsAt(this.settings, g - 1).evolution.trials) {
+    if (!evaluatedAlike(this.settings, g, g - 1)) {
       // The test changed (the assist faded, the disturbed trials began, or a fresh series of
       // them was drawn): the parents' scores were earned under other conditions than their
       // children meet.
