@@ -60,7 +60,8 @@ export class EpisodeRunner {
   readonly shape: NetworkShape;
   /** The disturbed starts of trials 2, 3, … (series 0): fixed, so every genome meets the same ones. */
   readonly trialStarts: readonly StartPerturbation[];
-  private series = { index: 0, starts: [] as readonly StartPerturbation[] };
+  /** The series the latest evaluation used, and its starts. */
+  private series: { index: number; starts: readonly StartPerturbation[] };
 
   constructor(
     readonly sim: Sim,
@@ -70,7 +71,7 @@ export class EpisodeRunner {
     this.map = mapSensors(sim, spec);
     this.shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
     this.trialStarts = this.trialStartsOf(0);
-    this.series.starts = this.trialStarts;
+    this.series = { index: 0, starts: this.trialStarts };
   }
 
   /**
@@ -181,6 +182,11 @@ export class Episode {
     return this.stepsTaken * this.runner.sim.timestep;
   }
 
+  /** Reversals of the actuator targets' direction so far, per actuator and simulated second. */
+  get reversalRate(): number {
+    return this.stepsTaken > 0 ? this.ctrlReversals / this.runner.map.outputs / this.time : 0;
+  }
+
   /** Advances one physics step; does nothing once `done`. */
   step(): void {
     if (this.done || !this.views || !this.fitness) return;
@@ -234,7 +240,7 @@ export class Episode {
     const { sim, map, settings } = this.runner;
     let unstable = this.unstable;
     if (!unstable) unstable = warningText(sim);
-    const reversalRate = this.stepsTaken > 0 ? this.ctrlReversals / map.outputs / (this.stepsTaken * sim.timestep) : 0;
+    const reversalRate = this.reversalRate;
     if (!unstable && reversalRate > MAX_CONTROL_REVERSALS) unstable = `vibration: the actuator targets reversed ${reversalRate.toFixed(0)} times a second`;
     const head = 3 * map.headBody;
     const xpos = this.views!.xpos;
