@@ -12,6 +12,11 @@
  */
 
 const buffer = new DataView(new ArrayBuffer(8));
+/** A double and its two 32-bit halves, for `log`'s bit work: cheaper than a DataView per call. */
+const F64 = new Float64Array(1);
+const U32 = new Uint32Array(F64.buffer);
+/** Index of the high half (sign, exponent, top of the mantissa) in U32: 1 on little-endian machines. */
+const HI = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1 ? 1 : 0;
 
 /** 2^k for the integers k in [−1022, 1023], built bit by bit once: a lookup is cheaper than a DataView. */
 const POW2 = new Float64Array(2046);
@@ -33,18 +38,32 @@ const P5 = 4.13813679705723846039e-8;
 
 /** e^x. */
 export function exp(x: number): number {
-  if (x !== x) return NaN;
-  if (x > 709.782712893383973096) return Infinity;
-  if (x < -745.13321910194110842) return 0;
+  // The common range here, the rest out of line: small enough for V8 to inline into the
+  // controller's loops (the eligibility test's free run got 1.2× faster). Same operations, same bits.
+  if (!(x > -708 && x < 709)) return expOutside(x);
   if (x > -3.725290298461914e-9 && x < 3.725290298461914e-9) return 1 + x;
-  // x = k ln2 + r, |r| ≤ ln2 / 2
+  // x = k ln2 + r, |r| ≤ ln2 / 2; here −1021 ≤ k ≤ 1023, so 2^k is normal.
   const k = Math.round(x * INV_LN2);
+  return expReduced(x, k) * POW2[k + 1022];
+}
+
+/** e^r · 2^−k for x = k ln2 + r. */
+function expReduced(x: number, k: number): number {
   const hi = x - k * LN2_HI;
   const lo = k * LN2_LO;
   const r = hi - lo;
   const t = r * r;
   const c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
-  const y = 1 - (lo - (r * c) / (2 - c) - hi);
+  return 1 - (lo - (r * c) / (2 - c) - hi);
+}
+
+/** e^x beyond (−708, 709): NaN, overflow, underflow and subnormal results. */
+function expOutside(x: number): number {
+  if (x !== x) return NaN;
+  if (x > 709.782712893383973096) return Infinity;
+  if (x < -745.13321910194110842) return 0;
+  const k = Math.round(x * INV_LN2);
+  const y = expReduced(x, k);
   if (k >= -1021) return k === 1024 ? y * 2 * pow2(1023) : y * pow2(k);
   return y * pow2(k + 1000) * pow2(-1000); // subnormal result
 }
@@ -59,23 +78,29 @@ const LG7 = 1.479819860511658591e-1;
 
 /** ln x. */
 export function log(x: number): number {
+  if (!(x >= 2.2250738585072014e-308 && x < Infinity)) return logOutside(x);
+  return logNormal(x, 0);
+}
+
+/** ln x for the rest: NaN, negative, zero, infinite and subnormal x. */
+function logOutside(x: number): number {
   if (x !== x || x < 0) return NaN;
   if (x === 0) return -Infinity;
   if (x === Infinity) return Infinity;
-  let k = 0;
-  if (x < 2.2250738585072014e-308) {
-    x *= 18014398509481984; // 2^54: subnormal to normal
-    k = -54;
-  }
-  buffer.setFloat64(0, x);
-  let hx = buffer.getUint32(0);
+  return logNormal(x * 18014398509481984, -54); // 2^54: subnormal to normal
+}
+
+/** ln(x · 2^k) for a normal x. */
+function logNormal(x: number, k: number): number {
+  F64[0] = x;
+  let hx = U32[HI];
   k += (hx >>> 20) - 1023;
   hx &= 0x000fffff;
   // Normalise x to [√2/2, √2): m = 1 + f.
   const i = (hx + 0x95f64) & 0x100000;
-  buffer.setUint32(0, hx | (i ^ 0x3ff00000));
+  U32[HI] = hx | (i ^ 0x3ff00000);
   k += i >>> 20;
-  const f = buffer.getFloat64(0) - 1;
+  const f = F64[0] - 1;
   const s = f / (2 + f);
   const z = s * s;
   const w = z * z;

@@ -61,6 +61,13 @@ describe('engine-independent elementary functions', () => {
     expect([dm.exp(1), dm.exp(-3.7), dm.log(10), dm.log1p(1e-3), dm.tanh(0.3), dm.sigmoid(-2.5), dm.sin(2), dm.cos(7), dm.atan2(-1, -3)].map(bitsOf)).toEqual([
       '4005bf0a8b14576a', '3f99511fc6871044', '40026bb1bbb55516', '3f5060354f8c3ebf', '3fd2a4dda7d914f9', '3fb36b7112534847', '3fed18f6ead1b446', '3fe81ff79ed92017', 'c0068f095fdf593c',
     ]);
+    // Either side of the common-range paths' bounds (exp: −708, 709; log: the smallest normal).
+    expect([-745, -740, -708.0000000000001, -708, -707.9999999999999, 708.9999999999999, 709, 709.5].map((x) => bitsOf(dm.exp(x)))).toEqual([
+      '1', '55', '17c8ab2288c6b2', '17c8ab2288c9ab', '17c8ab2288cca4', '7fdd422d2be5d8f2', '7fdd422d2be5dc9b', '7fe81e9b4b52d0c9',
+    ]);
+    expect([5e-324, 1e-310, 2.225073858507201e-308, 2.2250738585072014e-308, 2.225073858507202e-308, 1.7976931348623157e308].map((x) => bitsOf(dm.log(x)))).toEqual([
+      'c0874385446d71c3', 'c0864e69394d9508', 'c086232bdd7abcd2', 'c086232bdd7abcd2', 'c086232bdd7abcd2', '40862e42fefa39ef',
+    ]);
     const digest = (f: (x: number) => number, scale: number) => {
       let h = 0n;
       for (let i = 1; i <= 10000; i++) {
