@@ -13,7 +13,7 @@
 import { getCharacter } from '../characters/registry.ts';
 import { score } from '../core/fitness.ts';
 import { EPISODE_SETTING_NAMES, cloneSettings, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
-import { EvolutionRun, type Best, type EvolutionResult, type SavedRun } from '../evaluate/evolution.ts';
+import { EvolutionRun, conditionsAt, evaluationSettingsAt, type Best, type EvolutionResult, type SavedRun } from '../evaluate/evolution.ts';
 import type { Evaluation, Evaluator } from '../evaluate/types.ts';
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
 import { applyPreset } from './presets.ts';
@@ -332,10 +332,16 @@ export class EvolutionSession {
     this.options.onRunChanged?.(run);
   }
 
-  /** Whether the pending changes can be applied from recorded terms: only s_max and the fall cost, and a resumed run has no terms of its population yet. */
+  /**
+   * Whether the pending changes can be applied from recorded terms: only s_max and the fall
+   * cost, not while disturbed trials count (the fitness is then their mean, and the terms are
+   * the nominal episode's), and not in a resumed run, which has no terms of its population yet.
+   */
   private canRescore(): boolean {
+    const run = this.run!;
     const changes = this.pendingChanges();
-    return changes.every((n) => RESCORABLE.has(n)) && this.run!.state.population.every((g) => this.ledger!.termsOf(g) !== undefined);
+    const trials = evaluationSettingsAt(run.settings, run.state.generation).evolution.trials;
+    return trials === 1 && changes.every((n) => RESCORABLE.has(n)) && run.state.population.every((g) => this.ledger!.termsOf(g) !== undefined);
   }
 
   /** The settings the run's evaluations should use now: the run's own, with the page's episode settings. */
@@ -382,7 +388,9 @@ export class EvolutionSession {
     ledger.settings = this.wantedSettings();
     this.progressLabel = `re-evaluating the population (${changes.join(', ')} changed)`;
     const population = run.state.population;
-    const results = await ledger.evaluate(ledger.settings, population.map((genome, id) => ({ id, genome })));
+    // Under the conditions the parents' scores were earned in (trials, assist, series of starts).
+    const g = run.state.generation;
+    const results = await ledger.evaluate(evaluationSettingsAt(run.settings, g), population.map((genome, id) => ({ id, genome })), conditionsAt(run.settings, g));
     if (epoch !== this.epoch) return;
     run.stats.evaluations += results.length;
     run.stats.wallSeconds += ledger.last.seconds;

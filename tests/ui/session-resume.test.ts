@@ -1,8 +1,8 @@
 /**
  * The page's session saved and resumed, without a browser: a run written as a run file after
  * generation 1 and resumed in a new session ends at generation 3 exactly as the uninterrupted
- * run does; and a resumed run, which has no recorded terms yet, re-evaluates on a change of s_max
- * rather than re-scoring its population to nothing.
+ * run does; and a resumed run, which has no recorded terms yet, or one whose fitness is the mean
+ * of disturbed trials, re-evaluates on a change of s_max rather than re-scoring from terms.
  */
 import { describe, expect, it } from 'vitest';
 import { nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
@@ -95,6 +95,17 @@ describe('saving and resuming the page run', () => {
     const snapshot = s.snapshot()!;
     expect(snapshot.settings.fitness.maxSteps).toBe(1);
     expect(Array.from(snapshot.state.fitness).every(Number.isFinite)).toBe(true);
+    await s.close();
+  });
+
+  it('with disturbed trials, a change of s_max re-evaluates: the fitness is the trials\' mean, the terms the nominal episode\'s', async () => {
+    const { session: s, store } = await session();
+    store.set({ settings: { ...settings(), evolution: { ...settings().evolution, trials: 2, trialsFrom: 0 } } });
+    await step(s, store, 0);
+    expect(s.setSetting('max-steps', 1)).toEqual({ ok: true, value: 'max-steps takes effect from the next generation (the population is re-evaluated under it first).' });
+    await step(s, store, 1);
+    expect(store.get().notice).toContain('Re-evaluated the population under the new max-steps');
+    expect(Array.from(s.snapshot()!.state.fitness).every(Number.isFinite)).toBe(true);
     await s.close();
   });
 });
