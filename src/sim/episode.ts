@@ -94,17 +94,14 @@ export class EpisodeRunner {
     if (this.trialStarts.length === 0 || nominal.terms.ineligible) return nominal;
     if (this.series.index !== trialSeries) this.series = { index: trialSeries, starts: this.trialStartsOf(trialSeries) };
     let sum = nominal.fitness;
-    for (const start of this.series.starts) {
-      // The nominal episode passed the eligibility test: the CPG is the same in every trial.
-      const trial = new Episode(this, genome, assist ? { ...start, assist } : start, true);
-      while (!trial.done) trial.step();
-      sum += trial.result().fitness;
-    }
+    // The nominal episode passed the eligibility test: the CPG is the same in every trial.
+    for (const start of this.series.starts) sum += this.run(genome, undefined, assist ? { ...start, assist } : start, true).fitness;
     return { terms: nominal.terms, fitness: sum / (this.series.starts.length + 1) };
   }
 
-  run(genome: ArrayLike<number>, observe?: StepObserver, perturbation?: StartPerturbation): EpisodeResult {
-    const episode = this.start(genome, perturbation);
+  /** One episode to its end; `eligible`: the genome is known to pass the eligibility test. */
+  run(genome: ArrayLike<number>, observe?: StepObserver, perturbation?: StartPerturbation, eligible = false): EpisodeResult {
+    const episode = new Episode(this, genome, perturbation, eligible);
     while (!episode.done) {
       episode.step();
       observe?.(this.sim, episode.network, episode.inputs);
