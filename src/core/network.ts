@@ -169,11 +169,15 @@ export class Network {
       }
       return outputs;
     }
-    for (let i = 0; i < n; i++) {
-      let a = -y[i];
-      for (let j = 0; j < n; j++) a += w[i * n + j] * s[j];
-      for (let k = 0; k < nIn; k++) a += u[i * nIn + k] * inputs[k];
-      drive[i] = a;
+    if (n === 3) {
+      this.driveThree(inputs);
+    } else {
+      for (let i = 0; i < n; i++) {
+        let a = -y[i];
+        for (let j = 0; j < n; j++) a += w[i * n + j] * s[j];
+        for (let k = 0; k < nIn; k++) a += u[i * nIn + k] * inputs[k];
+        drive[i] = a;
+      }
     }
     for (let i = 0; i < n; i++) y[i] += dt * this.invTau[i] * drive[i];
     this.refreshNeuronOutputs();
@@ -185,6 +189,30 @@ export class Network {
       outputs[m] = tanh(a);
     }
     return outputs;
+  }
+
+  /**
+   * `drive` for the default three neurons: the same sums in the same order, with the three
+   * accumulators in locals and one pass over the inputs.
+   */
+  private driveThree(inputs: ArrayLike<number>): void {
+    const { w, u, y, drive, neuronOutputs: s } = this;
+    const nIn = this.shape.inputs;
+    const s0 = s[0];
+    const s1 = s[1];
+    const s2 = s[2];
+    let a0 = -y[0] + w[0] * s0 + w[1] * s1 + w[2] * s2;
+    let a1 = -y[1] + w[3] * s0 + w[4] * s1 + w[5] * s2;
+    let a2 = -y[2] + w[6] * s0 + w[7] * s1 + w[8] * s2;
+    for (let k = 0; k < nIn; k++) {
+      const x = inputs[k];
+      a0 += u[k] * x;
+      a1 += u[nIn + k] * x;
+      a2 += u[2 * nIn + k] * x;
+    }
+    drive[0] = a0;
+    drive[1] = a1;
+    drive[2] = a2;
   }
 
   private refreshNeuronOutputs(): void {
