@@ -152,7 +152,7 @@ function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ce
         const applies = w.population === 100 && w.seconds === 10;
         target += `${target ? '; ' : ''}s/gen ${applies ? fmtTarget(w.secondsPerGeneration.median, '≤', TARGETS.bipedGenerationSeconds) : `n/a (μ=${w.population}, ${w.seconds} s)`}`;
       }
-      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.population), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, c ? fmt(c.speedup) : '–', c ? fmt(w.speedup / c.speedup) : '–', `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
+      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.evaluationsPerGeneration), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, c ? fmt(c.speedup) : '–', c ? fmt(w.speedup / c.speedup) : '–', `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
     }
   }
   return {
@@ -160,7 +160,8 @@ function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ce
     header: ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target'],
     rows,
     notes: [
-      'Every worker count runs the same seed, so the same genomes; speedup = evals/s ÷ that of 1 worker, efficiency = speedup ÷ workers.',
+      'Every worker count runs the same seed, so the same genomes; speedup = 1 worker\'s seconds ÷ these, generation by generation (the same work), median; efficiency = speedup ÷ workers.',
+      'evals/s: the children evaluated in the timed generations ÷ their seconds; steps/eval: physics steps per evaluation.',
       `machine ceiling: as many threads stepping the model bare at once, for ${config.quick ? 0.2 : 4} s, ÷ one thread (no evogait code, no pool): what the cores themselves give.`,
       'worker WASM / JS heap: the largest over the pool\'s workers after the run (NodeWorkerPool.memory(), after a full GC).',
     ],
@@ -194,7 +195,7 @@ function targetChecks(config: BenchConfig, node: NodeCharacter[], native: Native
   }
   for (const [id, list] of scaling) {
     const two = list.find((w) => w.workers === 2);
-    if (two && list[0].workers === 1) add('2 workers ÷ 1 worker (evaluations/s)', id, two.speedup, '≥', TARGETS.twoWorkerSpeedup);
+    if (two && list[0].workers === 1) add('2 workers ÷ 1 worker (the same generations)', id, two.speedup, '≥', TARGETS.twoWorkerSpeedup);
     if (id === 'biped' && two) add('biped generation seconds (μ = 100, 10 s episodes, 2 workers)', id, two.secondsPerGeneration.median, '≤', TARGETS.bipedGenerationSeconds, two.population === 100 && two.seconds === 10 && !config.quick);
   }
   return checks;

@@ -21,10 +21,19 @@ export interface WorkerRow {
   /** Generations timed (after generation 0). */
   generations: number;
   secondsPerGeneration: Summary;
+  /** Each timed generation's seconds, in order: the same generations (the same genomes) for every worker count. */
+  generationSeconds: number[];
+  /** Evaluations of the timed generations (λ children each) ÷ their seconds. */
   evaluationsPerSecond: number;
+  /** Evaluations per timed generation, on average. */
+  evaluationsPerGeneration: number;
   /** Physics steps per timed generation, on average (the same for every worker count). */
   stepsPerGeneration: number;
-  /** evaluations/s ÷ that of one worker. */
+  /**
+   * The first row's seconds ÷ this row's, generation by generation (the very same work), median:
+   * the generations differ severalfold in work (episodes end at falls), so medians of each
+   * row's own seconds would pair different generations.
+   */
   speedup: number;
   /** speedup ÷ workers. */
   efficiency: number;
@@ -60,6 +69,7 @@ export async function measureWorkers(
     const pool = new NodeWorkerPool({ workers });
     const times: number[] = [];
     let steps = 0;
+    let evaluations = 0;
     let population = 0;
     let memory: { wasmHeapBytes: number; jsHeapUsed: number }[] = [];
     try {
@@ -67,11 +77,12 @@ export async function measureWorkers(
       const run = await EvolutionRun.start(settings, spec, pool);
       population = run.config.populationSize;
       for (let g = 0; g < generations; g++) {
-        const before = run.stats.physicsSteps;
+        const before = { ...run.stats };
         const t = performance.now();
         await run.next();
         times.push((performance.now() - t) / 1000);
-        steps += run.stats.physicsSteps - before;
+        steps += run.stats.physicsSteps - before.physicsSteps;
+        evaluations += run.stats.evaluations - before.evaluations;
       }
       // As many requests as workers, sent together: each idle worker takes one.
       memory = await Promise.all(Array.from({ length: workers }, () => pool.memory()));
@@ -79,15 +90,17 @@ export async function measureWorkers(
       await pool.close();
     }
     const perGen = summarise(times);
-    const evaluationsPerSecond = population / perGen.median;
-    const speedup = rows.length ? evaluationsPerSecond / rows[0].evaluationsPerSecond : 1;
+    const evaluationsPerSecond = evaluations / times.reduce((a, b) => a + b, 0);
+    const speedup = rows.length ? summarise(times.map((t, g) => rows[0].generationSeconds[g] / t)).median : 1;
     rows.push({
       workers,
       population,
       seconds: settings.episode.seconds,
       generations,
       secondsPerGeneration: perGen,
+      generationSeconds: times,
       evaluationsPerSecond,
+      evaluationsPerGeneration: evaluations / generations,
       stepsPerGeneration: steps / generations,
       speedup,
       efficiency: speedup / (workers / (rows[0]?.workers ?? workers)),
