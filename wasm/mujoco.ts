@@ -95,12 +95,19 @@ export function heapBytes(data: MjData): number {
 export function readWarnings(mj: Mujoco, data: MjData): Record<string, number> {
   const names = warningNames(mj);
   const out: Record<string, number> = {};
-  // `data.warning` and its elements are views owned by the MjData: deleting them aborts.
+  // `data.warning` is a view owned by the MjData (deleting it aborts), but each `get(i)` is a
+  // new handle on the WebAssembly heap: undeleted, every read leaked them, and after some 70 000
+  // reads the heap grew, detaching every typed-array view in the middle of an episode.
   const stats = data.warning;
   const n = stats.size();
   for (let i = 0; i < n; i++) {
     const w = stats.get(i);
-    if (w && w.number > 0) out[names[i] ?? `warning ${i}`] = w.number;
+    if (!w) continue;
+    try {
+      if (w.number > 0) out[names[i] ?? `warning ${i}`] = w.number;
+    } finally {
+      w.delete();
+    }
   }
   return out;
 }

@@ -14,7 +14,7 @@ import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
 import { perturbedStart } from './perturb.ts';
 import { characterShape, floorContact, GRAVITY, mapSensors, readInputs, writeControls, type SensorMap } from './sensors.ts';
-import type { Sim, SimViews } from './sim.ts';
+import type { Sim } from './sim.ts';
 
 const TRIAL_SEED = 0x7e57;
 
@@ -134,7 +134,7 @@ export class Episode {
   done = false;
 
   private readonly runner: EpisodeRunner;
-  private readonly views: SimViews | undefined;
+  /** Set once the episode is simulated (an ineligible genome never is). */
   private readonly fitness: FitnessAccumulator | undefined;
   private readonly graceSteps: number;
   private readonly sample = { hx: 0, hy: 0, hz: 0, sumSqAcc: 0, fallen: false, floorContact: false };
@@ -164,8 +164,7 @@ export class Episode {
     }
     sim.reset();
     if (perturbation) perturb(sim, map, perturbation);
-    this.views = sim.views;
-    const { xpos } = this.views;
+    const { xpos } = sim.views;
     const head = 3 * map.headBody;
     this.fitness = new FitnessAccumulator(settings.fitness, this.footForces.length);
     readInputs(sim, map, this.inputs, this.footForces);
@@ -186,9 +185,9 @@ export class Episode {
 
   /** Advances one physics step; does nothing once `done`. */
   step(): void {
-    if (this.done || !this.views || !this.fitness) return;
+    if (this.done || !this.fitness) return;
     const { sim, map, spec } = this.runner;
-    const { qpos, qvel, qacc, ctrl, xpos } = this.views;
+    const { qpos, qvel, ctrl } = sim.views;
     const { inputs, footForces, sample } = this;
     const dt = sim.timestep;
     const step = this.stepsTaken;
@@ -200,6 +199,8 @@ export class Episode {
     if (!unstable && (step + 1) % WARNING_CHECK_INTERVAL === 0) unstable = warningText(sim);
     this.unstable = unstable;
     readInputs(sim, map, inputs, footForces);
+    // Read after the warning check, which may have grown the heap (the views are then new).
+    const { qacc, xpos } = sim.views;
     let sumSq = 0;
     for (let k = 0; k < map.outputs; k++) {
       const a = qacc[map.actuatedDof[k]];
@@ -222,9 +223,9 @@ export class Episode {
 
   /** The terms so far, as if the episode ended now (for a live display); the episode goes on unchanged. */
   liveTerms(): FitnessTerms {
-    if (this.final || !this.fitness || !this.views) return this.result().terms;
+    if (this.final || !this.fitness) return this.result().terms;
     const head = 3 * this.runner.map.headBody;
-    const xpos = this.views.xpos;
+    const xpos = this.runner.sim.views.xpos;
     const terms = this.fitness.finish(xpos[head], xpos[head + 1], xpos[head + 2]);
     terms.unstable = this.unstable;
     return terms;
@@ -240,7 +241,7 @@ export class Episode {
     const reversalRate = this.reversalRate;
     if (!unstable && reversalRate > MAX_CONTROL_REVERSALS) unstable = `vibration: the actuator targets reversed ${reversalRate.toFixed(0)} times a second`;
     const head = 3 * map.headBody;
-    const xpos = this.views!.xpos;
+    const xpos = sim.views.xpos;
     const terms = this.fitness!.finish(xpos[head], xpos[head + 1], xpos[head + 2]);
     terms.unstable = unstable;
     this.final = { terms, fitness: score(terms, settings.fitness) };

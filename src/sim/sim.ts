@@ -4,7 +4,9 @@
  * It caches the typed-array views it reads every step: a getter such as `data.qpos` costs
  * about 0.5 µs a call, as much as a controller step. The views are live windows into the
  * WebAssembly heap and become detached when the heap grows (another model or data allocated
- * in this thread), so `reset()` re-reads them: nothing allocates during an episode.
+ * in this thread), so `reset()` re-reads them, and `views` does when it finds them detached:
+ * what an episode reads each step does not allocate, but a heap that grows in the middle of
+ * one (MuJoCo's warning counters are read every 250 steps) must not leave it reading nothing.
  */
 import { compileModel, deleteHandle, makeData, readWarnings, type MjData, type MjModel, type Mujoco } from '../../wasm/mujoco.ts';
 
@@ -57,7 +59,12 @@ export class Sim {
     return new Sim(mj, compileModel(mj, xml, name), name);
   }
 
+  /**
+   * The views, re-read if the heap has grown since (any allocation on it may grow it, which
+   * detaches every view; an episode that kept reading detached views would read nothing).
+   */
   get views(): SimViews {
+    if (this.cached.qpos.buffer.byteLength === 0) this.cached = this.readViews();
     return this.cached;
   }
 

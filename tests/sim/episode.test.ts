@@ -34,6 +34,26 @@ function bangBang(settings = testSettings('biped')) {
 }
 
 describe('EpisodeRunner', () => {
+  it('gives the same terms when the WebAssembly heap grows in the middle of an episode', async () => {
+    const mj = await loadMujoco();
+    const r = await runner();
+    const g = oscillating();
+    const quiet = r.run(g);
+    // A model without <size memory> reserves MuJoCo's default arena (about 14 MB) for its data:
+    // the heap grows, and every typed-array view taken before is detached.
+    const unsized = readModelXml(biped).replace(/<size memory="[^"]*"\/>/, '');
+    let detached: boolean | undefined;
+    let steps = 0;
+    const disturbed = r.run(g, (sim) => {
+      if (detached !== undefined || ++steps < 20) return;
+      const buffer = sim.views.qpos.buffer;
+      for (let i = 0; i < 8 && buffer.byteLength > 0; i++) sims.push(createCharacterSim(mj, biped, unsized));
+      detached = buffer.byteLength === 0;
+    });
+    expect(detached).toBe(true);
+    expect(disturbed).toEqual(quiet);
+  });
+
   it('is deterministic: the same genome gives the same terms, bit for bit', async () => {
     const r = await runner();
     const g = oscillating();

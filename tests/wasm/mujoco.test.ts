@@ -49,6 +49,21 @@ describe('the MuJoCo door', () => {
     expect(e.mujocoMessage).toMatch(/size/i);
   });
 
+  it('reads the warning counters without leaking: 100 000 reads leave the heap as it was', async () => {
+    const mj = await loadMujoco();
+    const model = compileModel(mj, BALL_XML, 'ball');
+    const data = makeData(mj, model);
+    try {
+      const heap = heapBytes(data);
+      // Each element handle used to stay on the heap: it grew after about 70 000 reads.
+      for (let i = 0; i < 100_000; i++) readWarnings(mj, data);
+      expect(heapBytes(data)).toBe(heap);
+    } finally {
+      data.delete();
+      model.delete();
+    }
+  });
+
   it('reports MuJoCo warnings by name', async () => {
     const mj = await loadMujoco();
     const model = compileModel(mj, BALL_XML, 'ball');
