@@ -20,8 +20,10 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // 0.2 the same seed hopped 4.9 m in 120. Those hops fell to any push. Reflexes beside the CPG
   // (foot placement from the head's velocity within a step), then from generation 50 two
   // disturbed trials per evaluation, their starts drawn afresh every 5 generations, made them
-  // robust: in 3 of 5 seeds by generation 350, in 4 of 5 by 550, in 5–6.5 minutes (EXPERIMENTS.md,
-  // "Robust hopping"). μ 50 pays for the trials; seed 4 finds no hop before they begin.
+  // robust in 3 of 5 seeds by generation 350 before the vibration guard, in 4 of 5 when those
+  // runs went on to 550 under it; fresh runs of this preset today, in 2 of 5, in under 6½
+  // minutes (EXPERIMENTS.md, "Robust hopping"). μ 50 pays for the trials; seed 4 finds no hop
+  // before they begin.
   monoped: {
     'step-size': 0.2,
     'min-step-size': 0.2,
