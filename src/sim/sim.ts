@@ -64,7 +64,7 @@ export class Sim {
    * detaches every view; an episode that kept reading detached views would read nothing).
    */
   get views(): SimViews {
-    if (this.cached.qpos.buffer.byteLength === 0) this.cached = this.readViews();
+    if (this.cached.qpos.length === 0) this.cached = this.readViews();
     return this.cached;
   }
 
