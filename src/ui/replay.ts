@@ -182,7 +182,7 @@ export class Replay {
     const existing = this.sims.get(id);
     if (existing) return existing;
     const loaded = { sim: Sim.fromXml(this.mj, xml, spec.id), spec };
-    // Allocating a model may grow the heap and detach the views of the other Sims; they re-read theirs on reset.
+    // Allocating a model may grow the heap and detach the views of the other Sims; `Sim.views` reads them anew.
     this.sims.set(id, loaded);
     return loaded;
   }

@@ -1,9 +1,8 @@
 /**
- * The app's real-time replay (src/ui/replay.ts) with a pause, for the widget, and one more
- * guard that only several players on a page need: they share one MuJoCo module, so another
- * player compiling its model may grow the WebAssembly heap and detach this player's live
- * views. The episode in progress then restarts (a new episode re-reads the views), before the
- * viewer draws from them.
+ * The app's real-time replay (src/ui/replay.ts) with a pause, for the widget. Several players
+ * on a page share one MuJoCo module, so another player compiling its model may grow the
+ * WebAssembly heap and detach this player's views; `Sim.views` then reads them anew, and the
+ * episode in progress goes on undisturbed.
  */
 import { Replay } from '../ui/replay.ts';
 
@@ -15,7 +14,6 @@ export class PlayerReplay extends Replay {
   private pausedSince: number | undefined;
 
   override advance(nowMs: number): void {
-    this.guardViews();
     if (this.paused) {
       this.pausedSince ??= nowMs;
       return;
@@ -36,11 +34,5 @@ export class PlayerReplay extends Replay {
   /** Simulated seconds into the current episode (0 with nothing playing). */
   get time(): number {
     return this.episode?.time ?? 0;
-  }
-
-  private guardViews(): void {
-    const sim = this.sim;
-    // A detached typed array has length 0; xpos always holds at least the world body.
-    if (sim && !sim.isDisposed && sim.views.xpos.length === 0) this.restart();
   }
 }

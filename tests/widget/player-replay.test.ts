@@ -1,7 +1,7 @@
 /**
  * Several players share one MuJoCo module: a model compiled for one may grow the heap and
- * detach the live views of another's episode. The player's replay restarts that episode before
- * anything reads the dead views, and its pause stops the simulated clock.
+ * detach the views of another's episode. That episode goes on with the views read anew, and the
+ * player's pause stops the simulated clock.
  */
 import { describe, expect, it } from 'vitest';
 import { compileModel, deleteHandle, loadMujoco, makeData } from '../../wasm/mujoco.ts';
@@ -30,23 +30,23 @@ async function playing(): Promise<PlayerReplay> {
 }
 
 describe("the player's replay", () => {
-  it('restarts an episode whose views another model detached, before they are read', async () => {
+  it('goes on with the episode whose views another model detached, reading them anew', async () => {
     const mj = await loadMujoco();
     const replay = await playing();
     frames(replay, 0, 500);
     expect(replay.time).toBeGreaterThan(0.4);
     const episodes = replay.episodeNumber;
+    const before = replay.sim!.views.xpos;
 
     // Another player's model: an arena large enough that the heap must grow.
     const big = compileModel(mj, '<mujoco><size memory="96M"/><worldbody><body><freejoint/><geom size="0.1"/></body></worldbody></mujoco>', 'big');
     const data = makeData(mj, big);
     try {
-      expect(replay.sim!.views.xpos.length, 'the heap grew, detaching the views').toBe(0);
-      replay.advance(550);
-      expect(replay.episodeNumber).toBe(episodes + 1);
+      expect(before.length, 'the heap grew, detaching the views').toBe(0);
+      frames(replay, 550, 900);
+      expect(replay.episodeNumber).toBe(episodes);
+      expect(replay.time).toBeGreaterThan(0.8);
       expect(replay.sim!.views.xpos.length).toBeGreaterThan(0);
-      frames(replay, 600, 900);
-      expect(replay.time).toBeGreaterThan(0.2);
       expect(Array.from(replay.sim!.views.xpos).every(Number.isFinite)).toBe(true);
     } finally {
       deleteHandle(data);
