@@ -169,15 +169,11 @@ export class Network {
       }
       return outputs;
     }
-    if (n === 3) {
-      this.driveThree(inputs);
-    } else {
-      for (let i = 0; i < n; i++) {
-        let a = -y[i];
-        for (let j = 0; j < n; j++) a += w[i * n + j] * s[j];
-        for (let k = 0; k < nIn; k++) a += u[i * nIn + k] * inputs[k];
-        drive[i] = a;
-      }
+    for (let i = 0; i < n; i++) {
+      let a = -y[i];
+      for (let j = 0; j < n; j++) a += w[i * n + j] * s[j];
+      for (let k = 0; k < nIn; k++) a += u[i * nIn + k] * inputs[k];
+      drive[i] = a;
     }
     for (let i = 0; i < n; i++) y[i] += dt * this.invTau[i] * drive[i];
     this.refreshNeuronOutputs();
@@ -189,30 +185,6 @@ export class Network {
       outputs[m] = tanh(a);
     }
     return outputs;
-  }
-
-  /**
-   * `drive` for the default three neurons: the same sums in the same order, with the three
-   * accumulators in locals and one pass over the inputs.
-   */
-  private driveThree(inputs: ArrayLike<number>): void {
-    const { w, u, y, drive, neuronOutputs: s } = this;
-    const nIn = this.shape.inputs;
-    const s0 = s[0];
-    const s1 = s[1];
-    const s2 = s[2];
-    let a0 = -y[0] + w[0] * s0 + w[1] * s1 + w[2] * s2;
-    let a1 = -y[1] + w[3] * s0 + w[4] * s1 + w[5] * s2;
-    let a2 = -y[2] + w[6] * s0 + w[7] * s1 + w[8] * s2;
-    for (let k = 0; k < nIn; k++) {
-      const x = inputs[k];
-      a0 += u[k] * x;
-      a1 += u[nIn + k] * x;
-      a2 += u[2 * nIn + k] * x;
-    }
-    drive[0] = a0;
-    drive[1] = a1;
-    drive[2] = a2;
   }
 
   private refreshNeuronOutputs(): void {
@@ -327,8 +299,8 @@ function freeRunN(n: number, w: Float64Array, theta: Float64Array, rate: Float64
 }
 
 /**
- * Three neurons with the state in locals (registers): 1.8× the general kernel's speed, the
- * same operations in the same order.
+ * Three neurons with the state in locals (registers): about 1.2× the general kernel's speed
+ * (101 against 122 ns a step), the same operations in the same order.
  */
 function freeRun3(w: Float64Array, theta: Float64Array, rate: Float64Array, steps: number, trace: Float64Array): void {
   const w00 = w[0], w01 = w[1], w02 = w[2], w10 = w[3], w11 = w[4], w12 = w[5], w20 = w[6], w21 = w[7], w22 = w[8];
