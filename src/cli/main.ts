@@ -101,6 +101,11 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     console.log(`${settings.character} · ${settings.fitness.command} · seed ${settings.seed}: best fitness ${result.best.fitness.toFixed(4)} after ${result.history.length - 1} generations`);
     console.log(`stopped: ${result.stopReasons.map((r) => r.message).join('; ')}`);
     console.log(`${s.evaluations} evaluations, ${s.physicsSteps} physics steps in ${s.wallSeconds.toFixed(1)} s (${(s.evaluations / s.wallSeconds).toFixed(1)} evaluations/s)`);
+    if (result.validation) {
+      const v = result.validation;
+      const pick = v.candidates[v.chosen];
+      console.log(`validation: ${v.candidates.length} series leaders on ${v.trials} held-out starts; kept the leader of generation ${pick.generation} (${pick.validation.toFixed(4)})`);
+    }
     console.log(`best: travelled ${result.best.terms.distance.toFixed(2)} m, ${result.best.terms.fell ? 'fell' : 'did not fall'}, ${result.best.terms.steps} steps`);
     console.log(`wrote ${out}`);
   } finally {

@@ -57,6 +57,12 @@ export interface EvolutionSettings {
    * the evaluations; every k adds 1/k. The stall test restarts with every fresh series.
    */
   trialsResample: number;
+  /**
+   * At the end of a run, score the leader of every series of disturbed starts anew on this
+   * many held-out starts (neither training's nor the assessment's) and keep the best of them
+   * (0 = off: the run ends with the leader of its last series).
+   */
+  validationTrials: number;
   /** A helping hand: an upward force on the head, this fraction of the body weight at generation 0 … */
   assist: number;
   /** … fading linearly to none at this generation. */
@@ -93,6 +99,7 @@ export const DEFAULT_SETTINGS: Settings = {
     trials: 1,
     trialsFrom: 0,
     trialsResample: 0,
+    validationTrials: 0,
     assist: 0,
     assistGenerations: 20,
   },
@@ -169,6 +176,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   trials: { kind: 'number', section: 'evolution', key: 'trials', min: 1, max: 10, integer: true, since: 2, help: 'episodes per evaluation, from the nominal and disturbed starts (fitness = their mean)' },
   'trials-from': { kind: 'number', section: 'evolution', key: 'trialsFrom', min: 0, max: 1000000, integer: true, since: 2, help: 'generation from which the disturbed trials count (0 = from the start)' },
   'trials-resample': { kind: 'number', section: 'evolution', key: 'trialsResample', min: 0, max: 10000, integer: true, since: 2, help: 'fresh disturbed starts every N generations (0 = never), the parents scored anew on them' },
+  validation: { kind: 'number', section: 'evolution', key: 'validationTrials', min: 0, max: 100, integer: true, since: 2, help: 'at the end, the leader of every series scored on this many held-out disturbed starts, the best kept (0 = off)' },
 };
 
 export type Result<T> = { ok: true; value: T } | { ok: false; error: string };

@@ -26,6 +26,24 @@ export interface Best {
   terms: FitnessTerms;
 }
 
+/** The leader of a finished series of disturbed starts: a candidate for the final pick. */
+export interface Leader {
+  /** The last generation it led. */
+  generation: number;
+  genome: Float32Array;
+  /** Its fitness in that series. */
+  fitness: number;
+}
+
+/** The final pick: the candidates' scores on the held-out starts, and which one won. */
+export interface Validation {
+  /** Held-out disturbed starts each candidate met, beside its nominal start. */
+  trials: number;
+  candidates: { generation: number; fitness: number; validation: number }[];
+  /** Index of the pick in `candidates`. */
+  chosen: number;
+}
+
 export interface Progress extends GenerationRecord {
   evaluations: number;
   physicsSteps: number;
@@ -40,14 +58,20 @@ export interface EvolutionResult {
   settings: Settings;
   shape: NetworkShape;
   history: GenerationRecord[];
+  /** The final pick where the run validated its leaders (its fitness the held-out score), else the leader. */
   best: Best;
+  /** The leader by training's scores, where the validation picked `best`. */
+  leader?: Best;
+  /** Leaders of the finished series (kept only for a validation). */
+  hallOfFame: Leader[];
+  validation?: Validation;
   stopReasons: RunStopReason[];
   stats: { evaluations: number; physicsSteps: number; wallSeconds: number };
   state: EsState;
 }
 
 /** What `EvolutionRun.resume` needs: the parts of a result that a run file keeps. */
-export type SavedRun = Pick<EvolutionResult, 'settings' | 'state' | 'history' | 'best' | 'stats'>;
+export type SavedRun = Pick<EvolutionResult, 'settings' | 'state' | 'history' | 'best' | 'stats'> & Partial<Pick<EvolutionResult, 'hallOfFame'>>;
 
 /** Why a run ended: the strategy's reasons, or the user's. */
 export type RunStopReason = StopReason | { reason: 'aborted'; message: string };
@@ -129,8 +153,12 @@ export class EvolutionRun {
   readonly shape: NetworkShape;
   readonly config: EsConfig;
   state!: EsState;
+  /** The leader: the best of the current series (of all time, without series). */
   best!: Best;
   readonly history: GenerationRecord[] = [];
+  readonly hallOfFame: Leader[] = [];
+  /** The final pick, once `validate` ran; void when the run goes on. */
+  private pick: { best: Best; validation: Validation } | undefined;
   readonly stats = { evaluations: 0, physicsSteps: 0, wallSeconds: 0 };
   private lastFailed = 0;
 
@@ -166,6 +194,7 @@ export class EvolutionRun {
     }
     run.state = saved.state;
     run.best = saved.best;
+    run.hallOfFame.push(...(saved.hallOfFame ?? []));
     run.history.push(...saved.history);
     Object.assign(run.stats, saved.stats);
     return run;
@@ -179,10 +208,12 @@ export class EvolutionRun {
   /** Runs one generation: ask, evaluate, tell. */
   async next(): Promise<Progress> {
     const g = this.state.generation + 1;
+    this.pick = undefined;
     if (!evaluatedAlike(this.settings, g, g - 1)) {
       // The test changed (the assist faded, the disturbed trials began, or a fresh series of
       // them was drawn): the parents' scores were earned under other conditions than their
       // children meet.
+      this.keepLeader(g - 1);
       const parents = this.state.population;
       const rescored = await this.evaluate(parents, g);
       this.state = rescoreParents(this.state, rescored.map((r) => r.fitness));
@@ -198,20 +229,59 @@ export class EvolutionRun {
     return this.progress();
   }
 
+  /** The run's best as it stands: the final pick once `validate` made one, else the leader. */
+  get final(): Best {
+    return this.pick?.best ?? this.best;
+  }
+
   /** Where the run stands after its latest generation. */
   progress(): Progress {
     return { ...this.history[this.history.length - 1], ...this.stats, failed: this.lastFailed, bestSoFar: this.best };
   }
 
   result(stopReasons: RunStopReason[]): EvolutionResult {
-    const { settings, shape, history, best, state } = this;
-    return { settings, shape, history, best, stopReasons, stats: { ...this.stats }, state };
+    const { settings, shape, history, state, pick } = this;
+    const leaders = { best: pick?.best ?? this.best, ...(pick ? { leader: this.best, validation: pick.validation } : {}) };
+    return { settings, shape, history, ...leaders, hallOfFame: [...this.hallOfFame], stopReasons, stats: { ...this.stats }, state };
+  }
+
+  /**
+   * The final pick (with `validationTrials` > 0): the leader of every series and the current
+   * one, scored on held-out disturbed starts; the best of them becomes the run's best. Under
+   * starts drawn afresh a leader's score swings from series to series, and the last series'
+   * leader is no more robust than an earlier one. Call once the run has stopped.
+   */
+  async validate(): Promise<Validation | undefined> {
+    const trials = this.settings.evolution.validationTrials;
+    if (trials === 0 || this.pick) return this.pick?.validation;
+    const candidates = [...this.hallOfFame];
+    if (!candidates.some((c) => sameGenome(c.genome, this.best.genome))) {
+      candidates.push({ generation: this.state.generation, genome: this.best.genome, fitness: this.best.fitness });
+    }
+    const settings = { ...this.settings, evolution: { ...this.settings.evolution, trials: trials + 1 } };
+    const results = await this.evaluateUnder(settings, candidates.map((c) => c.genome), { trialSeries: 'validation' });
+    const chosen = bestIndex(results);
+    if (chosen < 0) return undefined; // every evaluation failed: the leader stays
+    const validation = { trials, candidates: candidates.map((c, i) => ({ generation: c.generation, fitness: c.fitness, validation: results[i].fitness })), chosen };
+    this.pick = { best: { genome: candidates[chosen].genome, fitness: results[chosen].fitness, terms: results[chosen].terms }, validation };
+    return validation;
+  }
+
+  /** Keeps the leader of the series that ended with generation `g`, when a validation will want it. */
+  private keepLeader(g: number): void {
+    if (this.settings.evolution.validationTrials === 0 || !Number.isFinite(this.best.fitness)) return;
+    if (this.hallOfFame.some((c) => sameGenome(c.genome, this.best.genome))) return;
+    this.hallOfFame.push({ generation: g, genome: this.best.genome, fitness: this.best.fitness });
   }
 
   /** Evaluates `genomes` under the conditions of generation `g`. */
-  private async evaluate(genomes: Float32Array[], g: number): Promise<Evaluation[]> {
+  private evaluate(genomes: Float32Array[], g: number): Promise<Evaluation[]> {
+    return this.evaluateUnder(evaluationSettingsAt(this.settings, g), genomes, conditionsAt(this.settings, g));
+  }
+
+  private async evaluateUnder(settings: Settings, genomes: Float32Array[], conditions: Conditions): Promise<Evaluation[]> {
     const started = performance.now();
-    const results = await this.evaluator.evaluate(evaluationSettingsAt(this.settings, g), genomes.map((genome, id) => ({ id, genome })), conditionsAt(this.settings, g));
+    const results = await this.evaluator.evaluate(settings, genomes.map((genome, id) => ({ id, genome })), conditions);
     this.stats.evaluations += results.length;
     for (const r of results) this.stats.physicsSteps += r.terms.physicsSteps;
     this.stats.wallSeconds += (performance.now() - started) / 1000;
@@ -236,16 +306,27 @@ export async function continueRun(run: EvolutionRun, options: EvolveOptions = {}
     reasons = run.stopReasons();
   }
   if (options.signal?.aborted) reasons = [...reasons, { reason: 'aborted', message: 'stopped by the user' }];
+  else await run.validate();
   return run.result(reasons);
 }
 
 function bestOf(genomes: Float32Array[], results: Evaluation[]): Best | undefined {
+  const at = bestIndex(results);
+  return at < 0 ? undefined : { genome: genomes[at], fitness: results[at].fitness, terms: results[at].terms };
+}
+
+/** The first of the highest finite fitnesses, −1 when none is finite. */
+function bestIndex(results: Evaluation[]): number {
   let at = -1;
   for (let i = 0; i < results.length; i++) {
     const f = results[i].fitness;
     if (Number.isFinite(f) && (at < 0 || f > results[at].fitness)) at = i;
   }
-  return at < 0 ? undefined : { genome: genomes[at], fitness: results[at].fitness, terms: results[at].terms };
+  return at;
+}
+
+function sameGenome(a: Float32Array, b: Float32Array): boolean {
+  return a === b || (a.length === b.length && a.every((x, i) => Object.is(x, b[i])));
 }
 
 function meanOf(results: Evaluation[]): number {

@@ -4,7 +4,7 @@
  */
 import type { FitnessTerms } from '../core/fitness.ts';
 import type { Settings } from '../core/settings.ts';
-import type { Conditions, Individual } from './types.ts';
+import type { Conditions, Individual, TrialSeries } from './types.ts';
 
 export interface BatchRequest {
   settings: Settings;
@@ -14,7 +14,7 @@ export interface BatchRequest {
   /** Upward force on the head, as a fraction of the body weight (the fading assist); 0 = none. */
   assist: number;
   /** Series of the trials' disturbed starts (0 = the fixed one). */
-  trialSeries: number;
+  trialSeries: TrialSeries;
 }
 
 export interface BatchResult {

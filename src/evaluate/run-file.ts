@@ -6,7 +6,7 @@ import { emptyTerms, type FitnessTerms } from '../core/fitness.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
 import { validateSettings, type Result, type Settings } from '../core/settings.ts';
 import { esStateFromJSON, esStateToJSON, type EsStateJSON } from '../core/es/index.ts';
-import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun } from './evolution.ts';
+import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun, Validation } from './evolution.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
 
 export const RUN_FILE_FORMAT = 'evogait-run';
@@ -21,7 +21,13 @@ export interface RunFile {
   /** Which operators ran where the paper's and ours differ. */
   operators: { stepSizeRule: string; stepRule: string; fallFactor: number; init: string; restartAfter: number };
   history: GenerationRecord[];
+  /** The run's best: the final pick where the run validated its leaders (`validation`), else the leader. */
   best: { genome: number[]; fitness: number; terms: FitnessTerms; url: string };
+  /** The leader by training's scores, where a validation picked `best`: what a resumed run goes on from. */
+  leader?: { genome: number[]; fitness: number; terms: FitnessTerms };
+  /** Leaders of the finished series of disturbed starts, kept for the validation. */
+  hallOfFame?: { generation: number; genome: number[]; fitness: number }[];
+  validation?: Validation;
   stats: { evaluations: number; steps: number; wallSeconds: number; workers: number };
   stopReasons: RunStopReason[];
   /** The strategy's whole state, so `evolve --resume` continues exactly; absent in a file of a lone genome. */
@@ -50,6 +56,9 @@ export function toRunFile(result: EvolutionResult, workers: number): RunFile {
       terms: result.best.terms,
       url: '#' + encodeGenomeFragment(s, result.best.genome),
     },
+    ...(result.leader ? { leader: { genome: Array.from(result.leader.genome), fitness: result.leader.fitness, terms: result.leader.terms } } : {}),
+    ...(result.hallOfFame.length ? { hallOfFame: result.hallOfFame.map((c) => ({ generation: c.generation, genome: Array.from(c.genome), fitness: c.fitness })) } : {}),
+    ...(result.validation ? { validation: result.validation } : {}),
     stats: { evaluations: result.stats.evaluations, steps: result.stats.physicsSteps, wallSeconds: result.stats.wallSeconds, workers },
     stopReasons: result.stopReasons,
     state: esStateToJSON(result.state),
@@ -58,11 +67,14 @@ export function toRunFile(result: EvolutionResult, workers: number): RunFile {
 
 /** The run file as a run to resume. */
 export function savedRun(run: RunFile): SavedRun {
+  // From the leader, not the pick: a resumed run goes on as if it had never stopped, and picks anew at its end.
+  const best = run.leader ?? run.best;
   return {
     settings: run.settings,
     state: esStateFromJSON(run.state),
     history: run.history,
-    best: { genome: Float32Array.from(run.best.genome), fitness: run.best.fitness, terms: run.best.terms },
+    best: { genome: Float32Array.from(best.genome), fitness: best.fitness, terms: best.terms },
+    hallOfFame: (run.hallOfFame ?? []).map((c) => ({ generation: c.generation, genome: Float32Array.from(c.genome), fitness: c.fitness })),
     stats: { evaluations: run.stats.evaluations, physicsSteps: run.stats.steps, wallSeconds: run.stats.wallSeconds },
   };
 }
@@ -93,15 +105,12 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
   if (r.version !== RUN_FILE_VERSION) return { ok: false, error: `run file version ${JSON.stringify(r.version)} is not supported (this evogait reads ${RUN_FILE_VERSION})` };
   const settings = validateSettings(r.settings, knownCharacters);
   if (!settings.ok) return { ok: false, error: `bad settings in the run file: ${settings.error}` };
-  const best = r.best as Record<string, unknown> | undefined;
-  const terms = typeof best?.terms === 'object' && best.terms !== null ? revive(best.terms) : {};
-  const blank = emptyTerms() as unknown as Record<string, unknown>;
-  const wrong = Object.keys(terms).find((k) => k in blank && typeof terms[k] !== typeof blank[k]);
-  if (wrong) return { ok: false, error: `the best's fitness term ${wrong} in the run file has the wrong type` };
-  if (typeof best !== 'object' || best === null || !Array.isArray(best.genome)) return { ok: false, error: 'the run file has no best genome' };
-  if (best.genome.length > 4096 || !best.genome.every((g) => typeof g === 'number' && Number.isFinite(g))) {
-    return { ok: false, error: 'the best genome of the run file must be a list of at most 4096 finite numbers' };
-  }
+  const best = parseBest(r.best, 'best');
+  if (!best.ok) return best;
+  const leader = r.leader === undefined ? undefined : parseBest(r.leader, 'leader');
+  if (leader && !leader.ok) return leader;
+  const hallOfFame = parseHallOfFame(r.hallOfFame, best.value.genome.length);
+  if (!hallOfFame.ok) return hallOfFame;
   if (!Array.isArray(r.history)) return { ok: false, error: 'the run file has no history list' };
   const history: GenerationRecord[] = [];
   for (const [i, row] of r.history.entries()) {
@@ -124,12 +133,40 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
       ...(r as unknown as RunFile),
       settings: settings.value,
       history,
-      best: {
-        genome: best.genome as number[],
-        fitness: Number(best.fitness),
-        terms: { ...emptyTerms(), ...(terms as Partial<FitnessTerms>) },
-        url: typeof best.url === 'string' ? best.url : '',
-      },
+      best: { ...best.value, url: typeof (r.best as { url?: unknown }).url === 'string' ? (r.best as { url: string }).url : '' },
+      ...(leader ? { leader: leader.value } : {}),
+      ...(hallOfFame.value.length ? { hallOfFame: hallOfFame.value } : {}),
     },
   };
+}
+
+/** A genome as a run file lists it. */
+function isGenome(genome: unknown, length?: number): genome is number[] {
+  return Array.isArray(genome) && genome.length <= 4096 && (length === undefined || genome.length === length) && genome.every((g) => typeof g === 'number' && Number.isFinite(g));
+}
+
+/** The run file's `best` or `leader`: a genome with its fitness and terms. */
+function parseBest(raw: unknown, name: string): Result<{ genome: number[]; fitness: number; terms: FitnessTerms }> {
+  const best = raw as Record<string, unknown> | undefined;
+  const terms = typeof best?.terms === 'object' && best.terms !== null ? revive(best.terms) : {};
+  const blank = emptyTerms() as unknown as Record<string, unknown>;
+  const wrong = Object.keys(terms).find((k) => k in blank && typeof terms[k] !== typeof blank[k]);
+  if (wrong) return { ok: false, error: `the ${name}'s fitness term ${wrong} in the run file has the wrong type` };
+  if (typeof best !== 'object' || best === null || !Array.isArray(best.genome)) return { ok: false, error: `the run file has no ${name} genome` };
+  if (!isGenome(best.genome)) return { ok: false, error: `the ${name} genome of the run file must be a list of at most 4096 finite numbers` };
+  return { ok: true, value: { genome: best.genome, fitness: Number(best.fitness), terms: { ...emptyTerms(), ...(terms as Partial<FitnessTerms>) } } };
+}
+
+function parseHallOfFame(raw: unknown, genes: number): Result<NonNullable<RunFile['hallOfFame']>> {
+  if (raw === undefined) return { ok: true, value: [] };
+  if (!Array.isArray(raw)) return { ok: false, error: 'the hall of fame of the run file must be a list' };
+  const out: NonNullable<RunFile['hallOfFame']> = [];
+  for (const [i, entry] of raw.entries()) {
+    const e = typeof entry === 'object' && entry !== null ? revive(entry) : {};
+    if (typeof e.generation !== 'number' || typeof e.fitness !== 'number' || !isGenome(e.genome, genes)) {
+      return { ok: false, error: `entry ${i} of the run file's hall of fame must hold a generation, a fitness and a genome of ${genes} finite numbers` };
+    }
+    out.push({ generation: e.generation, genome: e.genome, fitness: e.fitness });
+  }
+  return { ok: true, value: out };
 }

@@ -6,6 +6,9 @@
  */
 import type { FitnessTerms } from '../core/fitness.ts';
 import type { Settings } from '../core/settings.ts';
+import type { TrialSeries } from '../sim/episode.ts';
+
+export type { TrialSeries };
 
 export interface Individual {
   /** Caller's key; results carry it back. */
@@ -27,7 +30,7 @@ export interface Conditions {
   /** An upward force on the head, a fraction of the body weight (the fading assist); 0 = none. */
   assist?: number;
   /** Which series of disturbed starts the trials use (0 = the fixed one). */
-  trialSeries?: number;
+  trialSeries?: TrialSeries;
 }
 
 export interface Evaluator {

@@ -49,6 +49,12 @@ export interface StartPerturbation {
   assist?: number;
 }
 
+/**
+ * A series of disturbed starts: 0 the fixed one, n > 0 the n-th drawn afresh, 'validation' the
+ * held-out one of a run's final pick.
+ */
+export type TrialSeries = number | 'validation';
+
 /** Called after each physics step of a recorded episode (replays, trajectories, plots). */
 export type StepObserver = (sim: Sim, network: Network, inputs: Float64Array) => void;
 
@@ -61,7 +67,7 @@ export class EpisodeRunner {
   /** The disturbed starts of trials 2, 3, … (series 0): fixed, so every genome meets the same ones. */
   readonly trialStarts: readonly StartPerturbation[];
   /** The series the latest evaluation used, and its starts. */
-  private series: { index: number; starts: readonly StartPerturbation[] };
+  private series: { index: TrialSeries; starts: readonly StartPerturbation[] };
 
   constructor(
     readonly sim: Sim,
@@ -75,13 +81,15 @@ export class EpisodeRunner {
   }
 
   /**
-   * The disturbed starts of series `index`: 0 is the fixed one; others are drawn afresh (a
-   * run may draw a new series every generation, so a gait cannot fit a few fixed pushes).
+   * The disturbed starts of series `index`: 0 is the fixed one; numbers > 0 are drawn afresh
+   * (a run may draw a new series every generation, so a gait cannot fit a few fixed pushes);
+   * 'validation' is held out from training, for a run's final pick.
    */
-  trialStartsOf(index: number): readonly StartPerturbation[] {
-    // Not the assessment's series: a gait is tested on starts it was not trained on.
-    const base = createRng(TRIAL_SEED).fork('training');
-    const rng = index === 0 ? base : base.fork(`series ${index}`);
+  trialStartsOf(index: TrialSeries): readonly StartPerturbation[] {
+    // None is the assessment's series: a gait is tested on starts it was not trained on.
+    const trials = createRng(TRIAL_SEED);
+    const base = trials.fork('training');
+    const rng = index === 'validation' ? trials.fork('validation') : index === 0 ? base : base.fork(`series ${index}`);
     return Array.from({ length: this.settings.evolution.trials - 1 }, (_, i) => perturbedStart(this.map, rng.fork(i)));
   }
 
@@ -89,7 +97,7 @@ export class EpisodeRunner {
    * The fitness of a genome: the mean over its trials (one, the nominal episode, by default)
    * from the disturbed starts of series `trialSeries`; the terms are those of the nominal episode.
    */
-  evaluate(genome: ArrayLike<number>, assist = 0, trialSeries = 0): EpisodeResult {
+  evaluate(genome: ArrayLike<number>, assist = 0, trialSeries: TrialSeries = 0): EpisodeResult {
     const nominal = this.run(genome, undefined, assist ? { assist } : undefined);
     if (this.trialStarts.length === 0 || nominal.terms.ineligible) return nominal;
     if (this.series.index !== trialSeries) this.series = { index: trialSeries, starts: this.trialStartsOf(trialSeries) };

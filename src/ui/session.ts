@@ -260,7 +260,7 @@ export class EvolutionSession {
         await this.generation(epoch);
         if (epoch !== this.epoch) return;
         if (this.stepsWanted > 0) this.stepsWanted--;
-        this.afterGeneration();
+        if (this.afterGeneration()) await this.validate(epoch);
       }
     } catch (err) {
       if (epoch !== this.epoch) return;
@@ -293,7 +293,8 @@ export class EvolutionSession {
     this.ledger = ledger;
   }
 
-  private afterGeneration(): void {
+  /** Publishes the generation; true when the run stopped by its own reasons (it pauses). */
+  private afterGeneration(): boolean {
     const run = this.run!;
     const ledger = this.ledger!;
     ledger.keepOnly([...run.state.population, run.best.genome]);
@@ -309,7 +310,8 @@ export class EvolutionSession {
       notice = `${report.failed} of ${report.evaluations} evaluations failed and rank last: ${report.failure}`;
     }
     const reasons = run.stopReasons().filter((r) => !this.acknowledged.has(r.reason));
-    if (reasons.length && this.wantRunning) {
+    const stopped = reasons.length > 0 && this.wantRunning;
+    if (stopped) {
       this.wantRunning = false;
       for (const r of reasons) this.acknowledged.add(r.reason);
       notice = `Paused: ${reasons.map((r) => r.message).join('; ')}. Start goes on regardless.`;
@@ -317,6 +319,20 @@ export class EvolutionSession {
     this.publishRun({ notice, ...(error ? { error } : {}), evaluationsPerSecond: report.seconds > 0 ? report.evaluations / report.seconds : NaN });
     // A change of s_max or the fall cost made while the generation ran applies now.
     if (this.pendingChanges().length && this.canRescore()) this.rescore();
+    return stopped && !error;
+  }
+
+  /** A run that stopped makes its final pick (with a validation set), as the CLI's does. */
+  private async validate(epoch: number): Promise<void> {
+    const run = this.run!;
+    const trials = run.settings.evolution.validationTrials;
+    if (trials === 0) return;
+    const notice = this.store.get().notice;
+    this.progressLabel = `validating the series leaders on ${trials} held-out starts`;
+    const v = await run.validate();
+    if (epoch !== this.epoch || !v) return;
+    const pick = v.candidates[v.chosen];
+    this.publishRun({ notice: `${notice} Of ${v.candidates.length} series leaders scored on ${trials} held-out starts, the best is the leader of generation ${pick.generation}.` });
   }
 
   private publishRun(extra: Partial<AppState> = {}): void {
@@ -324,7 +340,7 @@ export class EvolutionSession {
     this.store.set({
       generation: run.state.generation,
       history: [...run.history],
-      best: run.best,
+      best: run.final,
       bestSettings: this.ledger!.settings,
       bestSource: 'run',
       ...extra,

@@ -7,6 +7,8 @@
 import { describe, expect, it } from 'vitest';
 import { nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { DEFAULT_SETTINGS, cloneSettings, type Settings } from '../../src/core/settings.ts';
+import { getCharacter } from '../../src/characters/registry.ts';
+import { evolve } from '../../src/evaluate/evolution.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { stringifyRunFile, toRunFile } from '../../src/evaluate/run-file.ts';
 import { readRunFile } from '../../src/ui/run-files.ts';
@@ -106,6 +108,34 @@ describe('saving and resuming the page run', () => {
     await step(s, store, 1);
     expect(store.get().notice).toContain('Re-evaluated the population under the new max-steps');
     expect(Array.from(s.snapshot()!.state.fitness).every(Number.isFinite)).toBe(true);
+    await s.close();
+  });
+
+  it('a run that stops by its own reasons makes the final pick among its series leaders, as the CLI does', async () => {
+    const validated = settings();
+    Object.assign(validated.evolution, { trials: 2, trialsResample: 1, validationTrials: 2, maxGenerations: 2 });
+    const mj = await loadMujoco();
+    const inline = new InlineEvaluator(mj, nodeCharacterSource);
+    const cli = await evolve(validated, getCharacter(validated.character), inline);
+    await inline.close();
+    expect(cli.validation).toBeDefined();
+
+    const { session: s, store } = await session();
+    store.set({ settings: validated });
+    const paused = new Promise<void>((resolve, reject) => {
+      const off = store.subscribe((state) => {
+        if (state.error) reject(new Error(state.error));
+        if (state.phase === 'paused' && state.generation === 2) {
+          off();
+          resolve();
+        }
+      });
+    });
+    s.start();
+    await paused;
+    expect(store.get().notice).toContain(`Of ${cli.validation!.candidates.length} series leaders scored on 2 held-out starts`);
+    expect(store.get().best).toEqual(cli.best);
+    expect(s.snapshot()!.validation).toEqual(cli.validation);
     await s.close();
   });
 });
