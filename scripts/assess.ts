@@ -1,17 +1,19 @@
 /**
- * Checks the best genome of run files against the gait criteria of issue 4:
+ * Checks the best genome of run files against the gait criteria of issue 4, and measures its
+ * robustness on 40 further disturbed starts:
  *   npx tsx scripts/assess.ts runs/*.json
  */
-import { assessGait, defaultCriteria } from '../src/sim/assess.ts';
+import { assessGait, defaultCriteria, robustness } from '../src/sim/assess.ts';
 import { eachRun } from './each-run.ts';
 
 await eachRun(process.argv.slice(2), (file, runner, genome) => {
-  const a = assessGait(runner, genome, defaultCriteria(runner.spec.id, runner.settings.fitness.command));
+  const criteria = defaultCriteria(runner.spec.id, runner.settings.fitness.command);
+  const a = assessGait(runner, genome, criteria);
   const n = a.nominal;
   const fails = Object.entries(a.passes).filter(([, ok]) => !ok).map(([k]) => k);
   console.log(
     `${file}: ${a.success ? 'SUCCESS' : 'fail (' + fails.join(', ') + ')'}  d=${n.terms.distance.toFixed(2)} m  heading ${n.terms.headingError.toFixed(1)}°  ` +
       `touchdowns ${n.rhythm.touchdowns} period ${n.rhythm.period.toFixed(2)} s maxGap ${n.rhythm.maxGap.toFixed(2)} s  penalty ${n.noPenalty ? 'none' : n.terms.penaltyTime.toFixed(2) + ' s'}  ` +
-      `perturbed [${a.perturbed.map((p) => p.terms.distance.toFixed(1) + (p.noPenalty ? '' : '!')).join(' ')}]  fitness ${n.fitness.toFixed(1)}`,
+      `perturbed [${a.perturbed.map((p) => p.terms.distance.toFixed(1) + (p.noPenalty ? '' : '!')).join(' ')}]  fitness ${n.fitness.toFixed(1)}  robustness ${(100 * robustness(runner, genome, criteria)).toFixed(0)} % of 40 starts`,
   );
 });

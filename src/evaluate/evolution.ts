@@ -208,7 +208,7 @@ export class EvolutionRun {
   /** Runs one generation: ask, evaluate, tell. */
   async next(): Promise<Progress> {
     const g = this.state.generation + 1;
-    this.pick = undefined;
+    this.dropPick();
     if (!evaluatedAlike(this.settings, g, g - 1)) {
       // The test changed (the assist faded, the disturbed trials began, or a fresh series of
       // them was drawn): the parents' scores were earned under other conditions than their
@@ -227,6 +227,11 @@ export class EvolutionRun {
     if (challenger && !(challenger.fitness <= this.best.fitness)) this.best = challenger;
     this.history.push({ generation: told.metrics.generation, best: this.state.bestFitness, mean: told.metrics.mean, sigma: this.state.stepSize });
     return this.progress();
+  }
+
+  /** Drops the final pick (its score no longer means what the run's do): the leader is the best again. */
+  dropPick(): void {
+    this.pick = undefined;
   }
 
   /** The run's best as it stands: the final pick once `validate` made one, else the leader. */

@@ -114,6 +114,19 @@ export function rhythmOf(touchdowns: number[][], duration: number): Rhythm {
   return { touchdowns: all.length, period, maxGap };
 }
 
+/**
+ * The share of `starts` disturbed starts (a series of their own, apart from training's, the
+ * validation's and the assessment's) from which the gait still reaches `criteria.minDistance`:
+ * the chance that one disturbed start succeeds, measured with less noise than by the
+ * assessment's five. A gait that succeeds from 75 % of starts passes 4 of 5 only 63 % of the time.
+ */
+export function robustness(runner: EpisodeRunner, genome: ArrayLike<number>, criteria: GaitCriteria, starts = 40, seed = 1): number {
+  const rng = createRng(seed).fork('robustness');
+  let far = 0;
+  for (let i = 0; i < starts; i++) if (runner.run(genome, undefined, perturbedStart(runner.map, rng.fork(i))).terms.distance >= criteria.minDistance) far++;
+  return far / starts;
+}
+
 /** The nominal episode and `criteria.perturbedStarts` disturbed ones (seeded by `seed`). */
 export function assessGait(runner: EpisodeRunner, genome: ArrayLike<number>, criteria: GaitCriteria, seed = 1): GaitAssessment {
   const nominal = checkEpisode(runner, genome);

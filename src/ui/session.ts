@@ -387,6 +387,7 @@ export class EvolutionSession {
     run.state = withFitness(run.state, run.state.population.map((g) => rescored(ledger, g, weights)));
     const top = run.state.population[0];
     const terms = ledger.termsOf(top);
+    run.dropPick();
     run.best = terms && Number.isFinite(run.state.fitness[0]) ? { genome: top, fitness: run.state.fitness[0], terms } : { ...run.best, fitness: score(run.best.terms, weights) };
     this.publishRun();
   }
@@ -413,6 +414,7 @@ export class EvolutionSession {
     for (const r of results) run.stats.physicsSteps += r.terms.physicsSteps;
     run.state = withFitness(run.state, results.map((r) => r.fitness));
     const top = bestOf(population, results);
+    run.dropPick();
     if (top) run.best = top;
     this.pendingNotice = `Re-evaluated the population under the new ${changes.join(', ')}, then ran the generation.`;
     this.publishRun({ notice: this.pendingNotice });

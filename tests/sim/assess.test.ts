@@ -3,7 +3,9 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
-import { assessGait, assessmentStart, checkEpisode, defaultCriteria, rhythmOf } from '../../src/sim/assess.ts';
+import { assessGait, assessmentStart, checkEpisode, defaultCriteria, rhythmOf, robustness } from '../../src/sim/assess.ts';
+import { parseRunFile } from '../../src/evaluate/run-file.ts';
+import { readFileSync } from 'node:fs';
 import { PERTURBATION } from '../../src/sim/perturb.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
@@ -100,5 +102,23 @@ describe('EpisodeRunner.evaluate with several trials', () => {
     expect(new Set(runs.map((r) => r.terms.sumZ)).size).toBe(3);
     // Another runner (another worker) meets the same disturbances.
     expect(new EpisodeRunner(sim, spec, settings).evaluate(genome)).toEqual(result);
+  });
+});
+
+describe('robustness', () => {
+  it('is the share of further disturbed starts a gait still travels from: high for the shipped hopper, none for a standing controller', async () => {
+    const file = parseRunFile(readFileSync('public/genomes/monoped-forward.json', 'utf8'), ['monoped']);
+    if (!file.ok) throw new Error(file.error);
+    const spec = getCharacter('monoped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const runner = new EpisodeRunner(sim, spec, file.value.settings);
+    const hopper = Float32Array.from(file.value.best.genome);
+    const criteria = defaultCriteria('monoped', 'forward');
+    const share = robustness(runner, hopper, criteria, 10);
+    expect(share).toBeGreaterThanOrEqual(0.5);
+    expect(share).toBeLessThanOrEqual(1);
+    expect(robustness(runner, hopper, criteria, 10)).toBe(share);
+    expect(robustness(runner, new Float32Array(hopper.length), criteria, 10)).toBe(0);
   });
 });
