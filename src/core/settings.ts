@@ -58,6 +58,11 @@ export interface EvolutionSettings {
    */
   trialsResample: number;
   /**
+   * The training trials' disturbances (joint offsets and push) as a multiple of the
+   * assessment's: above 1, a gait trains on harder shoves than it is tested on.
+   */
+  trialScale: number;
+  /**
    * At the end of a run, score the leader of every series of disturbed starts anew on this
    * many held-out starts (neither training's nor the assessment's) and keep the best of them
    * (0 = off: the run ends with the leader of its last series).
@@ -99,6 +104,7 @@ export const DEFAULT_SETTINGS: Settings = {
     trials: 1,
     trialsFrom: 0,
     trialsResample: 0,
+    trialScale: 1,
     validationTrials: 0,
     assist: 0,
     assistGenerations: 20,
@@ -176,6 +182,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   trials: { kind: 'number', section: 'evolution', key: 'trials', min: 1, max: 10, integer: true, since: 2, help: 'episodes per evaluation, from the nominal and disturbed starts (fitness = their mean)' },
   'trials-from': { kind: 'number', section: 'evolution', key: 'trialsFrom', min: 0, max: 1000000, integer: true, since: 2, help: 'generation from which the disturbed trials count (0 = from the start)' },
   'trials-resample': { kind: 'number', section: 'evolution', key: 'trialsResample', min: 0, max: 10000, integer: true, since: 2, help: 'fresh disturbed starts every N generations (0 = never), the parents scored anew on them' },
+  'trial-scale': { kind: 'number', section: 'evolution', key: 'trialScale', min: 0.25, max: 4, since: 2, help: "the disturbed trials' joint offsets and push as a multiple of the assessment's (1 = the same)" },
   validation: { kind: 'number', section: 'evolution', key: 'validationTrials', min: 0, max: 100, integer: true, since: 2, help: 'at the end, the leader of every series scored on this many held-out disturbed starts, the best kept (0 = off)' },
 };
 

@@ -90,7 +90,9 @@ export class EpisodeRunner {
     const trials = createRng(TRIAL_SEED);
     const base = trials.fork('training');
     const rng = index === 'validation' ? trials.fork('validation') : index === 0 ? base : base.fork(`series ${index}`);
-    return Array.from({ length: this.settings.evolution.trials - 1 }, (_, i) => perturbedStart(this.map, rng.fork(i)));
+    // Training's shoves may be harder than the test's; the validation's are the test's.
+    const scale = index === 'validation' ? 1 : this.settings.evolution.trialScale;
+    return Array.from({ length: this.settings.evolution.trials - 1 }, (_, i) => perturbedStart(this.map, rng.fork(i), scale));
   }
 
   /**

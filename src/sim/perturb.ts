@@ -10,11 +10,12 @@ import type { SensorMap } from './sensors.ts';
 /** Joint offsets within ±5 % of each actuator's range and a push of 0.2 m/s, horizontal. */
 export const PERTURBATION = { jointFraction: 0.05, pushSpeed: 0.2 } as const;
 
-/** One disturbed start drawn from `rng`. */
-export function perturbedStart(map: SensorMap, rng: Rng): StartPerturbation {
+/** One disturbed start drawn from `rng`; `scale` multiplies both disturbances (training may ask for harder ones). */
+export function perturbedStart(map: SensorMap, rng: Rng, scale = 1): StartPerturbation {
   const { ctrlLo, ctrlHi, outputs } = map;
   const jointOffsets = new Float64Array(outputs);
-  for (let k = 0; k < outputs; k++) jointOffsets[k] = (rng.next() * 2 - 1) * PERTURBATION.jointFraction * (ctrlHi[k] - ctrlLo[k]);
+  for (let k = 0; k < outputs; k++) jointOffsets[k] = scale * ((rng.next() * 2 - 1) * PERTURBATION.jointFraction * (ctrlHi[k] - ctrlLo[k]));
   const angle = rng.next() * 2 * Math.PI;
-  return { jointOffsets, push: [PERTURBATION.pushSpeed * cos(angle), PERTURBATION.pushSpeed * sin(angle), 0] };
+  const push = scale * PERTURBATION.pushSpeed;
+  return { jointOffsets, push: [push * cos(angle), push * sin(angle), 0] };
 }

@@ -74,4 +74,23 @@ describe('disturbed trials from a later generation', () => {
     // The best is scored on the last generation's series.
     expect(runner.evaluate(a.best.genome, 0, 4).fitness).toBe(a.best.fitness);
   }, 240_000);
+
+  it('trains on shoves `trialScale` times the test\'s, in the same directions; the validation keeps the test\'s', async () => {
+    const mj = await loadMujoco();
+    const spec = getCharacter('monoped');
+    const sim = createCharacterSim(mj, spec);
+    sims.push(sim);
+    const s = curriculum();
+    s.evolution.trials = 3;
+    const plain = new EpisodeRunner(sim, spec, s);
+    const harder = new EpisodeRunner(sim, spec, { ...s, evolution: { ...s.evolution, trialScale: 1.5 } });
+    for (const series of [0, 7]) {
+      plain.trialStartsOf(series).forEach((start, i) => {
+        const hard = harder.trialStartsOf(series)[i];
+        Array.from(start.jointOffsets!).forEach((o, k) => expect(hard.jointOffsets![k]).toBeCloseTo(1.5 * o, 12));
+        start.push!.forEach((p, k) => expect(hard.push![k]).toBeCloseTo(1.5 * p, 12));
+      });
+    }
+    expect(harder.trialStartsOf('validation')).toEqual(plain.trialStartsOf('validation'));
+  });
 });
