@@ -246,15 +246,16 @@ export class EvolutionRun {
 
   result(stopReasons: RunStopReason[]): EvolutionResult {
     const { settings, shape, history, state, pick } = this;
-    const leaders = { best: pick?.best ?? this.best, ...(pick ? { leader: this.best, validation: pick.validation } : {}) };
-    return { settings, shape, history, ...leaders, hallOfFame: [...this.hallOfFame], stopReasons, stats: { ...this.stats }, state };
+    const picked = pick ? { leader: this.best, validation: pick.validation } : {};
+    return { settings, shape, history, best: this.final, ...picked, hallOfFame: [...this.hallOfFame], stopReasons, stats: { ...this.stats }, state };
   }
 
   /**
    * The final pick (with `validationTrials` > 0): the leader of every series and the current
    * one, scored on held-out disturbed starts; the best of them becomes the run's best. Under
-   * starts drawn afresh a leader's score swings from series to series, and the last series'
-   * leader is no more robust than an earlier one. Call once the run has stopped.
+   * starts drawn afresh a leader's score swings from series to series, so the last series'
+   * leader need not be the most robust (measured in EXPERIMENTS.md, session 5: with 40 starts
+   * the pick was more robust on average, with 20 it was not). Call once the run has stopped.
    */
   async validate(): Promise<Validation | undefined> {
     const trials = this.settings.evolution.validationTrials;
