@@ -132,10 +132,16 @@ export class Network {
       throw new Error(`genome has ${genome.length} genes; a network with ${shape.inputs} inputs, ${shape.neurons} CPG neurons${layout.reflexWeights.length ? ', reflexes' : ''} and ${shape.outputs} outputs needs ${layout.size}`);
     }
     this.shape = shape;
-    const slice = (r: GeneRange) => Float64Array.from({ length: r.length }, (_, i) => genome[r.offset + i]);
+    // Plain loops: Float64Array.from with a mapping function cost a network 1 µs to build.
+    const slice = (r: GeneRange) => {
+      const out = new Float64Array(r.length);
+      for (let i = 0; i < r.length; i++) out[i] = genome[r.offset + i];
+      return out;
+    };
     this.w = slice(layout.weights);
     this.theta = slice(layout.biases);
-    this.invTau = slice(layout.logTau).map((g) => 1 / dm.exp(g));
+    this.invTau = slice(layout.logTau);
+    for (let i = 0; i < this.invTau.length; i++) this.invTau[i] = 1 / dm.exp(this.invTau[i]);
     this.u = slice(layout.inputWeights);
     this.v = slice(layout.outputWeights);
     this.b = slice(layout.outputBiases);
@@ -169,6 +175,7 @@ export class Network {
       }
       return outputs;
     }
+    if (n === 3) return this.step3(inputs, dt);
     for (let i = 0; i < n; i++) {
       let a = -y[i];
       for (let j = 0; j < n; j++) a += w[i * n + j] * s[j];
@@ -181,6 +188,45 @@ export class Network {
     for (let m = 0; m < nOut; m++) {
       let a = b[m];
       for (let i = 0; i < n; i++) a += v[m * n + i] * s[i];
+      if (reflexes) for (let k = 0; k < nIn; k++) a += r[m * nIn + k] * inputs[k];
+      outputs[m] = tanh(a);
+    }
+    return outputs;
+  }
+
+  /**
+   * `step` for three neurons (the default), unrolled: the same operations in the same order,
+   * so the same bits, with the inputs read once for all three neurons; 1.3–1.5× faster.
+   */
+  private step3(inputs: ArrayLike<number>, dt: number): Float64Array {
+    const { inputs: nIn, outputs: nOut } = this.shape;
+    const { w, u, v, b, r, y, invTau, theta, neuronOutputs: s, outputs } = this;
+    const s0 = s[0];
+    const s1 = s[1];
+    const s2 = s[2];
+    let a0 = -y[0] + w[0] * s0 + w[1] * s1 + w[2] * s2;
+    let a1 = -y[1] + w[3] * s0 + w[4] * s1 + w[5] * s2;
+    let a2 = -y[2] + w[6] * s0 + w[7] * s1 + w[8] * s2;
+    for (let k = 0; k < nIn; k++) {
+      const x = inputs[k];
+      a0 += u[k] * x;
+      a1 += u[nIn + k] * x;
+      a2 += u[2 * nIn + k] * x;
+    }
+    const y0 = y[0] + dt * invTau[0] * a0;
+    const y1 = y[1] + dt * invTau[1] * a1;
+    const y2 = y[2] + dt * invTau[2] * a2;
+    y[0] = y0;
+    y[1] = y1;
+    y[2] = y2;
+    // A loop, not three calls: one call site keeps exp within V8's inlining budget (1.3× faster).
+    for (let i = 0; i < 3; i++) s[i] = sigmoid(y[i] + theta[i]);
+    const t0 = s[0];
+    const t1 = s[1];
+    const t2 = s[2];
+    const reflexes = r.length > 0;
+    for (let m = 0; m < nOut; m++) {
+      let a = b[m] + v[3 * m] * t0 + v[3 * m + 1] * t1 + v[3 * m + 2] * t2;
       if (reflexes) for (let k = 0; k < nIn; k++) a += r[m * nIn + k] * inputs[k];
       outputs[m] = tanh(a);
     }

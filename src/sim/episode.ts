@@ -18,8 +18,13 @@ import type { Sim } from './sim.ts';
 
 const TRIAL_SEED = 0x7e57;
 
-/** How often (in physics steps) MuJoCo's warning counters are read: a read costs about 16 µs. */
-const WARNING_CHECK_INTERVAL = 250;
+/**
+ * How often (in physics steps) MuJoCo's warning counters are read during an episode, besides
+ * once at its end. A read costs 16–27 µs (eight embind handles), as much as 30–60 controller
+ * steps. A warning makes the score 0 whenever it is seen, so the reads in between only save
+ * the simulation of a broken episode's rest: once per 10 s at the 10 ms step.
+ */
+const WARNING_CHECK_INTERVAL = 1000;
 
 /**
  * The guard against a vibrating controller: an episode whose actuator targets reverse direction
@@ -150,6 +155,8 @@ export class Episode {
   private readonly sample = { hx: 0, hy: 0, hz: 0, sumSqAcc: 0, fallen: false, floorContact: false };
   private fallStep = -1;
   private unstable = '';
+  /** The step after which the warning counters were last read. */
+  private warningsReadAt = -1;
   /** Direction (−1, 0, 1) of each actuator target's latest change, and the reversals so far. */
   private readonly ctrlDirection: Int8Array;
   private ctrlReversals = 0;
@@ -206,7 +213,10 @@ export class Episode {
     sim.step();
 
     let unstable = instability(qpos, qvel, spec.maxJointSpeed);
-    if (!unstable && (step + 1) % WARNING_CHECK_INTERVAL === 0) unstable = warningText(sim);
+    if (!unstable && (step + 1) % WARNING_CHECK_INTERVAL === 0) {
+      unstable = warningText(sim);
+      this.warningsReadAt = step + 1;
+    }
     this.unstable = unstable;
     readInputs(sim, map, inputs, footForces);
     // Read after the warning check, which may have grown the heap (the views are then new).
@@ -247,7 +257,7 @@ export class Episode {
     this.done = true;
     const { sim, map, settings } = this.runner;
     let unstable = this.unstable;
-    if (!unstable) unstable = warningText(sim);
+    if (!unstable && this.warningsReadAt !== this.stepsTaken) unstable = warningText(sim);
     const reversalRate = this.reversalRate;
     if (!unstable && reversalRate > MAX_CONTROL_REVERSALS) unstable = `vibration: the actuator targets reversed ${reversalRate.toFixed(0)} times a second`;
     const head = 3 * map.headBody;

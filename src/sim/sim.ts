@@ -4,15 +4,16 @@
  * It caches the typed-array views it reads every step: a getter such as `data.qpos` costs
  * about 0.5 µs a call, as much as a controller step. The views are live windows into the
  * WebAssembly heap and become detached when the heap grows (another model or data allocated
- * in this thread), so `reset()` re-reads them, and `views` does when it finds them detached:
- * what an episode reads each step does not allocate, but a heap that grows in the middle of
- * one (MuJoCo's warning counters are read every 250 steps) must not leave it reading nothing.
+ * in this thread), so `views` and `reset()` re-read them when they find them detached (seven
+ * getters, 3.5 µs an episode): what an episode reads each
+ * step does not allocate, but a heap that grows in the middle of one (MuJoCo's warning
+ * counters are read now and then) must not leave it reading nothing.
  */
 import { compileModel, deleteHandle, makeData, readWarnings, type MjData, type MjModel, type Mujoco } from '../../wasm/mujoco.ts';
 
 export type ObjType = 'body' | 'joint' | 'geom' | 'site' | 'actuator' | 'sensor';
 
-/** Live views into MjData/MjModel arrays; valid until the next `reset()`. */
+/** Live views into MjData/MjModel arrays; valid until the heap grows (read them from `Sim.views`). */
 export interface SimViews {
   qpos: Float64Array;
   qvel: Float64Array;
@@ -72,11 +73,12 @@ export class Sim {
     return this.data.time;
   }
 
-  /** Resets to the model's initial state (qpos0), zero control, and re-reads the views. */
+  /** Resets to the model's initial state (qpos0) and zero control. */
   reset(): void {
     this.assertLive();
     this.mj.mj_resetData(this.model, this.data);
-    this.cached = this.readViews();
+    // The views stay valid across a reset (the arrays do not move); only a grown heap detaches them.
+    if (this.cached.qpos.length === 0) this.cached = this.readViews();
     this.mj.mj_forward(this.model, this.data);
   }
 

@@ -68,6 +68,47 @@ describe('Network.step', () => {
     expect(parameterCount({ inputs: 3, outputs: 2, neurons: 0, reflexes: true })).toBe(parameterCount({ inputs: 3, outputs: 2, neurons: 0 }));
   });
 
+  it('equals the equations, step by step in their order, bit for bit, for every size (3 has its own kernel)', () => {
+    /** The CTRNN of network.ts's header as plain loops: the reference the kernels must match. */
+    function referenceRun(shape: NetworkShape, genome: ArrayLike<number>, inputs: number[][], dt: number): number[][] {
+      const { inputs: nIn, outputs: nOut, neurons: n } = shape;
+      const L = geneLayout(shape);
+      const g = (r: { offset: number }, i: number) => genome[r.offset + i];
+      const y = Array.from({ length: n }, (_, i) => 0.1 * (i + 1));
+      let s = y.map((yi, i) => dm.sigmoid(yi + g(L.biases, i)));
+      return inputs.map((x) => {
+        const drive = y.map((yi, i) => {
+          let a = -yi;
+          for (let j = 0; j < n; j++) a += g(L.weights, i * n + j) * s[j];
+          for (let k = 0; k < nIn; k++) a += g(L.inputWeights, i * nIn + k) * x[k];
+          return a;
+        });
+        for (let i = 0; i < n; i++) y[i] += dt * (1 / dm.exp(g(L.logTau, i))) * drive[i];
+        s = y.map((yi, i) => dm.sigmoid(yi + g(L.biases, i)));
+        return Array.from({ length: nOut }, (_, m) => {
+          let a = g(L.outputBiases, m);
+          for (let i = 0; i < n; i++) a += g(L.outputWeights, m * n + i) * s[i];
+          for (let k = 0; k < L.reflexWeights.length / nOut; k++) a += g(L.reflexWeights, m * nIn + k) * x[k];
+          return dm.tanh(a);
+        });
+      });
+    }
+    fc.assert(
+      fc.property(fc.constantFrom(2, 3, 4), fc.boolean(), fc.integer({ min: 1, max: 12 }), fc.integer({ min: 0, max: 2 ** 31 - 1 }), (neurons, reflexes, nIn, seed) => {
+        const shape: NetworkShape = { inputs: nIn, outputs: 1 + (seed % 8), neurons: neurons as 2 | 3 | 4, reflexes };
+        const rng = createRng(seed);
+        const { lower, upper } = geneBounds(shape);
+        // Center-crossing CPGs oscillate unsaturated, where a change of rounding shows at once.
+        const genome = seed % 3 > 0 ? centerCrossingGenome(shape, rng, { targetPeriod: 0.5 }) : randomPopulation(1, parameterCount(shape), lower, upper, rng)[0];
+        const inputs = Array.from({ length: 20 }, () => Array.from({ length: nIn }, () => rng.uniform(-2, 2)));
+        const net = new Network(shape, genome);
+        const got = inputs.map((x) => Array.from(net.step(x, 0.01)));
+        expect(got).toEqual(referenceRun(shape, genome, inputs, 0.01));
+      }),
+      { numRuns: 80 },
+    );
+  });
+
   it('refuses a genome of the wrong length', () => {
     expect(() => new Network({ inputs: 2, outputs: 1, neurons: 0 }, [1])).toThrow(/needs 3/);
   });
