@@ -212,10 +212,23 @@ export class FitnessAccumulator {
     const st = this.settings;
     const terms = this.terms;
     this.t += dt;
-    targetAt(st, this.t, this.x0, this.y0, this.z0, this.target);
-    const dx = s.hx - this.target[0];
-    const dy = s.hy - this.target[1];
-    const dz = s.hz - this.target[2];
+    let tx: number;
+    let ty: number;
+    let tz: number;
+    if (st.command === 'forward') {
+      // targetAt's forward case, inline: this runs every physics step.
+      tx = this.x0 + st.speed * this.t;
+      ty = this.y0;
+      tz = this.z0;
+    } else {
+      targetAt(st, this.t, this.x0, this.y0, this.z0, this.target);
+      tx = this.target[0];
+      ty = this.target[1];
+      tz = this.target[2];
+    }
+    const dx = s.hx - tx;
+    const dy = s.hy - ty;
+    const dz = s.hz - tz;
     const dist = Math.sqrt(dx * dx + dy * dy + dz * dz);
     const d = dt / (1 + Math.max(0, dist - st.radius));
     const e = dm.log1p(s.sumSqAcc);

@@ -155,8 +155,9 @@ export class Episode {
   private readonly sample = { hx: 0, hy: 0, hz: 0, sumSqAcc: 0, fallen: false, floorContact: false };
   private fallStep = -1;
   private unstable = '';
-  /** The step after which the warning counters were last read. */
+  /** The step after which the warning counters were last read, and the next (a compare, not a %, every step). */
   private warningsReadAt = -1;
+  private nextWarningRead = WARNING_CHECK_INTERVAL;
   /** Direction (−1, 0, 1) of each actuator target's latest change, and the reversals so far. */
   private readonly ctrlDirection: Int8Array;
   private ctrlReversals = 0;
@@ -213,9 +214,12 @@ export class Episode {
     sim.step();
 
     let unstable = instability(qpos, qvel, spec.maxJointSpeed);
-    if (!unstable && (step + 1) % WARNING_CHECK_INTERVAL === 0) {
-      unstable = warningText(sim);
-      this.warningsReadAt = step + 1;
+    if (step + 1 === this.nextWarningRead) {
+      this.nextWarningRead += WARNING_CHECK_INTERVAL;
+      if (!unstable) {
+        unstable = warningText(sim);
+        this.warningsReadAt = step + 1;
+      }
     }
     this.unstable = unstable;
     readInputs(sim, map, inputs, footForces);
@@ -286,6 +290,13 @@ function perturb(sim: Sim, map: SensorMap, { jointOffsets, push, assist }: Start
 
 /** A reason when the state is not finite or a dof moves implausibly fast, else ''. */
 function instability(qpos: Float64Array, qvel: Float64Array, maxSpeed: number): string {
+  // Every step, so first a branch-free test (x · 0 is NaN for ±∞ and NaN; max propagates NaN),
+  // then, only when it fails, the loops that name the reason.
+  let zero = 0;
+  for (let i = 0; i < qpos.length; i++) zero += qpos[i] * 0;
+  let fastest = 0;
+  for (let i = 0; i < qvel.length; i++) fastest = Math.max(fastest, Math.abs(qvel[i]));
+  if (zero === 0 && fastest <= maxSpeed) return '';
   for (let i = 0; i < qpos.length; i++) if (!Number.isFinite(qpos[i])) return 'non-finite position';
   for (let i = 0; i < qvel.length; i++) {
     const v = qvel[i];

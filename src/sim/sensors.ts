@@ -35,6 +35,9 @@ export interface SensorMap {
   ctrlHi: Float64Array;
   /** Target of an output of 0: the joint's initial position, so a silent network stands. */
   ctrlMid: Float64Array;
+  /** ctrlHi − ctrlMid and ctrlMid − ctrlLo: the spans an output of ±1 covers (computed once, not per step). */
+  ctrlUp: Float64Array;
+  ctrlDown: Float64Array;
   /** Names of the inputs, in order, for the network view and the reports. */
   inputNames: string[];
 }
@@ -98,6 +101,8 @@ export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
     ctrlLo,
     ctrlHi,
     ctrlMid,
+    ctrlUp: ctrlHi.map((hi, k) => hi - ctrlMid[k]),
+    ctrlDown: ctrlMid.map((mid, k) => mid - ctrlLo[k]),
     inputNames: names,
   };
 }
@@ -159,7 +164,7 @@ export function writeControls(map: SensorMap, outputs: Float64Array, ctrl: Float
   for (let k = 0; k < map.outputs; k++) {
     const o = outputs[k];
     const mid = map.ctrlMid[k];
-    const c = o >= 0 ? mid + o * (map.ctrlHi[k] - mid) : mid + o * (mid - map.ctrlLo[k]);
+    const c = mid + o * (o >= 0 ? map.ctrlUp[k] : map.ctrlDown[k]);
     if (direction) {
       // Counted here, where the target is written: the vibration guard of the episode.
       const delta = c - ctrl[k];
