@@ -111,6 +111,8 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
   if (leader && !leader.ok) return leader;
   const hallOfFame = parseHallOfFame(r.hallOfFame, best.value.genome.length);
   if (!hallOfFame.ok) return hallOfFame;
+  const validation = parseValidation(r.validation);
+  if (!validation.ok) return validation;
   if (!Array.isArray(r.history)) return { ok: false, error: 'the run file has no history list' };
   const history: GenerationRecord[] = [];
   for (const [i, row] of r.history.entries()) {
@@ -127,15 +129,17 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
       return { ok: false, error: `the run file's strategy state is damaged: ${err instanceof Error ? err.message : String(err)}` };
     }
   }
+  const { validation: _unchecked, ...rest } = r;
   return {
     ok: true,
     value: {
-      ...(r as unknown as RunFile),
+      ...(rest as unknown as RunFile),
       settings: settings.value,
       history,
       best: { ...best.value, url: typeof (r.best as { url?: unknown }).url === 'string' ? (r.best as { url: string }).url : '' },
       ...(leader ? { leader: leader.value } : {}),
       ...(hallOfFame.value.length ? { hallOfFame: hallOfFame.value } : {}),
+      ...(validation.value ? { validation: validation.value } : {}),
     },
   };
 }
@@ -169,4 +173,24 @@ function parseHallOfFame(raw: unknown, genes: number): Result<NonNullable<RunFil
     out.push({ generation: e.generation, genome: e.genome, fitness: e.fitness });
   }
   return { ok: true, value: out };
+}
+
+/** The final pick's record: how many held-out starts, each candidate's scores, which one won. */
+function parseValidation(raw: unknown): Result<Validation | undefined> {
+  if (raw === undefined) return { ok: true, value: undefined };
+  const v = typeof raw === 'object' && raw !== null ? (raw as Record<string, unknown>) : undefined;
+  if (!v || !Number.isInteger(v.trials) || (v.trials as number) < 1) return { ok: false, error: "the run file's validation must give its held-out trials as a whole number ≥ 1" };
+  if (!Array.isArray(v.candidates) || v.candidates.length === 0) return { ok: false, error: "the run file's validation must list its candidates" };
+  const candidates: Validation['candidates'] = [];
+  for (const [i, entry] of v.candidates.entries()) {
+    const c = typeof entry === 'object' && entry !== null ? revive(entry) : {};
+    if (!['generation', 'fitness', 'validation'].every((k) => typeof c[k] === 'number')) {
+      return { ok: false, error: `candidate ${i} of the run file's validation must hold the numbers generation, fitness and validation` };
+    }
+    candidates.push({ generation: c.generation as number, fitness: c.fitness as number, validation: c.validation as number });
+  }
+  if (!Number.isInteger(v.chosen) || (v.chosen as number) < 0 || (v.chosen as number) >= candidates.length) {
+    return { ok: false, error: `the run file's validation must name its pick as a candidate's index, 0 to ${candidates.length - 1}` };
+  }
+  return { ok: true, value: { trials: v.trials as number, candidates, chosen: v.chosen as number } };
 }

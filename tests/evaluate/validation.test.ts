@@ -92,7 +92,7 @@ describe('the final pick among the series leaders', () => {
     expect(r.best.fitness).toBe(r.history[r.history.length - 1].best);
   }, 120_000);
 
-  it('refuses a run file whose hall of fame is damaged, saying where', async () => {
+  it('refuses a run file whose hall of fame or validation is damaged, saying where', async () => {
     const mj = await loadMujoco();
     const inline = new InlineEvaluator(mj, nodeCharacterSource);
     const r = await evolve(validated(1), getCharacter('monoped'), inline);
@@ -107,5 +107,19 @@ describe('the final pick among the series leaders', () => {
     const again = parseRunFile(JSON.stringify(file), characterIds);
     expect(again.ok).toBe(false);
     if (!again.ok) expect(again.error).toBe('the hall of fame of the run file must be a list');
+
+    const intact = JSON.parse(stringifyRunFile(toRunFile(r, 0)));
+    const read = parseRunFile(JSON.stringify(intact), characterIds);
+    expect(read.ok && read.value.validation).toEqual(r.validation);
+    const damaged = (change: (v: Record<string, unknown>) => void): string => {
+      const f = structuredClone(intact);
+      change(f.validation);
+      const p = parseRunFile(JSON.stringify(f), characterIds);
+      return p.ok ? 'accepted' : p.error;
+    };
+    expect(damaged((v) => (v.chosen = (v.candidates as unknown[]).length))).toMatch(/^the run file's validation must name its pick as a candidate's index, 0 to \d+$/);
+    expect(damaged((v) => ((v.candidates as Record<string, unknown>[])[0].validation = 'high'))).toBe("candidate 0 of the run file's validation must hold the numbers generation, fitness and validation");
+    expect(damaged((v) => (v.trials = 0))).toBe("the run file's validation must give its held-out trials as a whole number ≥ 1");
+    expect(damaged((v) => (v.candidates = []))).toBe("the run file's validation must list its candidates");
   }, 120_000);
 });
