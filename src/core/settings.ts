@@ -8,6 +8,8 @@ import { COMMANDS, DEFAULT_FITNESS, OBJECTIVES, type Command, type FitnessSettin
 
 export type InitMode = 'center-crossing' | 'random';
 export type StepSizeRule = 'bounded' | 'paper';
+export type TrialScore = 'mean' | 'worst';
+export const TRIAL_SCORES: readonly TrialScore[] = ['mean', 'worst'];
 
 export interface EpisodeSettings {
   /** Episode length (s). */
@@ -63,6 +65,11 @@ export interface EvolutionSettings {
    */
   trialScale: number;
   /**
+   * How an evaluation's trials make one fitness: 'mean' of their scores, or the 'worst' of them,
+   * so that a gait that falls from one start scores as a faller (robustness as the worst case).
+   */
+  trialScore: TrialScore;
+  /**
    * At the end of a run, score the leader of every series of disturbed starts anew on this
    * many held-out starts (neither training's nor the assessment's) and keep the best of them
    * (0 = off: the run ends with the leader of its last series).
@@ -105,6 +112,7 @@ export const DEFAULT_SETTINGS: Settings = {
     trialsFrom: 0,
     trialsResample: 0,
     trialScale: 1,
+    trialScore: 'mean',
     validationTrials: 0,
     assist: 0,
     assistGenerations: 20,
@@ -183,6 +191,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'trials-from': { kind: 'number', section: 'evolution', key: 'trialsFrom', min: 0, max: 1000000, integer: true, since: 2, help: 'generation from which the disturbed trials count (0 = from the start)' },
   'trials-resample': { kind: 'number', section: 'evolution', key: 'trialsResample', min: 0, max: 10000, integer: true, since: 2, help: 'fresh disturbed starts every N generations (0 = never), the parents scored anew on them' },
   'trial-scale': { kind: 'number', section: 'evolution', key: 'trialScale', min: 0.25, max: 4, since: 2, help: "the disturbed trials' joint offsets and push as a multiple of the assessment's (1 = the same)" },
+  'trial-score': { kind: 'choice', section: 'evolution', key: 'trialScore', choices: TRIAL_SCORES, since: 2, help: "an evaluation's fitness from its trials: 'mean' of their scores, or the 'worst'" },
   validation: { kind: 'number', section: 'evolution', key: 'validationTrials', min: 0, max: 100, integer: true, since: 2, help: 'at the end, the leader of every series scored on this many held-out disturbed starts, the best kept (0 = off)' },
 };
 

@@ -101,17 +101,24 @@ export class EpisodeRunner {
   }
 
   /**
-   * The fitness of a genome: the mean over its trials (one, the nominal episode, by default)
-   * from the disturbed starts of series `trialSeries`; the terms are those of the nominal episode.
+   * The fitness of a genome: the mean (or, with trial-score 'worst', the least) over its trials
+   * (one, the nominal episode, by default) from the disturbed starts of series `trialSeries`;
+   * the terms are those of the nominal episode.
    */
   evaluate(genome: ArrayLike<number>, assist = 0, trialSeries: TrialSeries = 0): EpisodeResult {
     const nominal = this.run(genome, undefined, assist ? { assist } : undefined);
     if (this.trialStarts.length === 0 || nominal.terms.ineligible) return nominal;
     if (this.series.index !== trialSeries) this.series = { index: trialSeries, starts: this.trialStartsOf(trialSeries) };
+    const worst = this.settings.evolution.trialScore === 'worst';
     let sum = nominal.fitness;
+    let least = nominal.fitness;
     // The nominal episode passed the eligibility test: the CPG is the same in every trial.
-    for (const start of this.series.starts) sum += this.run(genome, undefined, assist ? { ...start, assist } : start, true).fitness;
-    return { terms: nominal.terms, fitness: sum / (this.series.starts.length + 1) };
+    for (const start of this.series.starts) {
+      const f = this.run(genome, undefined, assist ? { ...start, assist } : start, true).fitness;
+      sum += f;
+      least = Math.min(least, f);
+    }
+    return { terms: nominal.terms, fitness: worst ? least : sum / (this.series.starts.length + 1) };
   }
 
   /** One episode to its end; `eligible`: the genome is known to pass the eligibility test. */

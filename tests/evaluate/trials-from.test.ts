@@ -1,3 +1,4 @@
+import { readFileSync } from 'node:fs';
 import { afterAll, describe, expect, it } from 'vitest';
 import { createCharacterSim, nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
@@ -8,6 +9,7 @@ import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import type { Settings } from '../../src/core/settings.ts';
+import { parseRunFile } from '../../src/evaluate/run-file.ts';
 import { testSettings } from '../fixtures/settings.ts';
 
 const sims: Sim[] = [];
@@ -92,5 +94,25 @@ describe('disturbed trials from a later generation', () => {
       });
     }
     expect(harder.trialStartsOf('validation')).toEqual(plain.trialStartsOf('validation'));
+  });
+
+  it("scores the mean of the trials, or with trial-score 'worst' the least of them", async () => {
+    const file = parseRunFile(readFileSync('public/genomes/monoped-forward.json', 'utf8'), ['monoped']);
+    if (!file.ok) throw new Error(file.error);
+    const spec = getCharacter('monoped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const s = structuredClone(file.value.settings);
+    s.evolution.trials = 4;
+    const mean = new EpisodeRunner(sim, spec, s);
+    const worst = new EpisodeRunner(sim, spec, { ...s, evolution: { ...s.evolution, trialScore: 'worst' } });
+    const genome = file.value.best.genome;
+    for (const series of [0, 3]) {
+      const scores = [mean.run(genome).fitness, ...mean.trialStartsOf(series).map((start) => mean.run(genome, undefined, start).fitness)];
+      // The shipped hopper falls from some disturbed starts: the two rules differ.
+      expect(new Set(scores).size).toBeGreaterThan(1);
+      expect(mean.evaluate(genome, 0, series).fitness).toBe(scores.reduce((a, b) => a + b) / scores.length);
+      expect(worst.evaluate(genome, 0, series).fitness).toBe(Math.min(...scores));
+    }
   });
 });
