@@ -5,9 +5,9 @@
  * about 0.5 µs a call, as much as a controller step. The views are live windows into the
  * WebAssembly heap and become detached when the heap grows (another model or data allocated
  * in this thread), so `views` and `reset()` re-read them when they find them detached (seven
- * getters, 3.5 µs an episode): what an episode reads each
- * step does not allocate, but a heap that grows in the middle of one (MuJoCo's warning
- * counters are read now and then) must not leave it reading nothing.
+ * getters, 3.5 µs an episode): what an episode reads each step does not allocate, but a heap
+ * that grows in the middle of one (MuJoCo's warning counters are read now and then) must not
+ * leave it reading nothing.
  */
 import { compileModel, deleteHandle, makeData, readWarnings, type MjData, type MjModel, type Mujoco } from '../../wasm/mujoco.ts';
 

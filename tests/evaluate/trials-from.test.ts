@@ -1,4 +1,3 @@
-import { readFileSync } from 'node:fs';
 import { afterAll, describe, expect, it } from 'vitest';
 import { createCharacterSim, nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
@@ -9,7 +8,7 @@ import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import type { Settings } from '../../src/core/settings.ts';
-import { parseRunFile } from '../../src/evaluate/run-file.ts';
+import { shippedRun } from '../fixtures/shipped.ts';
 import { testSettings } from '../fixtures/settings.ts';
 
 const sims: Sim[] = [];
@@ -97,16 +96,15 @@ describe('disturbed trials from a later generation', () => {
   });
 
   it("scores the mean of the trials, or with trial-score 'worst' the least of them", async () => {
-    const file = parseRunFile(readFileSync('public/genomes/monoped-forward.json', 'utf8'), ['monoped']);
-    if (!file.ok) throw new Error(file.error);
+    const file = shippedRun('monoped');
     const spec = getCharacter('monoped');
     const sim = createCharacterSim(await loadMujoco(), spec);
     sims.push(sim);
-    const s = structuredClone(file.value.settings);
+    const s = structuredClone(file.settings);
     s.evolution.trials = 4;
     const mean = new EpisodeRunner(sim, spec, s);
     const worst = new EpisodeRunner(sim, spec, { ...s, evolution: { ...s.evolution, trialScore: 'worst' } });
-    const genome = file.value.best.genome;
+    const genome = file.best.genome;
     for (const series of [0, 3]) {
       const scores = [mean.run(genome).fitness, ...mean.trialStartsOf(series).map((start) => mean.run(genome, undefined, start).fitness)];
       // The shipped hopper falls from some disturbed starts: the two rules differ.

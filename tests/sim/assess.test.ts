@@ -4,8 +4,7 @@ import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
 import { assessGait, assessmentStart, checkEpisode, defaultCriteria, rhythmOf, robustness } from '../../src/sim/assess.ts';
-import { parseRunFile } from '../../src/evaluate/run-file.ts';
-import { readFileSync } from 'node:fs';
+import { shippedRun } from '../fixtures/shipped.ts';
 import { PERTURBATION } from '../../src/sim/perturb.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
@@ -107,13 +106,12 @@ describe('EpisodeRunner.evaluate with several trials', () => {
 
 describe('robustness', () => {
   it('is the share of further disturbed starts a gait still travels from: high for the shipped hopper, none for a standing controller', async () => {
-    const file = parseRunFile(readFileSync('public/genomes/monoped-forward.json', 'utf8'), ['monoped']);
-    if (!file.ok) throw new Error(file.error);
+    const file = shippedRun('monoped');
     const spec = getCharacter('monoped');
     const sim = createCharacterSim(await loadMujoco(), spec);
     sims.push(sim);
-    const runner = new EpisodeRunner(sim, spec, file.value.settings);
-    const hopper = Float32Array.from(file.value.best.genome);
+    const runner = new EpisodeRunner(sim, spec, file.settings);
+    const hopper = Float32Array.from(file.best.genome);
     const criteria = defaultCriteria('monoped', 'forward');
     const share = robustness(runner, hopper, criteria, 10);
     expect(share).toBeGreaterThanOrEqual(0.5);
