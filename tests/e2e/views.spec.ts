@@ -77,13 +77,17 @@ test('Embed copies a snippet that plays the genome in a plain page of another or
   const snippet = await page.locator('#share-url').inputValue();
   expect(snippet).toMatch(new RegExp(`^<script type="module" src="http://localhost:${APP_PORT}/evogait-player\\.js"></script> <evogait-player genome="genome=[A-Za-z0-9_-]+" autoplay controls="minimal"></evogait-player>$`));
   const genome = /genome="([^"]+)"/.exec(snippet)![1];
+  const fitness = Number(await page.locator('#terms').getAttribute('data-best-fitness'));
+  // The snippet goes elsewhere, as a teacher's would; the app's live replay stops rendering.
+  const context = page.context();
+  await page.close();
 
-  const embedded = await page.context().newPage();
+  const embedded = await context.newPage();
   await embedded.goto(`${EMBED}?players=${encodeURIComponent(JSON.stringify([{ genome, autoplay: true, controls: 'minimal' }]))}`);
-  await expect(embedded.locator('evogait-player')).toHaveAttribute('data-state', 'ready');
+  // A fresh page compiles MuJoCo's 9 MB of WebAssembly first: over 20 s on a loaded 2-core machine.
+  await expect(embedded.locator('evogait-player')).toHaveAttribute('data-state', 'ready', { timeout: 60_000 });
   await expect(embedded.locator('#log')).toHaveText('ready #0\n');
   // The player's episode is the app's evaluation, bit for bit.
-  const fitness = Number(await page.locator('#terms').getAttribute('data-best-fitness'));
   await expect
     .poll(() => embedded.locator('evogait-player').evaluate((el) => (el as HTMLElement & { lastEpisode?: { fitness: number } }).lastEpisode?.fitness), { timeout: 30_000 })
     .toBe(fitness);
