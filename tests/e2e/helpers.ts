@@ -41,7 +41,8 @@ export async function canvasStats(page: Page): Promise<CanvasStats> {
 /** Opens the app (a path relative to the base URL) and waits for its first frame. */
 export async function openApp(page: Page, path = './'): Promise<void> {
   await page.goto(path);
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true');
+  // A fresh page compiles MuJoCo's 9 MB of WebAssembly first: over 20 s on a loaded 2-core machine.
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 60_000 });
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'idle');
 }
 
