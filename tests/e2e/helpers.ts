@@ -38,11 +38,13 @@ export async function canvasStats(page: Page): Promise<CanvasStats> {
   }, png.toString('base64'));
 }
 
+/** How long a fresh page may take to compile MuJoCo's 9 MB of WebAssembly: over 20 s on a loaded 2-core machine. */
+export const MUJOCO_LOAD_MS = 60_000;
+
 /** Opens the app (a path relative to the base URL) and waits for its first frame. */
 export async function openApp(page: Page, path = './'): Promise<void> {
   await page.goto(path);
-  // A fresh page compiles MuJoCo's 9 MB of WebAssembly first: over 20 s on a loaded 2-core machine.
-  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 60_000 });
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: MUJOCO_LOAD_MS });
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'idle');
 }
 

@@ -7,7 +7,7 @@
 import { spawn } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import { expect, test, type Page } from '@playwright/test';
-import { collectErrors, openApp, waitForGeneration } from './helpers.ts';
+import { collectErrors, MUJOCO_LOAD_MS, openApp, waitForGeneration } from './helpers.ts';
 
 const APP_PORT = Number(process.env.E2E_PORT ?? 4173);
 const EMBED = `http://localhost:${APP_PORT + 1}/`;
@@ -84,8 +84,7 @@ test('Embed copies a snippet that plays the genome in a plain page of another or
 
   const embedded = await context.newPage();
   await embedded.goto(`${EMBED}?players=${encodeURIComponent(JSON.stringify([{ genome, autoplay: true, controls: 'minimal' }]))}`);
-  // A fresh page compiles MuJoCo's 9 MB of WebAssembly first: over 20 s on a loaded 2-core machine.
-  await expect(embedded.locator('evogait-player')).toHaveAttribute('data-state', 'ready', { timeout: 60_000 });
+  await expect(embedded.locator('evogait-player')).toHaveAttribute('data-state', 'ready', { timeout: MUJOCO_LOAD_MS });
   await expect(embedded.locator('#log')).toHaveText('ready #0\n');
   // The player's episode is the app's evaluation, bit for bit.
   await expect
