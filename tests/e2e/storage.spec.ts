@@ -6,7 +6,7 @@
  * own IndexedDB. Tiny populations and half-second episodes keep it to seconds.
  */
 import { readFileSync } from 'node:fs';
-import { expect, test, type Page } from '@playwright/test';
+import { test as base, expect, type BrowserContext, type Page } from '@playwright/test';
 import { parseRunFile, type RunFile } from '../../src/evaluate/run-file.ts';
 import { collectErrors, openApp } from './helpers.ts';
 
@@ -14,6 +14,22 @@ const APP = './?population=4&seconds=0.5&workers=1';
 const FIXTURE = new URL('../fixtures/run-monoped.json', import.meta.url);
 const fixtureText = readFileSync(FIXTURE, 'utf8');
 const CHARACTERS = ['monoped', 'biped', 'quadruped'];
+
+/**
+ * `isolatedPage()` opens a page in a context of its own (its own storage). Every such context is
+ * closed when the test ends: a page left open keeps drawing in software beside every later test.
+ */
+const test = base.extend<{ isolatedPage: () => Promise<Page> }>({
+  isolatedPage: async ({ browser }, use) => {
+    const contexts: BrowserContext[] = [];
+    await use(async () => {
+      const context = await browser.newContext();
+      contexts.push(context);
+      return context.newPage();
+    });
+    await Promise.all(contexts.map((c) => c.close()));
+  },
+});
 
 test.use({ viewport: { width: 960, height: 600 } });
 // Several pages, each loading MuJoCo in its page and its worker, on two shared cores.
@@ -61,18 +77,20 @@ function outcome(file: RunFile) {
   return { settings: file.settings, history: file.history, best: file.best, state: file.state, evaluations: file.stats.evaluations, steps: file.stats.steps };
 }
 
-test('a run saved in the browser resumes after a reload and ends as the uninterrupted run does', async ({ browser }) => {
+test('a run saved in the browser resumes after a reload and ends as the uninterrupted run does', async ({ isolatedPage }) => {
   // The uninterrupted run, in a context of its own (its own storage).
-  const straight = await (await browser.newContext()).newPage();
+  const straight = await isolatedPage();
   const straightErrors = collectErrors(straight);
   await openApp(straight, APP);
   for (let g = 0; g <= 3; g++) await step(straight, g);
   await waitSaved(straight, 3);
   const fitness = await terms(straight).getAttribute('data-best-fitness');
   const expected = await exportEntry(straight, 'monoped-forward-seed1');
+  expect(straightErrors).toEqual([]);
+  await straight.close(); // done with it: its drawing would only slow the interrupted run
 
   // The same run, interrupted by a reload after generation 1.
-  const page = await (await browser.newContext()).newPage();
+  const page = await isolatedPage();
   const errors = collectErrors(page);
   const dialogs: string[] = [];
   page.on('dialog', (d) => {
@@ -103,7 +121,6 @@ test('a run saved in the browser resumes after a reload and ends as the uninterr
   await expect(page.locator('#gallery-list > li')).toHaveCount(1);
   expect(dialogs).toEqual([]); // the reload lost nothing, so nothing was asked
   expect(errors).toEqual([]);
-  expect(straightErrors).toEqual([]);
 });
 
 test('asks before a reload would lose a run that could not be saved', async ({ page }) => {
