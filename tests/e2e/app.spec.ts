@@ -2,7 +2,7 @@
  * The page against the built app: it draws each character, keeps the console free of errors,
  * and shows load failures as text.
  */
-import { expect, test } from '@playwright/test';
+import { expect, test } from './test.ts';
 import { canvasStats, collectErrors, openApp, pickSetting } from './helpers.ts';
 
 // Software rendering is slow, screenshots of its canvas more so: fewer pixels, quicker tests.

@@ -3,7 +3,7 @@
  * others, each at the fitness its run file records (evaluated again in the page).
  */
 import { readFileSync } from 'node:fs';
-import { expect, test } from '@playwright/test';
+import { expect, test } from './test.ts';
 import { score, type FitnessTerms } from '../../src/core/fitness.ts';
 import type { Settings } from '../../src/core/settings.ts';
 import { collectErrors, openApp } from './helpers.ts';

@@ -3,7 +3,8 @@
  * replay bit for bit in a new page, bad links, refused values, keys, and a worker without MuJoCo.
  * Small populations and short episodes keep it quick on two slow cores.
  */
-import { expect, test, type Page } from '@playwright/test';
+import type { Page } from '@playwright/test';
+import { expect, test } from './test.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { collectErrors, generation, openApp, typeSetting, waitForGeneration } from './helpers.ts';

@@ -10,7 +10,8 @@
 import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { expect, test, type Page } from '@playwright/test';
+import type { Page } from '@playwright/test';
+import { expect, test } from './test.ts';
 import validator from 'gltf-validator';
 import { exportMotion } from '../../src/cli/export.ts';
 import { getCharacter } from '../../src/characters/registry.ts';

@@ -38,7 +38,7 @@ export async function canvasStats(page: Page): Promise<CanvasStats> {
   }, png.toString('base64'));
 }
 
-/** How long a fresh page may take to compile MuJoCo's 9 MB of WebAssembly: over 20 s on a loaded 2-core machine. */
+/** How long a fresh page may take to compile MuJoCo's 9 MB of WebAssembly: 3–10 s on 2 cores that also draw in software, more when loaded. */
 export const MUJOCO_LOAD_MS = 60_000;
 
 /** Opens the app (a path relative to the base URL) and waits for its first frame. */

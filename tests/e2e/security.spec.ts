@@ -5,7 +5,8 @@
  * and imports is refused by it.
  */
 import { readFileSync } from 'node:fs';
-import { expect, test, type Page } from '@playwright/test';
+import type { Page } from '@playwright/test';
+import { expect, test } from './test.ts';
 import { collectErrors, openApp } from './helpers.ts';
 
 const fixtureText = readFileSync(new URL('../fixtures/run-monoped.json', import.meta.url), 'utf8');

@@ -6,30 +6,15 @@
  * own IndexedDB. Tiny populations and half-second episodes keep it to seconds.
  */
 import { readFileSync } from 'node:fs';
-import { test as base, expect, type BrowserContext, type Page } from '@playwright/test';
+import type { Page } from '@playwright/test';
 import { parseRunFile, type RunFile } from '../../src/evaluate/run-file.ts';
 import { collectErrors, openApp } from './helpers.ts';
+import { expect, test } from './test.ts';
 
 const APP = './?population=4&seconds=0.5&workers=1';
 const FIXTURE = new URL('../fixtures/run-monoped.json', import.meta.url);
 const fixtureText = readFileSync(FIXTURE, 'utf8');
 const CHARACTERS = ['monoped', 'biped', 'quadruped'];
-
-/**
- * `isolatedPage()` opens a page in a context of its own (its own storage). Every such context is
- * closed when the test ends: a page left open keeps drawing in software beside every later test.
- */
-const test = base.extend<{ isolatedPage: () => Promise<Page> }>({
-  isolatedPage: async ({ browser }, use) => {
-    const contexts: BrowserContext[] = [];
-    await use(async () => {
-      const context = await browser.newContext();
-      contexts.push(context);
-      return context.newPage();
-    });
-    await Promise.all(contexts.map((c) => c.close()));
-  },
-});
 
 test.use({ viewport: { width: 960, height: 600 } });
 // Several pages, each loading MuJoCo in its page and its worker, on two shared cores.

@@ -6,7 +6,8 @@
  */
 import { spawn } from 'node:child_process';
 import { readFileSync } from 'node:fs';
-import { expect, test, type Page } from '@playwright/test';
+import type { Page } from '@playwright/test';
+import { expect, test } from './test.ts';
 import { collectErrors, MUJOCO_LOAD_MS, openApp, waitForGeneration } from './helpers.ts';
 
 const APP_PORT = Number(process.env.E2E_PORT ?? 4173);

@@ -4,7 +4,8 @@
  * players render and play on one MuJoCo module, bad attributes show why inside the element
  * and dispatch `error`, markup in attributes stays text, and the network view follows the replay.
  */
-import { expect, test, type Locator, type Page } from '@playwright/test';
+import type { Locator, Page } from '@playwright/test';
+import { expect, test } from './test.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
 import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
