@@ -35,15 +35,25 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
     'trials-from': 50,
     'trials-resample': 5,
   },
-  // Reflexes and σ ≥ 0.2, as for the monoped. The biped's ankles are only a little stiffer than
-  // gravity's toppling (500 against 425 N m/rad), so it stands with zero targets, but a rhythm
-  // of even a tenth of the initial amplitude topples it backwards within 2 s; through the CPG
-  // alone the sensors cannot catch that. Without reflexes (the paper's controller, 600
-  // generations) seed 1 fell, −0.7 m; with reflexes at σ 0.05 it stood and shuffled 2.3 m with
-  // too few steps. With both, seeds 1–3 walked 5.1, 4.4 and 3.6 m, penalty-free and rhythmic
-  // (heading 2–18°), seeds 2 and 3 in 250 generations. None is robust to the disturbed starts
-  // yet (EXPERIMENTS.md, "Session 7").
-  biped: { reflexes: true, 'step-size': 0.2, 'min-step-size': 0.2, generations: 250, 'stall-window': 100 },
+  // The monoped's recipe: reflexes, σ ≥ 0.2, then disturbed trials. The biped's ankles are only
+  // a little stiffer than gravity's toppling (500 against 425 N m/rad): it stands with zero
+  // targets, but a rhythm of even a tenth of the initial amplitude topples it backwards within
+  // 2 s, and through the CPG alone the sensors cannot catch that. The paper's settings fell
+  // (seed 1, 600 generations: −0.7 m); reflexes at σ 0.05 stood and shuffled 2.3 m. With
+  // reflexes and σ ≥ 0.2 seeds 1–3 walked 3.6–5.1 m, penalty-free, rhythmic and not robust.
+  // With the trials from generation 80 as well, seed 1 met every criterion at generation 250
+  // (5.06 m, 4/5 disturbed starts, 80 % of 40), in 24 minutes on a 2.0 GHz Xeon; seeds 2–5 are
+  // not yet run under it (EXPERIMENTS.md, "Session 7").
+  biped: {
+    reflexes: true,
+    'step-size': 0.2,
+    'min-step-size': 0.2,
+    generations: 250,
+    'stall-window': 100,
+    trials: 3,
+    'trials-from': 80,
+    'trials-resample': 5,
+  },
   // μ 100 rather than the paper's 250 (2.5× the generations in the same time) and σ ≥ 0.2: seed 1
   // walked 3.7 m, straight (8°) and penalty-free, in 150 generations (EXPERIMENTS.md, tuning log).
   quadruped: { population: 100, 'step-size': 0.2, 'min-step-size': 0.2, generations: 150, 'stall-window': 60 },
