@@ -40,7 +40,7 @@ export function parseArgs(argv: readonly string[], defaultOut: string): BenchCon
   const upTo = (n: number) => Array.from({ length: n }, (_, i) => i + 1);
   const config: BenchConfig = quick
     ? { quick, characters: [...characterIds], seconds: 0.5, genomes: 2, reps: 2, bareRunsPerRep: 2, warmupSeconds: 0.05, workers: upTo(Math.min(2, cores)), generations: 1, population: 4, native: true, install: true, scaling: true, out: defaultOut }
-    : { quick, characters: [...characterIds], seconds: 10, genomes: 12, reps: 7, bareRunsPerRep: 6, warmupSeconds: 1.5, workers: upTo(cores), generations: 4, population: 0, native: true, install: true, scaling: true, out: defaultOut };
+    : { quick, characters: [...characterIds], seconds: 10, genomes: 12, reps: 7, bareRunsPerRep: 6, warmupSeconds: 1.5, workers: upTo(cores), generations: 8, population: 0, native: true, install: true, scaling: true, out: defaultOut };
   for (let i = 0; i < argv.length; i++) {
     const arg = argv[i];
     const value = () => {

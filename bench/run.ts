@@ -160,7 +160,7 @@ function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ce
     header: ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target'],
     rows,
     notes: [
-      'Every worker count runs the same seed, so the same genomes; speedup = 1 worker\'s seconds ÷ these, generation by generation (the same work), median; efficiency = speedup ÷ workers.',
+      'Every worker count runs the same seed, so the same genomes, each generation on every pool in turn; speedup = 1 worker\'s seconds ÷ these, generation by generation (the same work), median; efficiency = speedup ÷ workers.',
       'evals/s: the children evaluated in the timed generations ÷ their seconds; steps/eval: physics steps per evaluation.',
       `machine ceiling: as many threads stepping the model bare at once, for ${config.quick ? 0.2 : 4} s, ÷ one thread (no evogait code, no pool): what the cores themselves give.`,
       'worker WASM / JS heap: the largest over the pool\'s workers after the run (NodeWorkerPool.memory(), after a full GC).',

@@ -1,9 +1,9 @@
 /**
  * Worker scaling: the same evolution run (same seed, so the very same genomes every
- * generation) on NodeWorkerPools of 1, 2, … workers; seconds per generation (ask, evaluate,
- * tell) and evaluations per second. Each pool first runs `warmupEpisodes` full-length episodes
- * per worker (a fresh thread's WebAssembly runs 2–3× slower until it has tiered up), then
- * generation 0, untimed.
+ * generation) on NodeWorkerPools of 1, 2, … workers, their generations timed in turn; seconds
+ * per generation (ask, evaluate, tell) and evaluations per second. Each pool first runs
+ * `warmupEpisodes` full-length episodes per worker (a fresh thread's WebAssembly runs 2–3×
+ * slower until it has tiered up), then generation 0, untimed.
  */
 import type { CharacterSpec } from '../src/core/character.ts';
 import { cloneSettings, DEFAULT_SETTINGS, type Settings } from '../src/core/settings.ts';
@@ -63,50 +63,56 @@ export async function measureWorkers(
   const warmGenomes = Array.from({ length: 8 }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod }));
   const warmSettings = cloneSettings(settings);
   warmSettings.episode.fallGrace = warmSettings.episode.seconds;
+  // One pool and one run per worker count, all alive at once, stepped generation by generation
+  // in turn: the same seed makes every run the very same work, and each generation is timed on
+  // every pool within seconds of the others, so a burst of load from a neighbour falls on all
+  // of them rather than on one worker count's whole series. (An idle pool costs no CPU.)
+  const lanes: { workers: number; pool: NodeWorkerPool; run?: EvolutionRun; times: number[]; steps: number; evaluations: number }[] = [];
   const rows: WorkerRow[] = [];
-  for (const workers of workerCounts) {
-    onProgress?.(`${spec.id}: ${workers} worker${workers > 1 ? 's' : ''}: warm-up, generation 0, then ${generations} timed`);
-    const pool = new NodeWorkerPool({ workers });
-    const times: number[] = [];
-    let steps = 0;
-    let evaluations = 0;
-    let population = 0;
-    let memory: { wasmHeapBytes: number; jsHeapUsed: number }[] = [];
-    try {
+  try {
+    for (const workers of workerCounts) {
+      onProgress?.(`${spec.id}: ${workers} worker${workers > 1 ? 's' : ''}: warm-up and generation 0`);
+      const pool = new NodeWorkerPool({ workers });
+      const lane: (typeof lanes)[number] = { workers, pool, times: [], steps: 0, evaluations: 0 };
+      lanes.push(lane);
       await pool.evaluate(warmSettings, Array.from({ length: warmupEpisodes * workers }, (_, id) => ({ id, genome: warmGenomes[id % warmGenomes.length] })));
-      const run = await EvolutionRun.start(settings, spec, pool);
-      population = run.config.populationSize;
-      for (let g = 0; g < generations; g++) {
+      lane.run = await EvolutionRun.start(settings, spec, pool);
+    }
+    onProgress?.(`${spec.id}: ${generations} generations timed on ${workerCounts.join(', ')} workers in turn`);
+    for (let g = 0; g < generations; g++) {
+      for (const lane of lanes) {
+        const run = lane.run!;
         const before = { ...run.stats };
         const t = performance.now();
         await run.next();
-        times.push((performance.now() - t) / 1000);
-        steps += run.stats.physicsSteps - before.physicsSteps;
-        evaluations += run.stats.evaluations - before.evaluations;
+        lane.times.push((performance.now() - t) / 1000);
+        lane.steps += run.stats.physicsSteps - before.physicsSteps;
+        lane.evaluations += run.stats.evaluations - before.evaluations;
       }
-      // As many requests as workers, sent together: each idle worker takes one.
-      memory = await Promise.all(Array.from({ length: workers }, () => pool.memory()));
-    } finally {
-      await pool.close();
     }
-    const perGen = summarise(times);
-    const evaluationsPerSecond = evaluations / times.reduce((a, b) => a + b, 0);
-    const speedup = rows.length ? summarise(times.map((t, g) => rows[0].generationSeconds[g] / t)).median : 1;
-    rows.push({
-      workers,
-      population,
-      seconds: settings.episode.seconds,
-      generations,
-      secondsPerGeneration: perGen,
-      generationSeconds: times,
-      evaluationsPerSecond,
-      evaluationsPerGeneration: evaluations / generations,
-      stepsPerGeneration: steps / generations,
-      speedup,
-      efficiency: speedup / (workers / (rows[0]?.workers ?? workers)),
-      workerWasmHeapBytes: Math.max(...memory.map((m) => m.wasmHeapBytes)),
-      workerJsHeapUsedBytes: Math.max(...memory.map((m) => m.jsHeapUsed)),
-    });
+    for (const lane of lanes) {
+      const { workers, times, steps, evaluations } = lane;
+      // As many requests as workers, sent together: each idle worker takes one.
+      const memory = await Promise.all(Array.from({ length: workers }, () => lane.pool.memory()));
+      const speedup = rows.length ? summarise(times.map((t, g) => rows[0].generationSeconds[g] / t)).median : 1;
+      rows.push({
+        workers,
+        population: lane.run!.config.populationSize,
+        seconds: settings.episode.seconds,
+        generations,
+        secondsPerGeneration: summarise(times),
+        generationSeconds: times,
+        evaluationsPerSecond: evaluations / times.reduce((a, b) => a + b, 0),
+        evaluationsPerGeneration: evaluations / generations,
+        stepsPerGeneration: steps / generations,
+        speedup,
+        efficiency: speedup / (workers / (rows[0]?.workers ?? workers)),
+        workerWasmHeapBytes: Math.max(...memory.map((m) => m.wasmHeapBytes)),
+        workerJsHeapUsedBytes: Math.max(...memory.map((m) => m.jsHeapUsed)),
+      });
+    }
+  } finally {
+    await Promise.all(lanes.map((lane) => lane.pool.close()));
   }
   return rows;
 }
