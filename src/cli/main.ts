@@ -17,7 +17,7 @@ import { nodeCharacterSource } from '../characters/model-xml-node.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { progressReporter } from './progress.ts';
 import { ViewServer, generationMessage, untilStopped } from './serve.ts';
-import { formatTerms, readGenomeSource, replay, writeTrajectory } from './replay.ts';
+import { formatTerms, readGenomeSource, replay, replayMismatch, writeTrajectory } from './replay.ts';
 import { exportMotion } from './export.ts';
 import { motionFormatOf } from '../export/format.ts';
 import { DEFAULT_MOTION_FPS } from '../export/motion.ts';
@@ -143,6 +143,8 @@ program
     }
     console.log(`${settings.character} · ${settings.fitness.command} · ${settings.controller.neurons} CPG neurons · ${genome.length} genes`);
     console.log(formatTerms(replayed.result));
+    const mismatch = replayMismatch(replayed.result.terms, input.value.recorded);
+    if (mismatch) console.warn(`warning: ${mismatch}`);
     if (opts.trajectory && replayed.trajectory) {
       writeTrajectory(opts.trajectory, replayed.trajectory);
       console.log(`wrote ${opts.trajectory} (${replayed.trajectory.qpos.length} steps)`);

@@ -8,6 +8,7 @@ import { createCharacterSim } from '../characters/model-xml-node.ts';
 import { checkGenome, decodeGenomeFragment } from '../core/genome-url.ts';
 import type { Result, Settings } from '../core/settings.ts';
 import { EpisodeRunner, type EpisodeResult } from '../sim/episode.ts';
+import type { FitnessTerms } from '../core/fitness.ts';
 import { characterShape } from '../sim/sensors.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { parseRunFile } from '../evaluate/run-file.ts';
@@ -19,8 +20,11 @@ export interface Trajectory {
   ctrl: number[][];
 }
 
-/** A run file path, a URL with a `#genome=` fragment, or the fragment itself. */
-export function readGenomeSource(source: string): Result<{ settings: Settings; genome: Float32Array }> {
+/**
+ * A run file path, a URL with a `#genome=` fragment, or the fragment itself. From a run file
+ * also the terms of its best's nominal episode as the run recorded them.
+ */
+export function readGenomeSource(source: string): Result<{ settings: Settings; genome: Float32Array; recorded?: FitnessTerms }> {
   const hash = source.indexOf('#');
   if (hash >= 0 || source.startsWith('genome=')) {
     return decodeGenomeFragment(hash >= 0 ? source.slice(hash) : source, characterIds);
@@ -34,7 +38,19 @@ export function readGenomeSource(source: string): Result<{ settings: Settings; g
   }
   const run = parseRunFile(text, characterIds);
   if (!run.ok) return { ok: false, error: `${source}: ${run.error}` };
-  return { ok: true, value: { settings: run.value.settings, genome: Float32Array.from(run.value.best.genome) } };
+  return { ok: true, value: { settings: run.value.settings, genome: Float32Array.from(run.value.best.genome), recorded: run.value.best.terms } };
+}
+
+/**
+ * Why a replay does not match its run's record, or '' when it does. An episode is a pure
+ * function of (genome, settings, model, code), so a difference means the character's model or
+ * evogait's episode code changed since the run (as the biped's hips did in session 8).
+ */
+export function replayMismatch(replayed: FitnessTerms, recorded: FitnessTerms | undefined): string {
+  if (!recorded) return '';
+  const same = replayed.distance === recorded.distance && replayed.sumZ === recorded.sumZ && replayed.physicsSteps === recorded.physicsSteps;
+  if (same) return '';
+  return `this replay differs from the run's record (distance ${replayed.distance.toFixed(3)} m, recorded ${recorded.distance.toFixed(3)} m): the character's model or evogait's episode code changed since the run was evolved`;
 }
 
 export async function replay(settings: Settings, genome: Float32Array, record: boolean): Promise<{ result: EpisodeResult; trajectory?: Trajectory }> {

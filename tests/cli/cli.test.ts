@@ -50,6 +50,17 @@ describe('evogait CLI', () => {
     expect(t.timestep).toBeGreaterThan(0);
   });
 
+  it('warns when a run file no longer replays to the terms it recorded, and only then', () => {
+    expect(evogait('replay', out).err).not.toMatch(/warning/);
+    const run = JSON.parse(readFileSync(out, 'utf8'));
+    run.best.terms.distance += 0.25; // as if the model had changed since the run
+    const stale = join(dir, 'stale.json');
+    writeFileSync(stale, JSON.stringify(run));
+    const r = evogait('replay', stale);
+    expect(r.code, r.err).toBe(0);
+    expect(r.err).toMatch(/^warning: this replay differs from the run's record \(distance -?\d+\.\d{3} m, recorded -?\d+\.\d{3} m\): the character's model or evogait's episode code changed/);
+  });
+
   it('refuses bad input with a one-line reason and a non-zero exit, never a stack trace', () => {
     const bad = join(dir, 'bad.json');
     writeFileSync(bad, '{"format": "something-else"}');
