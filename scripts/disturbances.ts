@@ -1,0 +1,62 @@
+/**
+ * Which part of a disturbed start fells a gait: its share of successes (≥ the criteria's
+ * distance, never a penalty) over the robustness series' starts with the whole disturbance,
+ * the push alone, the joint offsets alone, and the push's forward (x) and sideways (y) parts
+ * alone; and, for the falls under the whole disturbance, which way the head went (the larger
+ * of its sideways and forward or backward way over the episode's last second):
+ *   npx tsx scripts/disturbances.ts runs/*.json [--starts 40]
+ */
+import { defaultCriteria } from '../src/sim/assess.ts';
+import { createRng } from '../src/core/random.ts';
+import { perturbedStart } from '../src/sim/perturb.ts';
+import type { StartPerturbation } from '../src/sim/episode.ts';
+import { eachRun } from './each-run.ts';
+
+const args = process.argv.slice(2);
+const at = args.indexOf('--starts');
+const starts = at >= 0 ? Number(args.splice(at, 2)[1]) : 40;
+
+type Part = (p: StartPerturbation) => StartPerturbation;
+const parts: [string, Part][] = [
+  ['whole', (p) => p],
+  ['push', (p) => ({ push: p.push })],
+  ['joints', (p) => ({ jointOffsets: p.jointOffsets })],
+  ['push x', (p) => ({ push: [p.push![0], 0, 0] })],
+  ['push y', (p) => ({ push: [0, p.push![1], 0] })],
+];
+
+await eachRun(args, (file, runner, genome) => {
+  const criteria = defaultCriteria(runner.spec.id, runner.settings.fitness.command);
+  // The robustness measure's own series (src/sim/assess.ts), so the 'whole' column is its figure.
+  const rng = createRng(1).fork('robustness');
+  const series = Array.from({ length: starts }, (_, i) => perturbedStart(runner.map, rng.fork(i)));
+  const head = 3 * runner.map.headBody;
+  const shares: string[] = [];
+  let sideways = 0;
+  let backward = 0;
+  let forward = 0;
+  for (const [name, part] of parts) {
+    let ok = 0;
+    for (const start of series) {
+      const xs: number[] = [];
+      const ys: number[] = [];
+      const { terms } = runner.run(genome, (sim) => {
+        xs.push(sim.views.xpos[head]);
+        ys.push(sim.views.xpos[head + 1]);
+      }, part(start));
+      const penalty = terms.fell || terms.floorContact || terms.penaltyTime > 0 || terms.unstable !== '';
+      if (!penalty && terms.distance >= criteria.minDistance) ok++;
+      else if (name === 'whole' && penalty) {
+        // The fall: the head's way over the episode's last second (it ends 0.5 s after a fall).
+        const from = Math.max(0, xs.length - 1 - Math.round(1 / runner.sim.timestep));
+        const dx = xs[xs.length - 1] - xs[from];
+        const dy = ys[ys.length - 1] - ys[from];
+        if (Math.abs(dy) > Math.abs(dx)) sideways++;
+        else if (dx < 0) backward++;
+        else forward++;
+      }
+    }
+    shares.push(`${name} ${((100 * ok) / starts).toFixed(0)} %`);
+  }
+  console.log(`${file}: succeeds from ${shares.join(', ')} of ${starts} starts; falls ${sideways} sideways, ${backward} backward, ${forward} forward`);
+});
