@@ -5,16 +5,18 @@
  *   npm run experiments -- --quick        # 2 seeds of small, short runs: the pipeline in minutes
  *
  * Each run is kept in <out>/runs/ and reused by a later invocation with identical settings
- * (so an interrupted table continues), unless --fresh. The table goes between the markers of
+ * and an identical character model (so an interrupted table continues), unless --fresh. The table goes between the markers of
  * EXPERIMENTS.md (full mode), into <out>/RESULTS.md (quick mode) or into --table FILE; plots go
  * to <out>/plots/.
  */
 import { execFileSync } from 'node:child_process';
+import { createHash } from 'node:crypto';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { Command, InvalidArgumentError } from 'commander';
-import { characterIds } from '../src/characters/registry.ts';
+import { characterIds, getCharacter } from '../src/characters/registry.ts';
+import { readModelXml } from '../src/characters/model-xml-node.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
 import { fitnessPlot, runTable, summaryTable } from './report.ts';
@@ -61,6 +63,11 @@ const commit = (() => {
   }
 })();
 
+/** The character's MJCF, fingerprinted: a run evolved on another model is not reused (the biped's hips moved in session 8). */
+function modelHash(character: string): string {
+  return createHash('sha256').update(readModelXml(getCharacter(character))).digest('hex').slice(0, 16);
+}
+
 const plans: RunPlan[] = [];
 for (const character of opts.characters)
   for (const variant of opts.variants)
@@ -76,8 +83,8 @@ for (const [i, plan] of plans.entries()) {
   const file = path.join(outDir, 'runs', `${plan.character}-${plan.variant}-seed${plan.seed}.json`);
   const settings = planSettings(plan);
   if (!opts.fresh && existsSync(file)) {
-    const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord;
-    if (JSON.stringify(kept.settings) === JSON.stringify(settings)) {
+    const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord & { model?: string };
+    if (JSON.stringify(kept.settings) === JSON.stringify(settings) && kept.model === modelHash(plan.character)) {
       records.push(kept);
       console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
       continue;
@@ -91,7 +98,7 @@ for (const [i, plan] of plans.entries()) {
     `  ${record.history.length - 1} generations, ${record.stats.wallSeconds.toFixed(0)} s: distance ${f.distance.toFixed(2)} m, heading ${f.headingError.toFixed(1)}°, ` +
       `period ${f.period.toFixed(2)} s, ${f.noPenalty ? 'no penalty' : 'penalty'}, disturbed ${f.perturbed.map((d) => d.toFixed(1)).join('/')} → ${f.success ? 'SUCCESS' : 'no'}`,
   );
-  writeFileSync(file, JSON.stringify({ ...record, commit }, null, 1));
+  writeFileSync(file, JSON.stringify({ ...record, commit, model: modelHash(plan.character) }, null, 1));
   writeFileSync(file.replace(/\.json$/, '.run.json'), stringifyRunFile(toRunFile(result, plan.workers)));
   records.push(record);
 }
@@ -104,7 +111,7 @@ for (const character of opts.characters) {
 const machine = `${os.cpus()[0]?.model.trim() ?? 'unknown CPU'}, ${os.availableParallelism()} cores, Node ${process.version}`;
 const header = [
   `Made by \`npm run experiments${process.argv.length > 2 ? ` -- ${process.argv.slice(2).join(' ')}` : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}; ${machine}; ` +
-    `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings.`,
+    `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models.`,
   '',
   `Success = the best individual of the run travels ≥ 3 m along the target in a 10 s episode, never enters a penalty state, touches down rhythmically ` +
     `(≥ 6 touchdowns, no second without one), and from 5 disturbed starts (joint offsets ±5 % of range, a 0.2 m/s push) still travels ≥ 3 m in 4; ` +
