@@ -7,14 +7,18 @@
   3.5 kg and foot 1 kg per leg are close to the anthropometric shares of a 50-60 kg adult
   (thigh 10-12 %, shank 4.5 %, foot 1.5 %). Segment lengths: thigh 0.42 m, shank 0.42 m,
   ankle height 0.075 m; feet 0.26 m x 0.10 m with the heel 0.08 m behind the ankle, about
-  a real foot. Hips are 1-DOF, so lateral balance comes only from the feet (hip spacing
-  0.2 m, outer foot edges 0.3 m apart).
+  a real foot. Hips are 1-DOF, so lateral balance comes only from the feet and the timing
+  of the steps: hip spacing 0.14 m (a small adult's hip joint centres; human step width is
+  0.1-0.15 m), outer foot edges 0.24 m apart. With 0.2 m (until session 8) nearly every gait
+  that failed a disturbed start fell sideways; under the same preset, seeds 1-5 evolved gaits
+  robust from 24 % of disturbed starts on average, with 0.14 m from 46 % (EXPERIMENTS.md).
   Torque limits (hip 120, knee 120, ankle 80 N m) are about 2.4 / 2.4 / 1.6 N m per kg body
   mass, below the peak joint torques of healthy adults (hip and knee 2.5-3.5, ankle 2-3).
 
   Conventions: see monoped.xml. Joint signs: hip + = flexion (thigh forward), knee + = flexion
   (shank backward), ankle + = dorsiflexion (toes up). Only the floor collides with the
-  character: with 1-DOF hips the legs move in parallel planes 0.2 m apart and cannot meet.
+  character: with 1-DOF hips the legs move in parallel planes 0.14 m apart and cannot meet
+  (thigh capsules r 0.06, feet 0.10 m wide: 0.02 m and 0.04 m of clearance).
 
   Simulation choices shared by the three characters (measured in
   tests/characters/characters.test.ts and scripts/character-stats.ts):
@@ -52,14 +56,14 @@
     <!-- hip joint height: shank 0.42 + thigh 0.42 + ankle height 0.075 -->
     <body name="pelvis" pos="0 0 0.915">
       <freejoint name="root"/>
-      <geom name="pelvis" type="capsule" fromto="0 -0.1 0 0 0.1 0" size="0.08" mass="8"/>
+      <geom name="pelvis" type="capsule" fromto="0 -0.07 0 0 0.07 0" size="0.08" mass="8"/>
 
       <body name="head" pos="0 0 0.22">
         <geom name="head" type="sphere" size="0.14" mass="20" rgba="0.9 0.7 0.3 1"/>
         <site name="head_site" size="0.02"/>
       </body>
 
-      <body name="thigh_l" pos="0 0.1 0">
+      <body name="thigh_l" pos="0 0.07 0">
         <joint name="hip_l" axis="0 -1 0" range="-0.5 1.2"/>
         <geom name="thigh_l" type="capsule" fromto="0 0 -0.02 0 0 -0.40" size="0.06" mass="7"/>
         <body name="shank_l" pos="0 0 -0.42">
@@ -73,7 +77,7 @@
         </body>
       </body>
 
-      <body name="thigh_r" pos="0 -0.1 0">
+      <body name="thigh_r" pos="0 -0.07 0">
         <joint name="hip_r" axis="0 -1 0" range="-0.5 1.2"/>
         <geom name="thigh_r" type="capsule" fromto="0 0 -0.02 0 0 -0.40" size="0.06" mass="7"/>
         <body name="shank_r" pos="0 0 -0.42">
