@@ -5,9 +5,9 @@
  *   npm run experiments -- --quick        # 2 seeds of small, short runs: the pipeline in minutes
  *
  * Each run is kept in <out>/runs/ and reused by a later invocation with identical settings
- * and an identical character model (so an interrupted table continues), unless --fresh. The table goes between the markers of
- * EXPERIMENTS.md (full mode), into <out>/RESULTS.md (quick mode) or into --table FILE; plots go
- * to <out>/plots/.
+ * and an identical character model (so an interrupted table continues), unless --fresh. The
+ * table goes between the markers of EXPERIMENTS.md (full mode), into <out>/RESULTS.md (quick
+ * mode) or into --table FILE; plots go to <out>/plots/.
  */
 import { execFileSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
@@ -82,9 +82,10 @@ let computed = 0;
 for (const [i, plan] of plans.entries()) {
   const file = path.join(outDir, 'runs', `${plan.character}-${plan.variant}-seed${plan.seed}.json`);
   const settings = planSettings(plan);
+  const model = modelHash(plan.character);
   if (!opts.fresh && existsSync(file)) {
     const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord & { model?: string };
-    if (JSON.stringify(kept.settings) === JSON.stringify(settings) && kept.model === modelHash(plan.character)) {
+    if (JSON.stringify(kept.settings) === JSON.stringify(settings) && kept.model === model) {
       records.push(kept);
       console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
       continue;
@@ -98,7 +99,7 @@ for (const [i, plan] of plans.entries()) {
     `  ${record.history.length - 1} generations, ${record.stats.wallSeconds.toFixed(0)} s: distance ${f.distance.toFixed(2)} m, heading ${f.headingError.toFixed(1)}°, ` +
       `period ${f.period.toFixed(2)} s, ${f.noPenalty ? 'no penalty' : 'penalty'}, disturbed ${f.perturbed.map((d) => d.toFixed(1)).join('/')} → ${f.success ? 'SUCCESS' : 'no'}`,
   );
-  writeFileSync(file, JSON.stringify({ ...record, commit, model: modelHash(plan.character) }, null, 1));
+  writeFileSync(file, JSON.stringify({ ...record, commit, model }, null, 1));
   writeFileSync(file.replace(/\.json$/, '.run.json'), stringifyRunFile(toRunFile(result, plan.workers)));
   records.push(record);
 }

@@ -6,7 +6,7 @@
  * of its sideways and forward or backward way over the episode's last second):
  *   npx tsx scripts/disturbances.ts runs/*.json [--starts 40]
  */
-import { defaultCriteria } from '../src/sim/assess.ts';
+import { defaultCriteria, penaltyFree } from '../src/sim/assess.ts';
 import { createRng } from '../src/core/random.ts';
 import { perturbedStart } from '../src/sim/perturb.ts';
 import type { StartPerturbation } from '../src/sim/episode.ts';
@@ -44,7 +44,7 @@ await eachRun(args, (file, runner, genome) => {
         xs.push(sim.views.xpos[head]);
         ys.push(sim.views.xpos[head + 1]);
       }, part(start));
-      const penalty = terms.fell || terms.floorContact || terms.penaltyTime > 0 || terms.unstable !== '';
+      const penalty = !penaltyFree(terms);
       if (!penalty && terms.distance >= criteria.minDistance) ok++;
       else if (name === 'whole' && penalty) {
         // The fall: the head's way over the episode's last second (it ends 0.5 s after a fall).

@@ -97,7 +97,12 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
     }
   }
   const { terms, fitness } = episode.result();
-  return { terms, fitness, rhythm: rhythmOf(touchdowns, terms.duration), noPenalty: terms.penaltyTime === 0 && !terms.fell && !terms.floorContact && !terms.unstable };
+  return { terms, fitness, rhythm: rhythmOf(touchdowns, terms.duration), noPenalty: penaltyFree(terms) };
+}
+
+/** Never fallen, never a non-foot body on the floor, never unstable: the criteria's "no penalty". */
+export function penaltyFree(terms: FitnessTerms): boolean {
+  return terms.penaltyTime === 0 && !terms.fell && !terms.floorContact && !terms.unstable;
 }
 
 export function rhythmOf(touchdowns: number[][], duration: number): Rhythm {
