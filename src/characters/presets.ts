@@ -43,10 +43,10 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // reflexes and σ ≥ 0.2 seeds 1–3 walked 3.6–5.1 m, penalty-free, rhythmic and not robust.
   // With the trials from generation 80 as well, seed 1 met every criterion at generation 250
   // (5.06 m, 4/5 disturbed starts, 80 % of 40), in 24 minutes on a 2.0 GHz Xeon; seeds 2–5 did
-  // not (session 8): every disturbed start they failed, they fell sideways. With the hips 0.14 m
-  // apart instead of 0.2 (biped.xml) all five seeds walk 4.4–5.7 m penalty-free, robust from
-  // 46 % of disturbed starts on average (24 % before), and seed 4 meets every criterion in 8
-  // minutes; 1 seed of 5, not 4 (EXPERIMENTS.md, "Session 8").
+  // not (session 8), and from nearly every disturbed start they failed they fell sideways. With
+  // the hips 0.14 m apart instead of 0.2 (biped.xml) all five seeds walk 4.4–5.7 m penalty-free,
+  // robust from 46 % of disturbed starts on average (24 % before), and seed 4 meets every
+  // criterion in 8 minutes; 1 seed of 5, not 4 (EXPERIMENTS.md, "Session 8").
   biped: {
     reflexes: true,
     'step-size': 0.2,
