@@ -6,9 +6,7 @@
  * of its sideways and forward or backward way over the episode's last second):
  *   npx tsx scripts/disturbances.ts runs/*.json [--starts 40]
  */
-import { defaultCriteria, penaltyFree } from '../src/sim/assess.ts';
-import { createRng } from '../src/core/random.ts';
-import { perturbedStart } from '../src/sim/perturb.ts';
+import { defaultCriteria, penaltyFree, robustnessStart } from '../src/sim/assess.ts';
 import type { StartPerturbation } from '../src/sim/episode.ts';
 import { eachRun } from './each-run.ts';
 
@@ -27,9 +25,8 @@ const parts: [string, Part][] = [
 
 await eachRun(args, (file, runner, genome) => {
   const criteria = defaultCriteria(runner.spec.id, runner.settings.fitness.command);
-  // The robustness measure's own series (src/sim/assess.ts), so the 'whole' column is its figure.
-  const rng = createRng(1).fork('robustness');
-  const series = Array.from({ length: starts }, (_, i) => perturbedStart(runner.map, rng.fork(i)));
+  // The robustness measure's own series, so the 'whole' column is its figure (penalties aside).
+  const series = Array.from({ length: starts }, (_, i) => robustnessStart(runner, 1, i));
   const head = 3 * runner.map.headBody;
   const shares: string[] = [];
   let sideways = 0;

@@ -126,10 +126,14 @@ export function rhythmOf(touchdowns: number[][], duration: number): Rhythm {
  * assessment's five. A gait that succeeds from 75 % of starts passes 4 of 5 only 63 % of the time.
  */
 export function robustness(runner: EpisodeRunner, genome: ArrayLike<number>, criteria: GaitCriteria, starts = 40, seed = 1): number {
-  const rng = createRng(seed).fork('robustness');
   let far = 0;
-  for (let i = 0; i < starts; i++) if (runner.run(genome, undefined, perturbedStart(runner.map, rng.fork(i))).terms.distance >= criteria.minDistance) far++;
+  for (let i = 0; i < starts; i++) if (runner.run(genome, undefined, robustnessStart(runner, seed, i)).terms.distance >= criteria.minDistance) far++;
   return far / starts;
+}
+
+/** The `index`-th start of the robustness series, a pure function of (seed, index). */
+export function robustnessStart(runner: EpisodeRunner, seed: number, index: number): StartPerturbation {
+  return perturbedStart(runner.map, createRng(seed).fork('robustness').fork(index));
 }
 
 /** The nominal episode and `criteria.perturbedStarts` disturbed ones (seeded by `seed`). */
