@@ -8,8 +8,11 @@
 import { CPG_SIZES, geneBounds, geneLayout, type NetworkShape } from './network.ts';
 import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, checkSetting, cloneSettings, getSetting, withSetting, type Result, type Settings } from './settings.ts';
 
-/** 2 added the episode settings whose schema entry has `since: 2` (links of version 1 still read). */
-export const GENOME_URL_VERSION = 2;
+/**
+ * 2 added the episode settings whose schema entry has `since: 2`, 3 those with `since: 3`;
+ * older links still read, a setting they lack taking its default.
+ */
+export const GENOME_URL_VERSION = 3;
 /** Far above any of our genomes (a few hundred genes), far below what would hang a decoder. */
 export const MAX_FRAGMENT_LENGTH = 32_768;
 const MAX_GENES = 4096;

@@ -79,7 +79,7 @@ export class EpisodeRunner {
     readonly spec: CharacterSpec,
     readonly settings: Settings,
   ) {
-    this.map = mapSensors(sim, spec);
+    this.map = mapSensors(sim, spec, settings.controller.tiltGain);
     this.shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
     this.trialStarts = this.trialStartsOf(0);
     this.series = { index: 0, starts: this.trialStarts };

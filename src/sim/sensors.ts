@@ -40,10 +40,12 @@ export interface SensorMap {
   ctrlDown: Float64Array;
   /** Names of the inputs, in order, for the network view and the reports. */
   inputNames: string[];
+  /** Gain on the gravity direction's x and y in the head frame (settings.controller.tiltGain). */
+  tiltGain: number;
 }
 
 /** Resolves every name in `spec` against the model; throws naming what is missing. */
-export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
+export function mapSensors(sim: Sim, spec: CharacterSpec, tiltGain = 1): SensorMap {
   const model = sim.model;
   const sensorAdr = model.sensor_adr as Int32Array;
   const adrOf = (name: string): number => {
@@ -104,6 +106,7 @@ export function mapSensors(sim: Sim, spec: CharacterSpec): SensorMap {
     ctrlUp: ctrlHi.map((hi, k) => hi - ctrlMid[k]),
     ctrlDown: ctrlMid.map((mid, k) => mid - ctrlLo[k]),
     inputNames: names,
+    tiltGain,
   };
 }
 
@@ -148,8 +151,10 @@ export function readInputs(sim: Sim, map: SensorMap, inputs: Float64Array, footF
   const x = xquat[q + 1];
   const y = xquat[q + 2];
   const z = xquat[q + 3];
-  inputs[k++] = -2 * (x * z - w * y);
-  inputs[k++] = -2 * (y * z + w * x);
+  // A gain of 1 multiplies by 1, exactly: the bits of the gaits evolved before the gain existed.
+  const g = map.tiltGain;
+  inputs[k++] = g * (-2 * (x * z - w * y));
+  inputs[k++] = g * (-2 * (y * z + w * x));
   inputs[k++] = -(1 - 2 * (x * x + y * y));
 }
 

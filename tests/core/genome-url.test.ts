@@ -36,6 +36,22 @@ describe('genome URL', () => {
     expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
   });
 
+  it('carries the tilt gain (format 3), and still reads a link of format 2', () => {
+    const tilted = { ...cloneSettings(settings), controller: { ...settings.controller, tiltGain: 5 } };
+    const r = decodeGenomeFragment(encodeGenomeFragment(tilted, genome), known);
+    if (!r.ok) throw new Error(r.error);
+    expect(r.value.settings.controller.tiltGain).toBe(5);
+    // Written by the format-2 encoder (before the tilt gain): biped with reflexes, η 0.037, genes 0.5, −1.25, 3.
+    const v2 = 'genome=AgViaXBlZAIBAQAAAAAAACRAAAAAAAAA4D8AAAAAAAAA4D8zMzMzMzPTP4ts5_up8aI_AAAAAAAANEAAAAAAAAAAQACamZmZmZm5P5qZmZmZmak_AAAAAAAA4D8DAAAAAD8AAKC_AABAQD6sI1c';
+    const old = decodeGenomeFragment(v2, known);
+    if (!old.ok) throw new Error(old.error);
+    expect(old.value.settings.character).toBe('biped');
+    expect(old.value.settings.controller.reflexes).toBe(true);
+    expect(old.value.settings.controller.tiltGain).toBe(1);
+    expect(old.value.settings.fitness.eta).toBe(0.037);
+    expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
+  });
+
   it('refuses truncation, tampering, a wrong version and junk with a reason', () => {
     const fragment = encodeGenomeFragment(settings, genome);
     const body = fragment.slice('genome='.length);
@@ -44,7 +60,7 @@ describe('genome URL', () => {
       ['genome=' + body.slice(0, body.length - 7), /truncated|checksum/],
       ['genome=' + body.slice(0, 3), /truncated/],
       ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
-      ['genome=' + 'Aw' + body.slice(2), /format version 3/],
+      ['genome=' + 'BA' + body.slice(2), /format version 4/],
       ['genome=<script>alert(1)</script>', /characters that base64url does not use/],
       ['x'.repeat(MAX_FRAGMENT_LENGTH + 1), /too long/],
     ];

@@ -59,6 +59,12 @@ describe('settings added after version 1', () => {
     const bad = validateSettings(old);
     expect(bad.ok).toBe(false);
     expect(!bad.ok && bad.error).toMatch(/trials.*1.*10/);
+    old.evolution.trials = 3;
+    delete old.controller.tiltGain;
+    const before = validateSettings(old);
+    expect(before.ok && before.value.controller.tiltGain).toBe(1);
+    old.controller.tiltGain = 0.5;
+    expect(validateSettings(old)).toMatchObject({ ok: false, error: expect.stringMatching(/tilt-gain.*1.*20/) });
     delete old.evolution.stallWindow;
     expect(validateSettings(old).ok).toBe(false);
   });

@@ -5,7 +5,7 @@ import { centerCrossingGenome } from '../../src/core/init.ts';
 import { geneLayout } from '../../src/core/network.ts';
 import { createRng } from '../../src/core/random.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
-import { characterShape } from '../../src/sim/sensors.ts';
+import { characterShape, readInputs } from '../../src/sim/sensors.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { testSettings } from '../fixtures/settings.ts';
@@ -62,6 +62,30 @@ describe('EpisodeRunner', () => {
     expect(b).toEqual(a);
     expect(a.terms.physicsSteps).toBeGreaterThan(0);
     expect(Number.isFinite(a.fitness)).toBe(true);
+  });
+
+  it('multiplies the head-tilt inputs, and only them, by the tilt gain', async () => {
+    const r = await runner();
+    const { sim } = r;
+    sim.reset();
+    // The root turned 0.1 rad about an axis between x and y: the head pitched and rolled.
+    const [ax, ay] = [0.6, 0.8];
+    sim.views.qpos.set([Math.cos(0.05), ax * Math.sin(0.05), ay * Math.sin(0.05), 0], 3);
+    sim.forward();
+    const read = (tiltGain: number) => {
+      const inputs = new Float64Array(r.map.inputs);
+      readInputs(sim, { ...r.map, tiltGain }, inputs, new Float64Array(r.map.touchAdr.length));
+      return inputs;
+    };
+    const one = read(1);
+    const five = read(5);
+    const tilt = ['gravity x', 'gravity y'].map((n) => r.map.inputNames.indexOf(n));
+    for (const i of tilt) expect(Math.abs(one[i])).toBeGreaterThan(0.04);
+    one.forEach((x, i) => expect(five[i]).toBe(tilt.includes(i) ? 5 * x : x));
+    expect(r.map.tiltGain).toBe(1);
+    const tilted = testSettings('biped');
+    tilted.controller.tiltGain = 3;
+    expect((await runner(tilted)).map.tiltGain).toBe(3);
   });
 
   it('skips the physics for a genome whose CPG is silent, when eligibility is on', async () => {
