@@ -5,7 +5,7 @@
  *   npx tsx scripts/rescore-run-file.ts public/genomes/*.json
  */
 import { readFileSync, writeFileSync } from 'node:fs';
-import { characterIds, getCharacter } from '../src/characters/registry.ts';
+import { characterIds, getCharacter, modelFingerprintOf } from '../src/characters/registry.ts';
 import { createCharacterSim } from '../src/characters/model-xml-node.ts';
 import { encodeGenomeFragment } from '../src/core/genome-url.ts';
 import { parseRunFile } from '../src/evaluate/run-file.ts';
@@ -27,7 +27,8 @@ for (const file of process.argv.slice(2)) {
   const before = raw.best.fitness;
   raw.best.fitness = result.fitness;
   raw.best.terms = result.terms;
-  raw.best.url = '#' + encodeGenomeFragment(settings, genome);
+  raw.model = modelFingerprintOf(settings.character);
+  raw.best.url = '#' + encodeGenomeFragment(settings, genome, modelFingerprintOf(settings.character));
   writeFileSync(file, JSON.stringify(raw, null, 1) + '\n');
   console.log(`${file}: fitness ${before} → ${result.fitness} (distance ${result.terms.distance.toFixed(2)} m)`);
 }

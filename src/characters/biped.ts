@@ -9,6 +9,7 @@ export const biped: CharacterSpec = {
   label: 'Biped',
   description: 'Two humanlike legs with hip, knee and ankle under a heavy head; sideways balance comes only from its feet.',
   modelFile: 'biped.xml',
+  modelFingerprint: 'e45157bb',
   headBody: 'head',
   headVelocitySensor: 'head_vel',
   joints: [

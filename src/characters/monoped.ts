@@ -9,6 +9,7 @@ export const monoped: CharacterSpec = {
   label: 'Monoped',
   description: 'A heavy head on one leg that tilts two ways and a strong piston: it gets around by hopping.',
   modelFile: 'monoped.xml',
+  modelFingerprint: '122bd584',
   headBody: 'head',
   headVelocitySensor: 'head_vel',
   joints: [

@@ -21,6 +21,7 @@ export const quadruped: CharacterSpec = {
   label: 'Quadruped',
   description: 'A dog-sized body in two segments with a flexible spine, a head and four legs: it can walk, trot or bound.',
   modelFile: 'quadruped.xml',
+  modelFingerprint: '7d05748e',
   headBody: 'head',
   headVelocitySensor: 'head_vel',
   joints: jointNames.map((name) => ({ sensor: `q_${name}`, range: jointRange(name) })),

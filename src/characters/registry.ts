@@ -19,3 +19,8 @@ export function getCharacter(id: string): CharacterSpec {
   }
   return characters[id];
 }
+
+/** The fingerprint of the character's model in this build, for the links and run files it writes. */
+export function modelFingerprintOf(id: string): string {
+  return getCharacter(id).modelFingerprint;
+}

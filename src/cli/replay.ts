@@ -21,10 +21,11 @@ export interface Trajectory {
 }
 
 /**
- * A run file path, a URL with a `#genome=` fragment, or the fragment itself. From a run file
- * also the terms of its best's nominal episode as the run recorded them.
+ * A run file path, a URL with a `#genome=` fragment, or the fragment itself, with the
+ * fingerprint of the model it was made on where it records one. From a run file also the
+ * terms of its best's nominal episode as the run recorded them.
  */
-export function readGenomeSource(source: string): Result<{ settings: Settings; genome: Float32Array; recorded?: FitnessTerms }> {
+export function readGenomeSource(source: string): Result<{ settings: Settings; genome: Float32Array; model?: string; recorded?: FitnessTerms }> {
   const hash = source.indexOf('#');
   if (hash >= 0 || source.startsWith('genome=')) {
     return decodeGenomeFragment(hash >= 0 ? source.slice(hash) : source, characterIds);
@@ -38,7 +39,8 @@ export function readGenomeSource(source: string): Result<{ settings: Settings; g
   }
   const run = parseRunFile(text, characterIds);
   if (!run.ok) return { ok: false, error: `${source}: ${run.error}` };
-  return { ok: true, value: { settings: run.value.settings, genome: Float32Array.from(run.value.best.genome), recorded: run.value.best.terms } };
+  const { settings, best, model } = run.value;
+  return { ok: true, value: { settings, genome: Float32Array.from(best.genome), ...(model ? { model } : {}), recorded: best.terms } };
 }
 
 /**

@@ -7,6 +7,7 @@
  * connect; other origins are refused with close code 1008.
  */
 import { WebSocketServer, type WebSocket } from 'ws';
+import { modelFingerprintOf } from '../characters/registry.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
 import type { Settings } from '../core/settings.ts';
 import type { BestMessage, ViewMessage } from '../core/view-message.ts';
@@ -88,7 +89,7 @@ export function generationMessage(settings: Settings, p: Progress): BestMessage 
     kind: 'best',
     generation: p.generation,
     fitness: p.bestSoFar.fitness,
-    genome: encodeGenomeFragment(settings, p.bestSoFar.genome),
+    genome: encodeGenomeFragment(settings, p.bestSoFar.genome, modelFingerprintOf(settings.character)),
     summary: { generation: p.generation, best: p.best, mean: p.mean, sigma: p.sigma },
   };
 }

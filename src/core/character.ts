@@ -25,6 +25,12 @@ export interface CharacterSpec {
   description: string;
   /** MJCF file under public/models/. */
   modelFile: string;
+  /**
+   * `modelFingerprint` of that file (model-fingerprint.ts), recorded in links and run files. A
+   * test checks it against the file: a model edit has to update it, knowing that every gait
+   * evolved before then replays with a warning.
+   */
+  modelFingerprint: string;
   /** Body whose centre is x_h of equation (1). */
   headBody: string;
   /** `velocimeter` sensor on a site in the head: head linear velocity, head frame (m/s). */

@@ -1,16 +1,18 @@
 /**
  * The genome URL: everything after `#`, so it never reaches a server. It carries a format
- * version, the character, every setting that changes an episode, the float32 genes and a
- * CRC-32, as base64url: `#genome=<base64url>`.
+ * version, the character and the fingerprint of its model (from format 3), every setting that
+ * changes an episode, the float32 genes and a CRC-32, as base64url: `#genome=<base64url>`.
  *
  * Decoding never throws: it returns the genome and settings, or a reason a person can read.
  */
+import { crc32 } from './crc32.ts';
+import { FINGERPRINT_PATTERN } from './model-fingerprint.ts';
 import { CPG_SIZES, geneBounds, geneLayout, type NetworkShape } from './network.ts';
 import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, checkSetting, cloneSettings, getSetting, withSetting, type Result, type Settings } from './settings.ts';
 
 /**
- * 2 added the episode settings whose schema entry has `since: 2`, 3 those with `since: 3`;
- * older links still read, a setting they lack taking its default.
+ * 2 added the episode settings whose schema entry has `since: 2`; 3 those with `since: 3` and
+ * the model's fingerprint. Older links still read, a setting they lack taking its default.
  */
 export const GENOME_URL_VERSION = 3;
 /** Far above any of our genomes (a few hundred genes), far below what would hang a decoder. */
@@ -18,9 +20,13 @@ export const MAX_FRAGMENT_LENGTH = 32_768;
 const MAX_GENES = 4096;
 const PREFIX = 'genome=';
 
+export { crc32 };
+
 export interface SharedGenome {
   settings: Settings;
   genome: Float32Array;
+  /** The fingerprint of the model it was evolved on (model-fingerprint.ts); absent before format 3. */
+  model?: string;
 }
 
 /** The episode settings a link of format `version` carries, in order (a newer setting: its default in older links). */
@@ -28,17 +34,22 @@ function episodeSettingsOf(version: number): string[] {
   return EPISODE_SETTING_NAMES.filter((name) => (SETTINGS_SCHEMA[name].since ?? 1) <= version);
 }
 
-/** `genome=…` for `location.hash` (without the `#`). */
-export function encodeGenomeFragment(settings: Settings, genome: Float32Array): string {
+/** `genome=…` for `location.hash` (without the `#`); `model`: the fingerprint of the model it was evolved on. */
+export function encodeGenomeFragment(settings: Settings, genome: Float32Array, model: string): string {
   const w = new ByteWriter();
   w.u8(GENOME_URL_VERSION);
   const name = new TextEncoder().encode(settings.character);
   if (name.length > 64) throw new Error('character id too long for a genome URL');
   w.u8(name.length);
   w.bytes(name);
+  if (!FINGERPRINT_PATTERN.test(model)) throw new Error(`a model fingerprint is eight hex digits, not ${JSON.stringify(model)}`);
+  w.u32(parseInt(model, 16));
   for (const key of episodeSettingsOf(GENOME_URL_VERSION)) {
     const spec = SETTINGS_SCHEMA[key];
     const value = getSetting(settings, key);
+    // A settings object read raw from an older file lacks the newer settings: never write NaN for one.
+    const checked = checkSetting(key, value);
+    if (!checked.ok) throw new Error(`cannot write a genome link: ${checked.error}`);
     if (spec.kind === 'choice') w.u8(spec.choices.findIndex((c) => c === value));
     else if (spec.kind === 'flag') w.u8(value ? 1 : 0);
     else w.f64(value as number);
@@ -90,6 +101,12 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   if (knownCharacters && !knownCharacters.includes(character)) {
     return { ok: false, error: `the genome link is for an unknown character '${character.slice(0, 32)}' (known: ${knownCharacters.join(', ')})` };
   }
+  let model: string | undefined;
+  if (version >= 3) {
+    const fingerprint = r.u32();
+    if (r.overrun) return { ok: false, error: 'the genome link is truncated (model fingerprint)' };
+    model = fingerprint.toString(16).padStart(8, '0');
+  }
   let settings = cloneSettings(DEFAULT_SETTINGS);
   settings.character = character;
   for (const key of episodeSettingsOf(version)) {
@@ -115,7 +132,7 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   if (r.overrun) return { ok: false, error: `the genome link is truncated (${count} genes announced)` };
   if (r.remaining !== 0) return { ok: false, error: 'the genome link has extra bytes after the genes' };
   for (let i = 0; i < count; i++) if (!Number.isFinite(genome[i])) return { ok: false, error: `gene ${i} of the genome link is not a finite number` };
-  return { ok: true, value: { settings, genome } };
+  return { ok: true, value: { settings, genome, ...(model ? { model } : {}) } };
 }
 
 /** Checks a genome against a network shape: length, finite genes, within the gene bounds. */
@@ -145,6 +162,7 @@ class ByteWriter {
   }
   u8(v: number) { this.ensure(1); this.view.setUint8(this.n, v); this.n += 1; }
   u16(v: number) { this.ensure(2); this.view.setUint16(this.n, v, true); this.n += 2; }
+  u32(v: number) { this.ensure(4); this.view.setUint32(this.n, v, true); this.n += 4; }
   f32(v: number) { this.ensure(4); this.view.setFloat32(this.n, v, true); this.n += 4; }
   f64(v: number) { this.ensure(8); this.view.setFloat64(this.n, v, true); this.n += 8; }
   bytes(b: Uint8Array) { this.ensure(b.length); this.buf.set(b, this.n); this.n += b.length; }
@@ -168,6 +186,7 @@ class ByteReader {
   }
   u8() { const at = this.take(1); return at < 0 ? 0 : this.view.getUint8(at); }
   u16() { const at = this.take(2); return at < 0 ? 0 : this.view.getUint16(at, true); }
+  u32() { const at = this.take(4); return at < 0 ? 0 : this.view.getUint32(at, true); }
   f32() { const at = this.take(4); return at < 0 ? 0 : this.view.getFloat32(at, true); }
   f64() { const at = this.take(8); return at < 0 ? 0 : this.view.getFloat64(at, true); }
   bytes(k: number): Uint8Array | undefined { const at = this.take(k); return at < 0 ? undefined : this.buf.subarray(at, at + k); }
@@ -189,20 +208,4 @@ function fromBase64Url(text: string): Uint8Array | undefined {
     return undefined;
   }
   return Uint8Array.from(s, (c) => c.charCodeAt(0));
-}
-
-let crcTable: Uint32Array | undefined;
-/** CRC-32 (IEEE 802.3), to catch truncated or altered links. */
-export function crc32(bytes: Uint8Array): number {
-  if (!crcTable) {
-    crcTable = new Uint32Array(256);
-    for (let i = 0; i < 256; i++) {
-      let c = i;
-      for (let k = 0; k < 8; k++) c = c & 1 ? 0xedb88320 ^ (c >>> 1) : c >>> 1;
-      crcTable[i] = c >>> 0;
-    }
-  }
-  let crc = 0xffffffff;
-  for (const b of bytes) crc = crcTable[(crc ^ b) & 0xff] ^ (crc >>> 8);
-  return (crc ^ 0xffffffff) >>> 0;
 }

@@ -56,6 +56,8 @@ export interface Progress extends GenerationRecord {
 
 export interface EvolutionResult {
   settings: Settings;
+  /** The fingerprint of the character's model the run was evaluated on (model-fingerprint.ts). */
+  model: string;
   shape: NetworkShape;
   history: GenerationRecord[];
   /** The final pick where the run validated its leaders (its fitness the held-out score), else the leader. */
@@ -247,7 +249,7 @@ export class EvolutionRun {
   result(stopReasons: RunStopReason[]): EvolutionResult {
     const { settings, shape, history, state, pick } = this;
     const picked = pick ? { leader: this.best, validation: pick.validation } : {};
-    return { settings, shape, history, best: this.final, ...picked, hallOfFame: [...this.hallOfFame], stopReasons, stats: { ...this.stats }, state };
+    return { settings, model: this.spec.modelFingerprint, shape, history, best: this.final, ...picked, hallOfFame: [...this.hallOfFame], stopReasons, stats: { ...this.stats }, state };
   }
 
   /**

@@ -4,6 +4,7 @@
  */
 import { emptyTerms, type FitnessTerms } from '../core/fitness.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
+import { FINGERPRINT_PATTERN } from '../core/model-fingerprint.ts';
 import { validateSettings, type Result, type Settings } from '../core/settings.ts';
 import { esStateFromJSON, esStateToJSON, type EsStateJSON } from '../core/es/index.ts';
 import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun, Validation } from './evolution.ts';
@@ -16,6 +17,8 @@ export interface RunFile {
   format: typeof RUN_FILE_FORMAT;
   version: number;
   mujoco: string;
+  /** The fingerprint of the character's model its terms were measured on (model-fingerprint.ts); absent in older files. */
+  model?: string;
   settings: Settings;
   seed: number;
   /** Which operators ran where the paper's and ours differ. */
@@ -40,6 +43,7 @@ export function toRunFile(result: EvolutionResult, workers: number): RunFile {
     format: RUN_FILE_FORMAT,
     version: RUN_FILE_VERSION,
     mujoco: MUJOCO_VERSION,
+    model: result.model,
     settings: s,
     seed: s.seed,
     operators: {
@@ -54,7 +58,7 @@ export function toRunFile(result: EvolutionResult, workers: number): RunFile {
       genome: Array.from(result.best.genome),
       fitness: result.best.fitness,
       terms: result.best.terms,
-      url: '#' + encodeGenomeFragment(s, result.best.genome),
+      url: '#' + encodeGenomeFragment(s, result.best.genome, result.model),
     },
     ...(result.leader ? { leader: { genome: Array.from(result.leader.genome), fitness: result.leader.fitness, terms: result.leader.terms } } : {}),
     ...(result.hallOfFame.length ? { hallOfFame: result.hallOfFame.map((c) => ({ generation: c.generation, genome: Array.from(c.genome), fitness: c.fitness })) } : {}),
@@ -103,6 +107,9 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
   const r = raw as Record<string, unknown>;
   if (r.format !== RUN_FILE_FORMAT) return { ok: false, error: `not an evogait run file (format is ${JSON.stringify(r.format)}, expected "${RUN_FILE_FORMAT}")` };
   if (r.version !== RUN_FILE_VERSION) return { ok: false, error: `run file version ${JSON.stringify(r.version)} is not supported (this evogait reads ${RUN_FILE_VERSION})` };
+  if (r.model !== undefined && !(typeof r.model === 'string' && FINGERPRINT_PATTERN.test(r.model))) {
+    return { ok: false, error: `the run file's model fingerprint must be eight hex digits; got ${JSON.stringify(r.model).slice(0, 40)}` };
+  }
   const settings = validateSettings(r.settings, knownCharacters);
   if (!settings.ok) return { ok: false, error: `bad settings in the run file: ${settings.error}` };
   const best = parseBest(r.best, 'best');

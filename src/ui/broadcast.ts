@@ -3,6 +3,7 @@
  * re-scoring, an opened link) it posts the best to the BroadcastChannel that its view windows
  * (view.html) listen on, and answers a view that opens with the current best.
  */
+import { modelFingerprintOf } from '../characters/registry.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
 import { VIEW_CHANNEL, parseViewMessage, type BestMessage } from '../core/view-message.ts';
 import type { AppState } from './state.ts';
@@ -16,7 +17,7 @@ export function bestMessage(s: AppState): BestMessage | undefined {
     kind: 'best',
     generation: s.bestSource === 'run' ? s.generation : -1,
     fitness: s.best.fitness,
-    genome: encodeGenomeFragment(s.bestSettings, s.best.genome),
+    genome: encodeGenomeFragment(s.bestSettings, s.best.genome, modelFingerprintOf(s.bestSettings.character)),
     ...(s.bestSource === 'run' && last ? { summary: { ...last } } : {}),
   };
 }

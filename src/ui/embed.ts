@@ -3,6 +3,7 @@
  * built `evogait-player.js` beside the app) and the element with the genome's fragment, to paste
  * into any page. Attribute values are escaped, though a fragment is base64url anyway.
  */
+import { modelFingerprintOf } from '../characters/registry.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
 import type { Settings } from '../core/settings.ts';
 
@@ -18,6 +19,6 @@ export function embedSnippet(pageUrl: string, settings: Settings, genome: Float3
   url.search = url.hash = '';
   return [
     `<script type="module" src="${attribute(url.href)}"></script>`,
-    `<evogait-player genome="${attribute(encodeGenomeFragment(settings, genome))}" autoplay controls="${controls}"></evogait-player>`,
+    `<evogait-player genome="${attribute(encodeGenomeFragment(settings, genome, modelFingerprintOf(settings.character)))}" autoplay controls="${controls}"></evogait-player>`,
   ].join('\n');
 }

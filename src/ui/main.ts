@@ -27,7 +27,7 @@ import { DEMO_GAITS, loadDemoGait } from './demo-gaits.ts';
 import { genomeFileText, readRunFile, type LoadedRun } from './run-files.ts';
 import { SavedRuns, type SavedEntry } from './saved-runs.ts';
 import { EvolutionSession } from './session.ts';
-import { copyText, readLink, shareLink } from './share.ts';
+import { copyText, modelNotice, readLink, shareLink } from './share.ts';
 import { initialState, type AppState } from './state.ts';
 import { createStore } from './store.ts';
 import { Viewer } from './viewer.ts';
@@ -180,12 +180,14 @@ async function main(): Promise<void> {
       // so the page's evaluation is compared with the score of the file's nominal terms.
       const recorded = settings.evolution.trials > 1 ? score(best.terms, settings.fitness) : best.fitness;
       const same = Object.is(result.fitness, recorded) || !Number.isFinite(recorded);
+      const changed = modelNotice(settings.character, run.file.model);
+      const differs = same ? '' : `The file gives Z = ${recorded} for its best's episode; this page's evaluation gives ${result.fitness}${changed ? '.' : ' (another evogait or MuJoCo version?).'}`;
       store.set({
         shared: { settings, genome: best.genome },
         sharedFrom: label,
         error: '',
-        // The status line names the file; a notice only where the page's evaluation disagrees with it.
-        notice: same ? '' : `The file gives Z = ${recorded} for its best's episode; this page's evaluation gives ${result.fitness} (another evogait or MuJoCo version?).`,
+        // The status line names the file; a notice only where its model or its score differs from this page's.
+        notice: [changed, differs].filter(Boolean).join(' '),
       });
       gallery.close();
     } catch (err) {
@@ -199,6 +201,8 @@ async function main(): Promise<void> {
     try {
       autosave.adoptNext(id, name);
       session.resume(run.resume);
+      const changed = modelNotice(run.settings.character, run.file.model);
+      if (changed) store.set({ notice: `${changed} Its scores so far are that model's; the new generations are scored on this one.` });
       buttons.resumeSaved.hidden = true;
       offer = undefined;
     } catch (err) {
@@ -243,7 +247,8 @@ async function main(): Promise<void> {
       if (!(await replay.showCharacter(settings.character))) return;
       const result = replay.evaluate(genome, settings);
       session.showShared({ genome, fitness: result.fitness, terms: result.terms }, settings);
-      store.set({ shared: link.value, sharedFrom: 'the link', error: '' });
+      const notice = modelNotice(settings.character, link.value.model);
+      store.set({ shared: link.value, sharedFrom: 'the link', error: '', ...(notice ? { notice } : {}) });
     } catch (err) {
       store.set({ error: `This link's genome cannot be replayed: ${messageOf(err)}` });
     }

@@ -7,7 +7,7 @@
  * trip over later: the best genome must fit its character's network, and a saved strategy
  * state must fit the settings, so a bad file is refused up front and nothing changes.
  */
-import { characterIds, getCharacter } from '../characters/registry.ts';
+import { characterIds, getCharacter, modelFingerprintOf } from '../characters/registry.ts';
 import { checkGenome, encodeGenomeFragment } from '../core/genome-url.ts';
 import type { Result, Settings } from '../core/settings.ts';
 import { esConfigFor, type Best, type GenerationRecord, type SavedRun } from '../evaluate/evolution.ts';
@@ -64,11 +64,12 @@ export function genomeFileText(settings: Settings, best: Best, history: readonly
     format: RUN_FILE_FORMAT,
     version: RUN_FILE_VERSION,
     mujoco: MUJOCO_VERSION,
+    model: modelFingerprintOf(s.character),
     settings: s,
     seed: s.seed,
     operators: { stepSizeRule: s.evolution.stepSizeRule, stepRule: s.fitness.stepRule, fallFactor: s.fitness.fallFactor, init: s.controller.init, restartAfter: s.evolution.restartAfter },
     history: [...history],
-    best: { genome: Array.from(best.genome), fitness: best.fitness, terms: best.terms, url: '#' + encodeGenomeFragment(s, best.genome) },
+    best: { genome: Array.from(best.genome), fitness: best.fitness, terms: best.terms, url: '#' + encodeGenomeFragment(s, best.genome, modelFingerprintOf(s.character)) },
     stats: { evaluations: 0, steps: 0, wallSeconds: 0, workers: 0 },
     stopReasons: [],
     state: undefined,

@@ -3,8 +3,9 @@
  * (`#genome=…`, src/core/genome-url.ts), so it never reaches a server. Reading one never
  * throws: it gives the genome or a reason a person can read.
  */
-import { characterIds, getCharacter } from '../characters/registry.ts';
+import { characterIds, getCharacter, modelFingerprintOf } from '../characters/registry.ts';
 import { checkGenome, decodeGenomeFragment, encodeGenomeFragment, type SharedGenome } from '../core/genome-url.ts';
+import { modelMismatch } from '../core/model-fingerprint.ts';
 import type { Result, Settings } from '../core/settings.ts';
 import { characterShape } from '../sim/sensors.ts';
 
@@ -12,7 +13,7 @@ import { characterShape } from '../sim/sensors.ts';
 export function shareLink(pageUrl: string, settings: Settings, genome: Float32Array): string {
   const url = new URL(pageUrl);
   url.search = '';
-  url.hash = encodeGenomeFragment(settings, genome);
+  url.hash = encodeGenomeFragment(settings, genome, modelFingerprintOf(settings.character));
   return url.href;
 }
 
@@ -23,6 +24,15 @@ export function readLink(hash: string): Result<SharedGenome> {
   const { settings, genome } = decoded.value;
   const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons, settings.controller.reflexes), genome);
   return problem ? { ok: false, error: `the genome link does not fit its character: ${problem}` } : decoded;
+}
+
+/**
+ * A notice for a gait from a link or a file made on another version of its character's model
+ * (its fingerprint differs from this build's), or '' where it was made on this one or does not say.
+ */
+export function modelNotice(character: string, recorded: string | undefined): string {
+  const changed = modelMismatch(character, modelFingerprintOf(character), recorded);
+  return changed ? `Note: ${changed}.` : '';
 }
 
 /** Copies `text`; false where the page may not write the clipboard (the link is then shown to copy by hand). */

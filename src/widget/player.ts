@@ -25,6 +25,7 @@ import { PlayerReplay } from './player-replay.ts';
 import { sharedCharacterSource, sharedMujoco } from './shared.ts';
 import { playerStyles } from './style.ts';
 import { messageOf } from '../ui/dom.ts';
+import { modelNotice } from '../ui/share.ts';
 
 export type PlayerState = 'loading' | 'ready' | 'error';
 
@@ -48,6 +49,8 @@ export class EvogaitPlayer extends HTMLElement {
   private loads = 0;
   private reloadQueued = false;
   private lastError = '';
+  /** Shown once the scene is ready: a link made on another version of the model says so. */
+  private note = '';
   private shownPlaying: boolean | undefined;
   private lastClockMs = -Infinity;
 
@@ -180,6 +183,7 @@ export class EvogaitPlayer extends HTMLElement {
       const shared = config.value.shared;
       replay.paused = !config.value.autoplay;
       if (shared) replay.play({ genome: shared.genome, settings: shared.settings, expected: NaN });
+      this.note = shared ? modelNotice(shared.settings.character, shared.model) : '';
       const canvas = this.ownerDocument.createElement('canvas');
       canvas.className = 'scene';
       canvas.setAttribute('part', 'scene');
@@ -197,7 +201,7 @@ export class EvogaitPlayer extends HTMLElement {
     if (load !== this.loads || !this.replay) return;
     const now = performance.now();
     if (this.state !== 'ready') {
-      this.showMessage('');
+      this.showMessage(this.note);
       this.setState('ready');
       this.renderControls();
       this.dispatchEvent(new Event('ready'));

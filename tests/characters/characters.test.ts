@@ -7,6 +7,7 @@ import { afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { createCharacterSim, nodeCharacterSource, readModelXml } from '../../src/characters/model-xml-node.ts';
 import { characterIds, characters, getCharacter, isCharacterId } from '../../src/characters/registry.ts';
 import type { CharacterSpec } from '../../src/characters/types.ts';
+import { modelFingerprint, modelMismatch } from '../../src/core/model-fingerprint.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { ModelError, loadMujoco, type Mujoco } from '../../wasm/mujoco.ts';
 import { createRng } from '../../src/core/random.ts';
@@ -136,6 +137,21 @@ describe('registry', () => {
     expect(isCharacterId('toString')).toBe(false);
     expect(() => getCharacter('hexapod')).toThrow(/hexapod.*monoped, biped, quadruped/);
     expect(() => nodeCharacterSource('hexapod')).toThrow(/valid ids/);
+  });
+
+  it("records each model's fingerprint, which a comment or an indentation does not change, and physics does", () => {
+    for (const id of characterIds) {
+      const xml = readModelXml(characters[id]);
+      // Edited the model? Update modelFingerprint in src/characters/<id>.ts: gaits evolved before then replay with a warning.
+      expect(characters[id].modelFingerprint, `${id}: src/characters/${id}.ts`).toBe(modelFingerprint(xml));
+      expect(modelFingerprint(xml.replace(/\n/g, '\r\n  ').replace('<mujoco', '<!-- a new comment -->\n<mujoco'))).toBe(modelFingerprint(xml));
+      expect(modelFingerprint(xml.replace(/mass="(\d)/, 'mass="1$1'))).not.toBe(modelFingerprint(xml));
+    }
+    // The biped before session 8 narrowed its hips from 0.2 to 0.14 m.
+    expect(characters.biped.modelFingerprint).not.toBe('40f515be');
+    expect(modelMismatch('biped', characters.biped.modelFingerprint, '40f515be')).toMatch(/^it was evolved on another version of the biped model \(fingerprint 40f515be; this evogait's is [0-9a-f]{8}\), so it may move differently/);
+    expect(modelMismatch('biped', characters.biped.modelFingerprint, characters.biped.modelFingerprint)).toBeUndefined();
+    expect(modelMismatch('biped', characters.biped.modelFingerprint, undefined)).toBeUndefined();
   });
 
   it('serves spec and MJCF by id for the evaluators', () => {

@@ -3,6 +3,7 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
+import { getCharacter } from '../../src/characters/registry.ts';
 
 const root = new URL('../..', import.meta.url).pathname;
 const dir = mkdtempSync(join(tmpdir(), 'evogait-cli-'));
@@ -59,6 +60,21 @@ describe('evogait CLI', () => {
     const r = evogait('replay', stale);
     expect(r.code, r.err).toBe(0);
     expect(r.err).toMatch(/^warning: this replay differs from the run's record \(distance -?\d+\.\d{3} m, recorded -?\d+\.\d{3} m\): the character's model or evogait's episode code changed/);
+  });
+
+  it('records the model it evolved on, and warns when a run file was made on another version of it', () => {
+    const run = JSON.parse(readFileSync(out, 'utf8'));
+    const current = getCharacter('monoped').modelFingerprint;
+    expect(run.model).toBe(current);
+    run.model = '0badf00d';
+    const older = join(dir, 'older-model.json');
+    writeFileSync(older, JSON.stringify(run));
+    const r = evogait('replay', older);
+    expect(r.code, r.err).toBe(0);
+    expect(r.err).toContain(`warning: it was evolved on another version of the monoped model (fingerprint 0badf00d; this evogait's is ${current}), so it may move differently`);
+    run.model = 'not hex';
+    writeFileSync(older, JSON.stringify(run));
+    expect(evogait('replay', older).err).toMatch(/^error: .*model fingerprint must be eight hex digits/);
   });
 
   it('refuses bad input with a one-line reason and a non-zero exit, never a stack trace', () => {

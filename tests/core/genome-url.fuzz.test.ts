@@ -8,6 +8,9 @@ import { describe, expect, it } from 'vitest';
 import { MAX_FRAGMENT_LENGTH, decodeGenomeFragment, encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { DEFAULT_SETTINGS, cloneSettings, validateSettings } from '../../src/core/settings.ts';
 
+/** Any model fingerprint: the format only carries it. */
+const MODEL = '0badf00d';
+
 const known = ['monoped', 'biped', 'quadruped'];
 const B64URL = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_';
 
@@ -47,7 +50,7 @@ describe('genome URL decoder under fuzzing', () => {
     fc.assert(
       fc.property(settingsArb, genomeArb, (s, genome) => {
         const settings = toSettings(s);
-        const r = decodeGenomeFragment('#' + encodeGenomeFragment(settings, genome), known);
+        const r = decodeGenomeFragment('#' + encodeGenomeFragment(settings, genome, MODEL), known);
         if (!r.ok) throw new Error(r.error);
         expect(bits(r.value.genome)).toEqual(bits(genome));
         expect(r.value.settings.fitness).toEqual(settings.fitness);
@@ -65,7 +68,7 @@ describe('genome URL decoder under fuzzing', () => {
   it('refuses or validates truncated and bit-flipped fragments (40 000 cases)', () => {
     fc.assert(
       fc.property(settingsArb, genomeArb, fc.nat(), fc.nat(7), (s, genome, at, bit) => {
-        const fragment = encodeGenomeFragment(toSettings(s), genome);
+        const fragment = encodeGenomeFragment(toSettings(s), genome, MODEL);
         const body = fragment.slice('genome='.length);
         // Truncated anywhere.
         const cut = expectSafe('genome=' + body.slice(0, at % (body.length + 1)));
@@ -84,12 +87,12 @@ describe('genome URL decoder under fuzzing', () => {
     fc.assert(
       fc.property(genomeArb, fc.constantFrom('hexapod', 'snake', '', 'x'.repeat(40)), fc.integer({ min: 0, max: 299 }), fc.constantFrom(NaN, Infinity, -Infinity), (genome, character, at, bad) => {
         const settings = cloneSettings(DEFAULT_SETTINGS);
-        const alien = expectSafe(encodeGenomeFragment({ ...settings, character }, genome));
+        const alien = expectSafe(encodeGenomeFragment({ ...settings, character }, genome, MODEL));
         expect(alien.ok).toBe(false);
         if (genome.length > 0) {
           const poisoned = Float32Array.from(genome);
           poisoned[at % genome.length] = bad;
-          expect(expectSafe(encodeGenomeFragment(settings, poisoned)).ok).toBe(false);
+          expect(expectSafe(encodeGenomeFragment(settings, poisoned, MODEL)).ok).toBe(false);
         }
         const oversized = expectSafe('genome=' + 'A'.repeat(MAX_FRAGMENT_LENGTH + (at % 1000)));
         expect(oversized.ok).toBe(false);

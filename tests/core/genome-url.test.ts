@@ -2,6 +2,9 @@ import { describe, expect, it } from 'vitest';
 import { MAX_FRAGMENT_LENGTH, checkGenome, crc32, decodeGenomeFragment, encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 
+/** Any model fingerprint: the format only carries it. */
+const MODEL = '0badf00d';
+
 const known = ['monoped', 'biped', 'quadruped'];
 const settings = { ...cloneSettings(DEFAULT_SETTINGS), character: 'biped' };
 settings.fitness.eta = 0.037;
@@ -10,7 +13,7 @@ const genome = Float32Array.from({ length: 93 }, (_, i) => Math.fround(Math.sin(
 
 describe('genome URL', () => {
   it('round-trips the genome bit for bit, and the episode settings', () => {
-    const fragment = encodeGenomeFragment(settings, genome);
+    const fragment = encodeGenomeFragment(settings, genome, MODEL);
     expect(fragment).toMatch(/^genome=[A-Za-z0-9_-]+$/);
     const r = decodeGenomeFragment('#' + fragment, known);
     if (!r.ok) throw new Error(r.error);
@@ -23,7 +26,7 @@ describe('genome URL', () => {
 
   it('carries the reflexes flag (format 2), and still reads a link of format 1', () => {
     const withReflexes = { ...cloneSettings(settings), controller: { ...settings.controller, reflexes: true } };
-    const r = decodeGenomeFragment(encodeGenomeFragment(withReflexes, genome), known);
+    const r = decodeGenomeFragment(encodeGenomeFragment(withReflexes, genome, MODEL), known);
     if (!r.ok) throw new Error(r.error);
     expect(r.value.settings.controller.reflexes).toBe(true);
     // Written by the format-1 encoder (before the reflexes setting): monoped, η 0.037, genes 0.5, −1.25, 3.
@@ -38,7 +41,7 @@ describe('genome URL', () => {
 
   it('carries the tilt gain (format 3), and still reads a link of format 2', () => {
     const tilted = { ...cloneSettings(settings), controller: { ...settings.controller, tiltGain: 5 } };
-    const r = decodeGenomeFragment(encodeGenomeFragment(tilted, genome), known);
+    const r = decodeGenomeFragment(encodeGenomeFragment(tilted, genome, MODEL), known);
     if (!r.ok) throw new Error(r.error);
     expect(r.value.settings.controller.tiltGain).toBe(5);
     // Written by the format-2 encoder (before the tilt gain): biped with reflexes, η 0.037, genes 0.5, −1.25, 3.
@@ -52,8 +55,18 @@ describe('genome URL', () => {
     expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
   });
 
+  it('carries the fingerprint of the model (format 3), and refuses to write a malformed one', () => {
+    const r = decodeGenomeFragment(encodeGenomeFragment(settings, genome, '00c0ffee'), known);
+    expect(r.ok && r.value.model).toBe('00c0ffee');
+    const v2 = decodeGenomeFragment('genome=AgViaXBlZAIBAQAAAAAAACRAAAAAAAAA4D8AAAAAAAAA4D8zMzMzMzPTP4ts5_up8aI_AAAAAAAANEAAAAAAAAAAQACamZmZmZm5P5qZmZmZmak_AAAAAAAA4D8DAAAAAD8AAKC_AABAQD6sI1c', known);
+    expect(v2.ok && 'model' in v2.value).toBe(false);
+    expect(() => encodeGenomeFragment(settings, genome, 'C0FFEE')).toThrow(/eight hex digits/);
+    const older = { ...cloneSettings(settings), controller: { ...settings.controller, tiltGain: undefined as unknown as number } };
+    expect(() => encodeGenomeFragment(older, genome, MODEL)).toThrow(/cannot write a genome link: tilt-gain must be a number/);
+  });
+
   it('refuses truncation, tampering, a wrong version and junk with a reason', () => {
-    const fragment = encodeGenomeFragment(settings, genome);
+    const fragment = encodeGenomeFragment(settings, genome, MODEL);
     const body = fragment.slice('genome='.length);
     const cases: [string, RegExp][] = [
       ['', /no genome/],
@@ -73,11 +86,11 @@ describe('genome URL', () => {
   });
 
   it('refuses an unknown character and non-finite genes', () => {
-    const alien = encodeGenomeFragment({ ...settings, character: 'hexapod' }, genome);
+    const alien = encodeGenomeFragment({ ...settings, character: 'hexapod' }, genome, MODEL);
     expect(decodeGenomeFragment(alien, known)).toMatchObject({ ok: false, error: expect.stringMatching(/unknown character 'hexapod'/) });
     const bad = Float32Array.from(genome);
     bad[5] = NaN;
-    expect(decodeGenomeFragment(encodeGenomeFragment(settings, bad), known)).toEqual({ ok: false, error: 'gene 5 of the genome link is not a finite number' });
+    expect(decodeGenomeFragment(encodeGenomeFragment(settings, bad, MODEL), known)).toEqual({ ok: false, error: 'gene 5 of the genome link is not a finite number' });
   });
 
   it('checks a genome against the network shape and the gene bounds', () => {

@@ -4,8 +4,10 @@
  */
 import { readFileSync } from 'node:fs';
 import { expect, test } from './test.ts';
+import { modelFingerprintOf } from '../../src/characters/registry.ts';
 import { score, type FitnessTerms } from '../../src/core/fitness.ts';
-import type { Settings } from '../../src/core/settings.ts';
+import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
+import { validateSettings, type Settings } from '../../src/core/settings.ts';
 import { collectErrors, openApp } from './helpers.ts';
 
 test.use({ viewport: { width: 800, height: 500 } });
@@ -31,7 +33,20 @@ test('the bare address plays an evolved gait, and the menu plays the others', as
   }
   await expect(page.locator('#error')).toBeEmpty();
   await expect(page.locator('#notice')).not.toContainText("this page's evaluation");
+  await expect(page.locator('#notice')).not.toContainText('another version');
   expect(errors).toEqual([]);
+});
+
+test('a link made on another version of the model still replays, and says so', async ({ page }) => {
+  const run = JSON.parse(readFileSync('public/genomes/biped-forward.json', 'utf8')) as { settings: Settings; best: { genome: number[] } };
+  const settings = validateSettings(run.settings);
+  if (!settings.ok) throw new Error(settings.error);
+  const link = encodeGenomeFragment(settings.value, Float32Array.from(run.best.genome), '40f515be'); // the biped before its hips were narrowed
+  await openApp(page, `./#${link}`);
+  await expect(page.locator('body')).toHaveAttribute('data-character', 'biped');
+  await expect(page.locator('#terms')).toHaveAttribute('data-best-fitness', /./);
+  await expect(page.locator('#notice')).toContainText(`it was evolved on another version of the biped model (fingerprint 40f515be; this evogait's is ${modelFingerprintOf('biped')})`);
+  await expect(page.locator('#error')).toBeEmpty();
 });
 
 test('a link or settings in the address are not replaced by the shipped gait', async ({ page }) => {

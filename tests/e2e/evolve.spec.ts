@@ -6,6 +6,7 @@
 import type { Page } from '@playwright/test';
 import { expect, test } from './test.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
+import { modelFingerprintOf } from '../../src/characters/registry.ts';
 import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { collectErrors, generation, openApp, typeSetting, waitForGeneration } from './helpers.ts';
 
@@ -64,7 +65,7 @@ test('evolves the monoped; the share link replays the same terms, bit for bit, i
 test('a malformed, truncated, tampered or oversized link says why, and the app still evolves', async ({ page }) => {
   const errors = collectErrors(page);
   const settings = cloneSettings(DEFAULT_SETTINGS);
-  const good = encodeGenomeFragment(settings, new Float32Array(40).fill(0.25)).slice('genome='.length);
+  const good = encodeGenomeFragment(settings, new Float32Array(40).fill(0.25), modelFingerprintOf(settings.character)).slice('genome='.length);
   const tampered = good.slice(0, 20) + (good[20] === 'A' ? 'B' : 'A') + good.slice(21);
   const cases: [string, RegExp][] = [
     ['genome=not*base64', /characters that base64url does not use/],

@@ -14,7 +14,7 @@ import type { Page } from '@playwright/test';
 import { expect, test } from './test.ts';
 import validator from 'gltf-validator';
 import { exportMotion } from '../../src/cli/export.ts';
-import { getCharacter } from '../../src/characters/registry.ts';
+import { getCharacter, modelFingerprintOf } from '../../src/characters/registry.ts';
 import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { geneLayout } from '../../src/core/network.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
@@ -29,7 +29,7 @@ function standing(seconds: number) {
   settings.controller.neurons = 0;
   settings.episode.seconds = seconds;
   const genome = new Float32Array(geneLayout(characterShape(getCharacter('monoped'), 0)).size);
-  return { settings, genome, link: `./#${encodeGenomeFragment(settings, genome)}` };
+  return { settings, genome, link: `./#${encodeGenomeFragment(settings, genome, modelFingerprintOf(settings.character))}` };
 }
 
 async function download(page: Page, click: () => Promise<void>): Promise<{ name: string; bytes: Buffer }> {

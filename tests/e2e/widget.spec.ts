@@ -6,7 +6,7 @@
  */
 import type { Locator, Page } from '@playwright/test';
 import { expect, test } from './test.ts';
-import { getCharacter } from '../../src/characters/registry.ts';
+import { getCharacter, modelFingerprintOf } from '../../src/characters/registry.ts';
 import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
@@ -25,7 +25,7 @@ function fragment(character: string, seed: number): string {
   settings.character = character;
   const shape = characterShape(getCharacter(character), settings.controller.neurons);
   const genome = centerCrossingGenome(shape, createRng(seed).fork('init'), { targetPeriod: settings.controller.cpgPeriod });
-  return encodeGenomeFragment(settings, genome);
+  return encodeGenomeFragment(settings, genome, modelFingerprintOf(settings.character));
 }
 
 async function openEmbed(page: Page, players: Attrs[]): Promise<void> {

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { getCharacter } from '../../src/characters/registry.ts';
+import { getCharacter, modelFingerprintOf } from '../../src/characters/registry.ts';
 import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { geneLayout } from '../../src/core/network.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
@@ -13,7 +13,7 @@ function fragmentFor(character: string): { fragment: string; genome: Float32Arra
   settings.character = character;
   const size = geneLayout(characterShape(getCharacter(character), settings.controller.neurons)).size;
   const genome = Float32Array.from({ length: size }, (_, i) => ((i % 7) - 3) / 8);
-  return { fragment: encodeGenomeFragment(settings, genome), genome };
+  return { fragment: encodeGenomeFragment(settings, genome, modelFingerprintOf(settings.character)), genome };
 }
 
 describe('the player attributes', () => {
