@@ -15,7 +15,12 @@ import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 export interface NodePoolOptions {
   /** Worker threads; default: the core count. */
   workers?: number;
-  /** Batches per worker per call: more balance load, fewer cut message overhead. */
+  /**
+   * Batches per worker per call: more balance load, fewer cut message overhead. 32, not 8: a
+   * monoped generation (100 episodes, a tenth of them hopping the whole 10 s, the rest falling
+   * within a second) in 16 batches left one worker idle for the last batch, so 2 workers gave
+   * 1.49–1.64× one; in 64 batches 1.78–1.82× (a message costs about 0.1 ms).
+   */
   batchesPerWorker?: number;
   /** A batch running longer than this (ms) is abandoned and its worker replaced. 0 = none. */
   deadlineMs?: number;
@@ -34,7 +39,7 @@ export class NodeWorkerPool implements Evaluator {
   constructor(options: NodePoolOptions = {}) {
     this.workers = Math.max(1, options.workers ?? os.availableParallelism());
     const script = options.script ?? fileURLToPath(new URL('./node-worker-entry.mjs', import.meta.url));
-    this.options = { workers: this.workers, batchesPerWorker: 8, deadlineMs: 0, retries: 2, ...options, script };
+    this.options = { workers: this.workers, batchesPerWorker: 32, deadlineMs: 0, retries: 2, ...options, script };
     this.pool = workerpool.pool(script, {
       maxWorkers: this.workers,
       minWorkers: this.workers,
