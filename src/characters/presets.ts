@@ -46,7 +46,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // not (session 8), and from nearly every disturbed start they failed they fell sideways. With
   // the hips 0.14 m apart instead of 0.2 (biped.xml) all five seeds walk 4.4–5.7 m penalty-free,
   // robust from 46 % of disturbed starts on average (24 % before), and seed 4 meets every
-  // criterion in 8 minutes; 1 seed of 5, not 4 (EXPERIMENTS.md, "Session 8").
+  // criterion in 8 minutes; 1 seed of 5, not 4 (EXPERIMENTS.md, "Session 8"). A gain of 5 on
+  // the tilt inputs (38 % on average) or the feet 0.10 m apart (54 %) did no better beyond the
+  // seeds' spread, 1 of 5 each ("Session 9").
   biped: {
     reflexes: true,
     'step-size': 0.2,
