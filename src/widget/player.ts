@@ -202,6 +202,8 @@ export class EvogaitPlayer extends HTMLElement {
     const now = performance.now();
     if (this.state !== 'ready') {
       this.showMessage(this.note);
+      // A strip along the scene's foot, not over it: the replay stays visible and draggable.
+      this.message.classList.toggle('note', this.note !== '');
       this.setState('ready');
       this.renderControls();
       this.dispatchEvent(new Event('ready'));
@@ -238,6 +240,7 @@ export class EvogaitPlayer extends HTMLElement {
     this.lastError = message;
     this.setState('error');
     this.message.setAttribute('role', 'alert');
+    this.message.classList.remove('note');
     this.message.classList.add('error');
     this.message.textContent = message;
     this.message.hidden = false;
@@ -246,7 +249,7 @@ export class EvogaitPlayer extends HTMLElement {
 
   private showMessage(text: string): void {
     this.message.setAttribute('role', 'status');
-    this.message.classList.remove('error');
+    this.message.classList.remove('error', 'note');
     this.message.textContent = text;
     this.message.hidden = text === '';
   }

@@ -16,6 +16,8 @@ const CSS = `
   justify-content: center; text-align: center; white-space: pre-wrap; overflow-wrap: anywhere; overflow: auto; }
 .message[hidden], .bar[hidden], .network[hidden] { display: none; }
 .message.error { background: #fde8e8; color: #8a1c1c; }
+.message.note { inset: auto 0 0 0; padding: 0.4em 0.8em; font-size: 12px; background: rgb(255 255 255 / 0.85);
+  pointer-events: none; }
 .network { flex: 0 0 42%; min-height: 0; display: flex; flex-direction: column; padding: 4px 6px;
   background: rgb(255 255 255 / 0.92); font-size: 11px; box-sizing: border-box; }
 .network > * { flex: 1 1 auto; }

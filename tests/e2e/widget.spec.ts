@@ -20,12 +20,12 @@ const EMBED = `http://localhost:${APP_PORT + 1}/`;
 type Attrs = Record<string, string | true>;
 
 /** A center-crossing (oscillating) genome for `character`, as a share link's fragment. */
-function fragment(character: string, seed: number): string {
+function fragment(character: string, seed: number, model = modelFingerprintOf(character)): string {
   const settings = cloneSettings(DEFAULT_SETTINGS);
   settings.character = character;
   const shape = characterShape(getCharacter(character), settings.controller.neurons);
   const genome = centerCrossingGenome(shape, createRng(seed).fork('init'), { targetPeriod: settings.controller.cpgPeriod });
-  return encodeGenomeFragment(settings, genome, modelFingerprintOf(settings.character));
+  return encodeGenomeFragment(settings, genome, model);
 }
 
 async function openEmbed(page: Page, players: Attrs[]): Promise<void> {
@@ -148,6 +148,12 @@ test.describe('the embeddable player', () => {
     await expect(player(page, 0)).toHaveAttribute('data-state', 'ready');
     await expect.poll(() => currentTime(player(page, 0))).toBeGreaterThan(0.2);
     await expect(page.locator('#log')).toContainText('ready #0');
+
+    // A link made on another version of the model plays, with a note along the scene's foot.
+    await player(page, 0).evaluate((el, g) => el.setAttribute('genome', g), fragment('monoped', 3, '0badf00d'));
+    await expect.poll(() => shadowText(player(page, 0)), { timeout: 30_000 }).toContain('it was evolved on another version of the monoped model (fingerprint 0badf00d');
+    await expect(player(page, 0)).toHaveAttribute('data-state', 'ready');
+    expect(await player(page, 0).evaluate((el) => el.shadowRoot!.querySelector('.message')!.className)).toBe('message note');
   });
 
   test('markup in attributes never runs and is shown as text', async ({ page }) => {
