@@ -2,6 +2,7 @@
 import { biped } from './biped.ts';
 import { monoped } from './monoped.ts';
 import { quadruped } from './quadruped.ts';
+import { modelMismatch } from '../core/model-fingerprint.ts';
 import type { CharacterId, CharacterSpec } from './types.ts';
 
 export const characters: Readonly<Record<CharacterId, CharacterSpec>> = Object.freeze({ monoped, biped, quadruped });
@@ -23,4 +24,9 @@ export function getCharacter(id: string): CharacterSpec {
 /** The fingerprint of the character's model in this build, for the links and run files it writes. */
 export function modelFingerprintOf(id: string): string {
   return getCharacter(id).modelFingerprint;
+}
+
+/** Why a gait recorded on model `recorded` may move differently in this build, or undefined (model-fingerprint.ts). */
+export function modelChangeOf(id: string, recorded: string | undefined): string | undefined {
+  return modelMismatch(id, modelFingerprintOf(id), recorded);
 }

@@ -6,8 +6,7 @@
 import { readFileSync, renameSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import { Command, InvalidArgumentError, Option } from 'commander';
-import { characterIds, getCharacter, modelFingerprintOf } from '../characters/registry.ts';
-import { modelMismatch } from '../core/model-fingerprint.ts';
+import { characterIds, getCharacter, modelChangeOf } from '../characters/registry.ts';
 import { applyPreset } from '../characters/presets.ts';
 import { COMMANDS } from '../core/fitness.ts';
 import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, withSetting, type Settings } from '../core/settings.ts';
@@ -144,7 +143,7 @@ program
     }
     console.log(`${settings.character} · ${settings.fitness.command} · ${settings.controller.neurons} CPG neurons · ${genome.length} genes`);
     console.log(formatTerms(replayed.result));
-    const changed = modelMismatch(settings.character, modelFingerprintOf(settings.character), input.value.model);
+    const changed = modelChangeOf(settings.character, input.value.model);
     if (changed) console.warn(`warning: ${changed}`);
     const mismatch = replayMismatch(replayed.result.terms, input.value.recorded);
     if (mismatch) console.warn(`warning: ${mismatch}`);
@@ -207,7 +206,7 @@ function loadRun(path: string, opts: Record<string, unknown>, cmd: Command): Sav
   if (!parsed.ok) fail(`${path}: ${parsed.error}`);
   if (!parsed.value.state) fail(`${path} holds no strategy state to resume from`);
   const { character } = parsed.value.settings;
-  const changed = modelMismatch(character, modelFingerprintOf(character), parsed.value.model);
+  const changed = modelChangeOf(character, parsed.value.model);
   // Not refused: its scores so far are the old model's, and the new generations will be scored on this one.
   if (changed) console.warn(`warning: the run in ${path}: ${changed}; it goes on with this one`);
   const saved = savedRun(parsed.value);

@@ -20,8 +20,6 @@ export const MAX_FRAGMENT_LENGTH = 32_768;
 const MAX_GENES = 4096;
 const PREFIX = 'genome=';
 
-export { crc32 };
-
 export interface SharedGenome {
   settings: Settings;
   genome: Float32Array;

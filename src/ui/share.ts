@@ -3,9 +3,8 @@
  * (`#genome=…`, src/core/genome-url.ts), so it never reaches a server. Reading one never
  * throws: it gives the genome or a reason a person can read.
  */
-import { characterIds, getCharacter, modelFingerprintOf } from '../characters/registry.ts';
+import { characterIds, getCharacter, modelChangeOf, modelFingerprintOf } from '../characters/registry.ts';
 import { checkGenome, decodeGenomeFragment, encodeGenomeFragment, type SharedGenome } from '../core/genome-url.ts';
-import { modelMismatch } from '../core/model-fingerprint.ts';
 import type { Result, Settings } from '../core/settings.ts';
 import { characterShape } from '../sim/sensors.ts';
 
@@ -31,7 +30,7 @@ export function readLink(hash: string): Result<SharedGenome> {
  * (its fingerprint differs from this build's), or '' where it was made on this one or does not say.
  */
 export function modelNotice(character: string, recorded: string | undefined): string {
-  const changed = modelMismatch(character, modelFingerprintOf(character), recorded);
+  const changed = modelChangeOf(character, recorded);
   return changed ? `Note: ${changed}.` : '';
 }
 

@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
-import { MAX_FRAGMENT_LENGTH, checkGenome, crc32, decodeGenomeFragment, encodeGenomeFragment } from '../../src/core/genome-url.ts';
+import { crc32 } from '../../src/core/crc32.ts';
+import { MAX_FRAGMENT_LENGTH, checkGenome, decodeGenomeFragment, encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 
 /** Any model fingerprint: the format only carries it. */
