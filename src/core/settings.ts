@@ -75,6 +75,14 @@ export interface EvolutionSettings {
    */
   trialScore: TrialScore;
   /**
+   * Pushes during each disturbed training trial besides the one at its start: this many, at
+   * random moments spread over the episode, each the start's push in size, in a random
+   * direction (0 = none). A gait trains on recovering from shoves mid-stride, several per
+   * episode, not only from standing. The nominal trial, the validation and the assessment
+   * keep none.
+   */
+  trialPushes: number;
+  /**
    * At the end of a run, score the leader of every series of disturbed starts anew on this
    * many held-out starts (neither training's nor the assessment's) and keep the best of them
    * (0 = off: the run ends with the leader of its last series).
@@ -118,6 +126,7 @@ export const DEFAULT_SETTINGS: Settings = {
     trialsResample: 0,
     trialScale: 1,
     trialScore: 'mean',
+    trialPushes: 0,
     validationTrials: 0,
     assist: 0,
     assistGenerations: 20,
@@ -198,6 +207,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'trials-resample': { kind: 'number', section: 'evolution', key: 'trialsResample', min: 0, max: 10000, integer: true, since: 2, help: 'fresh disturbed starts every N generations (0 = never), the parents scored anew on them' },
   'trial-scale': { kind: 'number', section: 'evolution', key: 'trialScale', min: 0.25, max: 4, since: 2, help: "the disturbed trials' joint offsets and push as a multiple of the assessment's (1 = the same)" },
   'trial-score': { kind: 'choice', section: 'evolution', key: 'trialScore', choices: TRIAL_SCORES, since: 2, help: "an evaluation's fitness from its trials: 'mean' of their scores, or the 'worst'" },
+  'trial-pushes': { kind: 'number', section: 'evolution', key: 'trialPushes', min: 0, max: 10, integer: true, since: 3, help: "pushes at random moments during each disturbed training trial, each the size of the start's push (0 = none)" },
   validation: { kind: 'number', section: 'evolution', key: 'validationTrials', min: 0, max: 100, integer: true, since: 2, help: 'at the end, the leader of every series scored on this many held-out disturbed starts, the best kept (0 = off)' },
 };
 

@@ -12,7 +12,7 @@ import { FitnessAccumulator, emptyTerms, score, type FitnessTerms } from '../cor
 import { Network, measureOscillation, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
-import { perturbedStart } from './perturb.ts';
+import { gaitPushes, perturbedStart } from './perturb.ts';
 import { characterShape, floorContact, GRAVITY, mapSensors, readInputs, writeControls, type SensorMap } from './sensors.ts';
 import type { Sim } from './sim.ts';
 
@@ -47,11 +47,19 @@ export interface EpisodeResult {
 export interface StartPerturbation {
   jointOffsets?: ArrayLike<number>;
   push?: readonly [number, number, number];
+  /** Pushes during the episode (training only), in increasing order of step. */
+  gaitPushes?: readonly GaitPush[];
   /**
    * A helping hand (paper §5): a constant upward force on the head, as a fraction of the body
    * weight, for the whole episode — as one holds a child learning to walk.
    */
   assist?: number;
+}
+
+/** A push during an episode: `velocity` (m/s, world frame) added to the root's just before physics step `step` (0-based). */
+export interface GaitPush {
+  step: number;
+  velocity: readonly [number, number, number];
 }
 
 /**
@@ -95,9 +103,18 @@ export class EpisodeRunner {
     const trials = createRng(TRIAL_SEED);
     const base = trials.fork('training');
     const rng = index === 'validation' ? trials.fork('validation') : index === 0 ? base : base.fork(`series ${index}`);
-    // Training's shoves may be harder than the test's; the validation's are the test's.
-    const scale = index === 'validation' ? 1 : this.settings.evolution.trialScale;
-    return Array.from({ length: this.settings.evolution.trials - 1 }, (_, i) => perturbedStart(this.map, rng.fork(i), scale));
+    // Training's shoves may be harder than the test's, and go on during the gait; the
+    // validation's are the test's.
+    const { trials: count, trialScale, trialPushes } = this.settings.evolution;
+    const validation = index === 'validation';
+    const scale = validation ? 1 : trialScale;
+    const pushes = validation ? 0 : trialPushes;
+    const steps = Math.round(this.settings.episode.seconds / this.sim.timestep);
+    return Array.from({ length: count - 1 }, (_, i) => {
+      const start = perturbedStart(this.map, rng.fork(i), scale);
+      // A stream of their own: the start stays what it is without them.
+      return pushes > 0 ? { ...start, gaitPushes: gaitPushes(rng.fork(`gait pushes ${i}`), pushes, steps, scale) } : start;
+    });
   }
 
   /**
@@ -168,6 +185,10 @@ export class Episode {
   /** Direction (−1, 0, 1) of each actuator target's latest change, and the reversals so far. */
   private readonly ctrlDirection: Int8Array;
   private ctrlReversals = 0;
+  private readonly pushes: readonly GaitPush[];
+  /** Index into `pushes` of the next push, and its step (−1: none left). */
+  private nextPush = 0;
+  private nextPushStep = -1;
   private final: EpisodeResult | undefined;
 
   /** `eligible`: the genome is known to pass the eligibility test (another trial of it did). */
@@ -179,6 +200,8 @@ export class Episode {
     this.footForces = new Float64Array(map.touchAdr.length);
     this.ctrlDirection = new Int8Array(map.outputs);
     this.maxSteps = Math.round(settings.episode.seconds / sim.timestep);
+    this.pushes = checkedPushes(map, perturbation?.gaitPushes);
+    this.nextPushStep = this.pushes.length > 0 ? this.pushes[0].step : -1;
     this.graceSteps = Math.round(settings.episode.fallGrace / sim.timestep);
     if (!eligible && settings.controller.eligibility && shape.neurons > 0 && !measureOscillation(shape, genome, { dt: sim.timestep }).oscillates) {
       // Never simulated: the Sim is left as it was.
@@ -218,6 +241,7 @@ export class Episode {
     const step = this.stepsTaken;
 
     this.ctrlReversals += writeControls(map, this.network.step(inputs, dt), ctrl, this.ctrlDirection);
+    if (step === this.nextPushStep) this.push(qvel);
     sim.step();
 
     let unstable = instability(qpos, qvel, spec.maxJointSpeed);
@@ -250,6 +274,14 @@ export class Episode {
     this.stepsTaken = step + 1;
     if (sample.fallen && this.fallStep < 0) this.fallStep = step;
     if (unstable || (this.fallStep >= 0 && step - this.fallStep >= this.graceSteps) || this.stepsTaken >= this.maxSteps) this.done = true;
+  }
+
+  /** Applies the push due now and finds the next. */
+  private push(qvel: Float64Array): void {
+    const dof = this.runner.map.rootDof;
+    const { velocity } = this.pushes[this.nextPush++];
+    for (let i = 0; i < 3; i++) qvel[dof + i] += velocity[i];
+    this.nextPushStep = this.nextPush < this.pushes.length ? this.pushes[this.nextPush].step : -1;
   }
 
   /** The terms so far, as if the episode ended now (for a live display); the episode goes on unchanged. */
@@ -293,6 +325,15 @@ function perturb(sim: Sim, map: SensorMap, { jointOffsets, push, assist }: Start
     for (let i = 0; i < 3; i++) qvel[map.rootDof + i] += push[i];
   }
   sim.forward();
+}
+
+function checkedPushes(map: SensorMap, pushes: readonly GaitPush[] | undefined): readonly GaitPush[] {
+  if (!pushes || pushes.length === 0) return [];
+  if (map.rootDof < 0) throw new Error('a push needs a free root joint');
+  pushes.forEach(({ step }, k) => {
+    if (!Number.isInteger(step) || step < 0 || (k > 0 && step <= pushes[k - 1].step)) throw new Error(`gait push ${k}: its step must be an integer ≥ 0, after the previous push's, got ${step}`);
+  });
+  return pushes;
 }
 
 /** A reason when the state is not finite or a dof moves implausibly fast, else ''. */

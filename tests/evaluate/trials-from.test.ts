@@ -114,3 +114,74 @@ describe('disturbed trials from a later generation', () => {
     }
   });
 });
+
+describe('pushes during the disturbed training trials', () => {
+  function pushed(pushes: number) {
+    const s = curriculum();
+    s.evolution.trials = 3;
+    s.evolution.trialPushes = pushes;
+    return s;
+  }
+
+  it('gives each training trial its pushes within their windows, the start unchanged; the validation none', async () => {
+    const mj = await loadMujoco();
+    const spec = getCharacter('monoped');
+    const sim = createCharacterSim(mj, spec);
+    sims.push(sim);
+    const plain = new EpisodeRunner(sim, spec, pushed(0));
+    const runner = new EpisodeRunner(sim, spec, pushed(3));
+    const steps = Math.round(1 / sim.timestep);
+    for (const series of [0, 7]) {
+      const starts = runner.trialStartsOf(series);
+      starts.forEach((start, i) => {
+        const { gaitPushes, ...rest } = start;
+        expect(rest).toEqual(plain.trialStartsOf(series)[i]);
+        expect(gaitPushes).toHaveLength(3);
+        gaitPushes!.forEach(({ step, velocity }, k) => {
+          expect(step).toBeGreaterThanOrEqual(Math.floor((k + 0.5) * (steps / 4)));
+          expect(step).toBeLessThan((k + 1.5) * (steps / 4));
+          expect(Math.hypot(...velocity)).toBeCloseTo(0.2, 12);
+          expect(velocity[2]).toBe(0);
+        });
+      });
+      expect(starts[0].gaitPushes).not.toEqual(starts[1].gaitPushes);
+    }
+    expect(runner.trialStartsOf(0)).not.toEqual(runner.trialStartsOf(7));
+    expect(runner.trialStartsOf('validation')).toEqual(plain.trialStartsOf('validation'));
+  });
+
+  it('adds the push to the root velocity just before its step: the episode is the same until then, another after', async () => {
+    const file = shippedRun('monoped');
+    const spec = getCharacter('monoped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const runner = new EpisodeRunner(sim, spec, file.settings);
+    const genome = file.best.genome;
+    const trace = (perturbation?: { gaitPushes: { step: number; velocity: [number, number, number] }[] }) => {
+      const rows: number[][] = [];
+      runner.run(genome, (s) => rows.push(Array.from(s.views.qvel.subarray(0, 3))), perturbation);
+      return rows;
+    };
+    const velocity: [number, number, number] = [0, 0.2, 0];
+    const free = trace();
+    const pushedOnce = trace({ gaitPushes: [{ step: 300, velocity }] });
+    expect(pushedOnce.slice(0, 300)).toEqual(free.slice(0, 300));
+    expect(pushedOnce[300]).not.toEqual(free[300]);
+    // The hopper is in the air or on its foot for the step: the push shows as about 0.2 m/s sideways.
+    expect(pushedOnce[300][1] - free[300][1]).toBeGreaterThan(0.1);
+    expect(() => runner.run(genome, undefined, { gaitPushes: [{ step: 5, velocity }, { step: 5, velocity }] })).toThrow(/after the previous push/);
+  });
+
+  it('evolves alike inline and on 2 workers', async () => {
+    const s = pushed(2);
+    s.evolution.trialsResample = 1;
+    const { mj, spec, a } = await evolvedAlike(s);
+    const sim = createCharacterSim(mj, spec);
+    sims.push(sim);
+    const runner = new EpisodeRunner(sim, spec, s);
+    // The best is scored on the last generation's series, pushes and all, and they count.
+    expect(runner.evaluate(a.best.genome, 0, 4).fitness).toBe(a.best.fitness);
+    const unpushed = new EpisodeRunner(sim, spec, pushed(0));
+    expect(unpushed.evaluate(a.best.genome, 0, 4).fitness).not.toBe(a.best.fitness);
+  }, 240_000);
+});
