@@ -26,13 +26,15 @@ export class BatchRunner {
     const n = request.ids.length;
     const len = n ? request.genes.length / n : 0;
     const fitness = new Float64Array(n);
+    const steps = new Float64Array(n);
     const terms = [];
     for (let i = 0; i < n; i++) {
       const result = runner.evaluate(request.genes.subarray(i * len, (i + 1) * len), request.assist ?? 0, request.trialSeries ?? 0);
       fitness[i] = result.fitness;
+      steps[i] = result.steps;
       terms.push(result.terms);
     }
-    return { ids: request.ids, fitness, terms };
+    return { ids: request.ids, fitness, terms, steps };
   }
 
   /** Bytes of this thread's WebAssembly heap (0 before the first model is loaded). */

@@ -291,7 +291,7 @@ export class EvolutionRun {
     const started = performance.now();
     const results = await this.evaluator.evaluate(settings, genomes.map((genome, id) => ({ id, genome })), conditions);
     this.stats.evaluations += results.length;
-    for (const r of results) this.stats.physicsSteps += r.terms.physicsSteps;
+    for (const r of results) this.stats.physicsSteps += r.steps;
     this.stats.wallSeconds += (performance.now() - started) / 1000;
     this.lastFailed = results.filter((r) => r.failed).length;
     return results;

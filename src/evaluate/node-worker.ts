@@ -27,6 +27,6 @@ workerpool.worker({
   },
   async evaluate(request: BatchRequest) {
     const result = await (await runner).run(request);
-    return new workerpool.Transfer(result, [result.fitness.buffer, result.ids.buffer]);
+    return new workerpool.Transfer(result, [result.fitness.buffer, result.steps.buffer, result.ids.buffer]);
   },
 });

@@ -21,6 +21,8 @@ export interface BatchResult {
   ids: Int32Array;
   fitness: Float64Array;
   terms: FitnessTerms[];
+  /** Physics steps simulated per individual, over all its trials. */
+  steps: Float64Array;
 }
 
 export function packBatch(settings: Settings, individuals: readonly Individual[], { assist = 0, trialSeries = 0 }: Conditions = {}): BatchRequest {

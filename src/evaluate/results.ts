@@ -7,11 +7,11 @@ import type { Evaluation, Individual } from './types.ts';
 export function collect(individuals: readonly Individual[], results: readonly BatchResult[], failures: ReadonlyMap<number, string>): Evaluation[] {
   const byId = new Map<number, Evaluation>();
   for (const r of results) {
-    for (let i = 0; i < r.ids.length; i++) byId.set(r.ids[i], { id: r.ids[i], fitness: r.fitness[i], terms: r.terms[i] });
+    for (let i = 0; i < r.ids.length; i++) byId.set(r.ids[i], { id: r.ids[i], fitness: r.fitness[i], terms: r.terms[i], steps: r.steps[i] });
   }
   return individuals.map((ind) => byId.get(ind.id) ?? failed(ind.id, failures.get(ind.id) ?? 'no result'));
 }
 
 export function failed(id: number, reason: string): Evaluation {
-  return { id, fitness: NaN, terms: emptyTerms(), failed: reason };
+  return { id, fitness: NaN, terms: emptyTerms(), steps: 0, failed: reason };
 }

@@ -21,6 +21,8 @@ export interface Evaluation {
   /** NaN when the evaluation failed: the strategy ranks it last. */
   fitness: number;
   terms: FitnessTerms;
+  /** Physics steps simulated for it, over all its trials (terms.physicsSteps counts the nominal episode's). */
+  steps: number;
   /** Why the evaluation failed (worker crash, deadline, exception), when it did. */
   failed?: string;
 }

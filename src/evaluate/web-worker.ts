@@ -48,6 +48,6 @@ async function runnerFor(modelsBase: string): Promise<BatchRunner> {
 workerpool.worker({
   async evaluate(request: BatchRequest, modelsBase: string) {
     const result = await (await runnerFor(modelsBase)).run(request);
-    return new workerpool.Transfer(result, [result.fitness.buffer, result.ids.buffer]);
+    return new workerpool.Transfer(result, [result.fitness.buffer, result.steps.buffer, result.ids.buffer]);
   },
 });

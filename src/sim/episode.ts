@@ -37,6 +37,8 @@ export const MAX_CONTROL_REVERSALS = 25;
 export interface EpisodeResult {
   terms: FitnessTerms;
   fitness: number;
+  /** Physics steps simulated for it: the nominal episode's, and in an evaluation every trial's. */
+  steps: number;
 }
 
 /**
@@ -129,13 +131,15 @@ export class EpisodeRunner {
     const worst = this.settings.evolution.trialScore === 'worst';
     let sum = nominal.fitness;
     let least = nominal.fitness;
+    let steps = nominal.steps;
     // The nominal episode passed the eligibility test: the CPG is the same in every trial.
     for (const start of this.series.starts) {
-      const f = this.run(genome, undefined, assist ? { ...start, assist } : start, true).fitness;
-      sum += f;
-      least = Math.min(least, f);
+      const trial = this.run(genome, undefined, assist ? { ...start, assist } : start, true);
+      sum += trial.fitness;
+      least = Math.min(least, trial.fitness);
+      steps += trial.steps;
     }
-    return { terms: nominal.terms, fitness: worst ? least : sum / (this.series.starts.length + 1) };
+    return { terms: nominal.terms, fitness: worst ? least : sum / (this.series.starts.length + 1), steps };
   }
 
   /** One episode to its end; `eligible`: the genome is known to pass the eligibility test. */
@@ -206,7 +210,7 @@ export class Episode {
     if (!eligible && settings.controller.eligibility && shape.neurons > 0 && !measureOscillation(shape, genome, { dt: sim.timestep }).oscillates) {
       // Never simulated: the Sim is left as it was.
       const terms = emptyTerms({ ineligible: true });
-      this.final = { terms, fitness: score(terms, settings.fitness) };
+      this.final = { terms, fitness: score(terms, settings.fitness), steps: 0 };
       this.done = true;
       return;
     }
@@ -307,7 +311,7 @@ export class Episode {
     const xpos = sim.views.xpos;
     const terms = this.fitness!.finish(xpos[head], xpos[head + 1], xpos[head + 2]);
     terms.unstable = unstable;
-    this.final = { terms, fitness: score(terms, settings.fitness) };
+    this.final = { terms, fitness: score(terms, settings.fitness), steps: this.stepsTaken };
     return this.final;
   }
 }

@@ -33,7 +33,7 @@ export async function runAround(center: Float32Array, settings: Settings, spec: 
   const best: Best = at < 0 ? { genome: population[0], fitness: NaN, terms: results[0].terms } : { genome: population[at], fitness: results[at].fitness, terms: results[at].terms };
   const finite = results.map((r) => r.fitness).filter(Number.isFinite);
   const mean = finite.length ? finite.reduce((a, b) => a + b, 0) / finite.length : NaN;
-  const physicsSteps = results.reduce((n, r) => n + r.terms.physicsSteps, 0);
+  const physicsSteps = results.reduce((n, r) => n + r.steps, 0);
   return EvolutionRun.resume(
     {
       settings,

@@ -411,7 +411,7 @@ export class EvolutionSession {
     if (epoch !== this.epoch) return;
     run.stats.evaluations += results.length;
     run.stats.wallSeconds += ledger.last.seconds;
-    for (const r of results) run.stats.physicsSteps += r.terms.physicsSteps;
+    for (const r of results) run.stats.physicsSteps += r.steps;
     run.state = withFitness(run.state, results.map((r) => r.fitness));
     const top = bestOf(population, results);
     run.dropPick();

@@ -54,7 +54,11 @@ describe('disturbed trials from a later generation', () => {
     sims.push(sim);
     const runner = new EpisodeRunner(sim, spec, curriculum());
     expect(runner.trialStarts).toHaveLength(1);
-    expect(runner.evaluate(a.best.genome).fitness).toBe(a.best.fitness);
+    const best = runner.evaluate(a.best.genome);
+    expect(best.fitness).toBe(a.best.fitness);
+    // The steps count every trial's, not only the nominal episode's the terms describe.
+    expect(best.steps).toBe(best.terms.physicsSteps + runner.run(a.best.genome, undefined, runner.trialStarts[0], true).steps);
+    expect(best.steps).toBeGreaterThan(best.terms.physicsSteps);
   }, 240_000);
 
   it('draws fresh disturbed starts every generation with trialsResample, the parents scored on them too', async () => {

@@ -10,7 +10,7 @@ class Recorder implements Evaluator {
   calls: { settings: Settings; conditions?: Conditions }[] = [];
   async evaluate(settings: Settings, individuals: readonly Individual[], conditions?: Conditions): Promise<Evaluation[]> {
     this.calls.push({ settings, conditions });
-    return individuals.map((ind) => ({ id: ind.id, fitness: 1, terms: emptyTerms() }));
+    return individuals.map((ind) => ({ id: ind.id, fitness: 1, terms: emptyTerms(), steps: 0 }));
   }
   async close(): Promise<void> {}
 }
