@@ -31,7 +31,7 @@ export interface RunFile {
   /** Leaders of the finished series of disturbed starts, kept for the validation. */
   hallOfFame?: { generation: number; genome: number[]; fitness: number }[];
   validation?: Validation;
-  /** `steps`: physics steps of every trial (files before session 10 counted the nominal episodes' alone). */
+  /** `steps`: the physics steps of every trial (older files counted the nominal episodes' alone). */
   stats: { evaluations: number; steps: number; wallSeconds: number; workers: number };
   stopReasons: RunStopReason[];
   /** The strategy's whole state, so `evolve --resume` continues exactly; absent in a file of a lone genome. */
