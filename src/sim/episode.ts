@@ -79,6 +79,8 @@ export type StepObserver = (sim: Sim, network: Network, inputs: Float64Array) =>
 export class EpisodeRunner {
   readonly map: SensorMap;
   readonly shape: NetworkShape;
+  /** Physics steps an episode lasts unless it ends early. */
+  readonly episodeSteps: number;
   /** The disturbed starts of trials 2, 3, … (series 0): fixed, so every genome meets the same ones. */
   readonly trialStarts: readonly StartPerturbation[];
   /** The series the latest evaluation used, and its starts. */
@@ -91,6 +93,7 @@ export class EpisodeRunner {
   ) {
     this.map = mapSensors(sim, spec, settings.controller.tiltGain);
     this.shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
+    this.episodeSteps = Math.round(settings.episode.seconds / sim.timestep);
     this.trialStarts = this.trialStartsOf(0);
     this.series = { index: 0, starts: this.trialStarts };
   }
@@ -111,11 +114,10 @@ export class EpisodeRunner {
     const validation = index === 'validation';
     const scale = validation ? 1 : trialScale;
     const pushes = validation ? 0 : trialPushes;
-    const steps = Math.round(this.settings.episode.seconds / this.sim.timestep);
     return Array.from({ length: count - 1 }, (_, i) => {
       const start = perturbedStart(this.map, rng.fork(i), scale);
       // A stream of their own: the start stays what it is without them.
-      return pushes > 0 ? { ...start, gaitPushes: gaitPushes(rng.fork(`gait pushes ${i}`), pushes, steps, scale) } : start;
+      return pushes > 0 ? { ...start, gaitPushes: gaitPushes(rng.fork(`gait pushes ${i}`), pushes, this.episodeSteps, scale) } : start;
     });
   }
 
@@ -203,7 +205,7 @@ export class Episode {
     this.inputs = new Float64Array(map.inputs);
     this.footForces = new Float64Array(map.touchAdr.length);
     this.ctrlDirection = new Int8Array(map.outputs);
-    this.maxSteps = Math.round(settings.episode.seconds / sim.timestep);
+    this.maxSteps = runner.episodeSteps;
     this.pushes = checkedPushes(map, perturbation?.gaitPushes);
     this.nextPushStep = this.pushes.length > 0 ? this.pushes[0].step : -1;
     this.graceSteps = Math.round(settings.episode.fallGrace / sim.timestep);
@@ -282,9 +284,7 @@ export class Episode {
 
   /** Applies the push due now and finds the next. */
   private push(qvel: Float64Array): void {
-    const dof = this.runner.map.rootDof;
-    const { velocity } = this.pushes[this.nextPush++];
-    for (let i = 0; i < 3; i++) qvel[dof + i] += velocity[i];
+    pushRoot(this.runner.map, qvel, this.pushes[this.nextPush++].velocity);
     this.nextPushStep = this.nextPush < this.pushes.length ? this.pushes[this.nextPush].step : -1;
   }
 
@@ -324,16 +324,25 @@ function perturb(sim: Sim, map: SensorMap, { jointOffsets, push, assist }: Start
     if (jointOffsets.length !== map.outputs) throw new Error(`a start perturbation needs ${map.outputs} joint offsets, got ${jointOffsets.length}`);
     for (let k = 0; k < map.outputs; k++) qpos[map.actuatedQpos[k]] += jointOffsets[k];
   }
-  if (push) {
-    if (map.rootDof < 0) throw new Error('a push needs a free root joint');
-    for (let i = 0; i < 3; i++) qvel[map.rootDof + i] += push[i];
-  }
+  if (push) pushRoot(map, qvel, push);
   sim.forward();
+}
+
+/** The root free joint's linear-velocity address; throws for a model without one. */
+function rootDof(map: SensorMap): number {
+  if (map.rootDof < 0) throw new Error('a push needs a free root joint');
+  return map.rootDof;
+}
+
+/** Adds `velocity` (m/s, world frame) to the root's: the whole body is shoved at once. */
+function pushRoot(map: SensorMap, qvel: Float64Array, velocity: readonly number[]): void {
+  const dof = rootDof(map);
+  for (let i = 0; i < 3; i++) qvel[dof + i] += velocity[i];
 }
 
 function checkedPushes(map: SensorMap, pushes: readonly GaitPush[] | undefined): readonly GaitPush[] {
   if (!pushes || pushes.length === 0) return [];
-  if (map.rootDof < 0) throw new Error('a push needs a free root joint');
+  rootDof(map); // refused before the episode, not at its first push
   pushes.forEach(({ step }, k) => {
     if (!Number.isInteger(step) || step < 0 || (k > 0 && step <= pushes[k - 1].step)) throw new Error(`gait push ${k}: its step must be an integer ≥ 0, after the previous push's, got ${step}`);
   });
