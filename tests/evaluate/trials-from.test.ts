@@ -14,6 +14,14 @@ import { testSettings } from '../fixtures/settings.ts';
 const sims: Sim[] = [];
 afterAll(() => sims.forEach((s) => s.dispose()));
 
+/** A monoped Sim of its own, freed after the file's tests. */
+async function monopedSim() {
+  const spec = getCharacter('monoped');
+  const sim = createCharacterSim(await loadMujoco(), spec);
+  sims.push(sim);
+  return { spec, sim };
+}
+
 /** Evolves `settings` inline and on 2 workers; the two runs must end alike, bit for bit. */
 async function evolvedAlike(settings: Settings) {
   const mj = await loadMujoco();
@@ -26,7 +34,7 @@ async function evolvedAlike(settings: Settings) {
   await pool.close();
   expect(b.best).toEqual(a.best);
   expect(b.state).toEqual(a.state);
-  return { mj, spec, a };
+  return a;
 }
 
 function curriculum() {
@@ -46,12 +54,11 @@ describe('disturbed trials from a later generation', () => {
   });
 
   it('rescores the parents once the trials begin; the best is scored over every trial, alike with workers', async () => {
-    const { mj, spec, a } = await evolvedAlike(curriculum());
+    const a = await evolvedAlike(curriculum());
     // 6 initial + 3 × 6 offspring + one rescoring of the 6 parents, at generation 2.
     expect(a.stats.evaluations).toBe(6 + 3 * 6 + 6);
 
-    const sim = createCharacterSim(mj, spec);
-    sims.push(sim);
+    const { spec, sim } = await monopedSim();
     const runner = new EpisodeRunner(sim, spec, curriculum());
     expect(runner.trialStarts).toHaveLength(1);
     const best = runner.evaluate(a.best.genome);
@@ -67,12 +74,11 @@ describe('disturbed trials from a later generation', () => {
     expect([0, 1, 2, 3].map((g) => conditionsAt(s, g).trialSeries)).toEqual([0, 0, 3, 4]);
     const every3 = { ...s, evolution: { ...s.evolution, trialsResample: 3 } };
     expect([1, 2, 3, 5, 6, 9].map((g) => conditionsAt(every3, g).trialSeries)).toEqual([0, 1, 2, 2, 3, 4]);
-    const { mj, spec, a } = await evolvedAlike(s);
+    const a = await evolvedAlike(s);
     // 6 initial + 3 × 6 offspring + the parents rescored at generations 2 and 3.
     expect(a.stats.evaluations).toBe(6 + 3 * 6 + 2 * 6);
 
-    const sim = createCharacterSim(mj, spec);
-    sims.push(sim);
+    const { spec, sim } = await monopedSim();
     const runner = new EpisodeRunner(sim, spec, s);
     expect(runner.trialStartsOf(4)).not.toEqual(runner.trialStartsOf(3));
     expect(runner.trialStartsOf(0)).toEqual(runner.trialStarts);
@@ -81,10 +87,7 @@ describe('disturbed trials from a later generation', () => {
   }, 240_000);
 
   it('trains on shoves `trialScale` times the test\'s, in the same directions; the validation keeps the test\'s', async () => {
-    const mj = await loadMujoco();
-    const spec = getCharacter('monoped');
-    const sim = createCharacterSim(mj, spec);
-    sims.push(sim);
+    const { spec, sim } = await monopedSim();
     const s = curriculum();
     s.evolution.trials = 3;
     const plain = new EpisodeRunner(sim, spec, s);
@@ -101,9 +104,7 @@ describe('disturbed trials from a later generation', () => {
 
   it("scores the mean of the trials, or with trial-score 'worst' the least of them", async () => {
     const file = shippedRun('monoped');
-    const spec = getCharacter('monoped');
-    const sim = createCharacterSim(await loadMujoco(), spec);
-    sims.push(sim);
+    const { spec, sim } = await monopedSim();
     const s = structuredClone(file.settings);
     s.evolution.trials = 4;
     const mean = new EpisodeRunner(sim, spec, s);
@@ -128,10 +129,7 @@ describe('pushes during the disturbed training trials', () => {
   }
 
   it('gives each training trial its pushes within their windows, the start unchanged; the validation none', async () => {
-    const mj = await loadMujoco();
-    const spec = getCharacter('monoped');
-    const sim = createCharacterSim(mj, spec);
-    sims.push(sim);
+    const { spec, sim } = await monopedSim();
     const plain = new EpisodeRunner(sim, spec, pushed(0));
     const runner = new EpisodeRunner(sim, spec, pushed(3));
     const steps = Math.round(1 / sim.timestep);
@@ -156,9 +154,7 @@ describe('pushes during the disturbed training trials', () => {
 
   it('adds the push to the root velocity just before its step: the episode is the same until then, another after', async () => {
     const file = shippedRun('monoped');
-    const spec = getCharacter('monoped');
-    const sim = createCharacterSim(await loadMujoco(), spec);
-    sims.push(sim);
+    const { spec, sim } = await monopedSim();
     const runner = new EpisodeRunner(sim, spec, file.settings);
     const genome = file.best.genome;
     const trace = (perturbation?: { gaitPushes: { step: number; velocity: [number, number, number] }[] }) => {
@@ -179,9 +175,8 @@ describe('pushes during the disturbed training trials', () => {
   it('evolves alike inline and on 2 workers', async () => {
     const s = pushed(2);
     s.evolution.trialsResample = 1;
-    const { mj, spec, a } = await evolvedAlike(s);
-    const sim = createCharacterSim(mj, spec);
-    sims.push(sim);
+    const a = await evolvedAlike(s);
+    const { spec, sim } = await monopedSim();
     const runner = new EpisodeRunner(sim, spec, s);
     // The best is scored on the last generation's series, pushes and all, and they count.
     expect(runner.evaluate(a.best.genome, 0, 4).fitness).toBe(a.best.fitness);
