@@ -21,8 +21,8 @@ export const biped: CharacterSpec = {
     { sensor: 'q_ankle_r', range: [-0.7, 0.4] },
   ],
   feet: [
-    { name: 'foot_l', touchSensor: 'touch_foot_l' },
-    { name: 'foot_r', touchSensor: 'touch_foot_r' },
+    { name: 'foot_l', touchSensor: 'touch_foot_l', leg: ['hip_l', 'knee_l', 'ankle_l'] },
+    { name: 'foot_r', touchSensor: 'touch_foot_r', leg: ['hip_r', 'knee_r', 'ankle_r'] },
   ],
   actuators: ['hip_l', 'knee_l', 'ankle_l', 'hip_r', 'knee_r', 'ankle_r'],
   floorContactSensors: [

@@ -17,7 +17,7 @@ export const monoped: CharacterSpec = {
     { sensor: 'q_hip_roll', range: [-0.5, 0.5] },
     { sensor: 'q_piston', range: [-0.12, 0.12] },
   ],
-  feet: [{ name: 'foot', touchSensor: 'touch_foot' }],
+  feet: [{ name: 'foot', touchSensor: 'touch_foot', leg: ['hip_pitch', 'hip_roll', 'piston'] }],
   actuators: ['hip_pitch', 'hip_roll', 'piston'],
   floorContactSensors: ['floor_head', 'floor_leg', 'floor_piston'],
   /** Head centre standing on the disc foot with the piston at mid-stroke, settled (m). */

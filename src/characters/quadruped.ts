@@ -25,7 +25,7 @@ export const quadruped: CharacterSpec = {
   headBody: 'head',
   headVelocitySensor: 'head_vel',
   joints: jointNames.map((name) => ({ sensor: `q_${name}`, range: jointRange(name) })),
-  feet: legs.map((leg) => ({ name: `${leg}_foot`, touchSensor: `touch_${leg}_foot` })),
+  feet: legs.map((leg) => ({ name: `${leg}_foot`, touchSensor: `touch_${leg}_foot`, leg: legJoints.map((j) => `${leg}_${j}`) })),
   actuators: jointNames,
   floorContactSensors: [
     'floor_chest',

@@ -9,7 +9,7 @@ import { checkGenome, decodeGenomeFragment } from '../core/genome-url.ts';
 import type { Result, Settings } from '../core/settings.ts';
 import { EpisodeRunner, type EpisodeResult } from '../sim/episode.ts';
 import type { FitnessTerms } from '../core/fitness.ts';
-import { characterShape } from '../sim/sensors.ts';
+import { controllerShape } from '../sim/sensors.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { parseRunFile } from '../evaluate/run-file.ts';
 
@@ -57,7 +57,7 @@ export function replayMismatch(replayed: FitnessTerms, recorded: FitnessTerms | 
 
 export async function replay(settings: Settings, genome: Float32Array, record: boolean): Promise<{ result: EpisodeResult; trajectory?: Trajectory }> {
   const spec = getCharacter(settings.character);
-  const problem = checkGenome(characterShape(spec, settings.controller.neurons, settings.controller.reflexes), genome);
+  const problem = checkGenome(controllerShape(spec, settings.controller), genome);
   if (problem) throw new Error(problem);
   const sim = createCharacterSim(await loadMujoco(), spec);
   try {

@@ -16,6 +16,12 @@ export interface Foot {
   name: string;
   /** `touch` sensor on a site that covers the foot's sole. */
   touchSensor: string;
+  /**
+   * The actuators of this foot's leg: with gated reflexes they switch between their stance and
+   * swing reflexes on this foot's contact. An actuator of no leg (a spine) is in stance while
+   * any foot is on the ground.
+   */
+  leg: string[];
 }
 
 export interface CharacterSpec {

@@ -12,9 +12,10 @@ import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, checkSetting,
 
 /**
  * 2 added the episode settings whose schema entry has `since: 2`; 3 those with `since: 3` and
- * the model's fingerprint. Older links still read, a setting they lack taking its default.
+ * the model's fingerprint; 4 those with `since: 4` (the reflex gate). Older links still read,
+ * a setting they lack taking its default.
  */
-export const GENOME_URL_VERSION = 3;
+export const GENOME_URL_VERSION = 4;
 /** Far above any of our genomes (a few hundred genes), far below what would hang a decoder. */
 export const MAX_FRAGMENT_LENGTH = 32_768;
 const MAX_GENES = 4096;

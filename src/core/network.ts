@@ -12,10 +12,15 @@
  * (N > 0, beyond the paper) the outputs also get the inputs directly, the union of the
  * paper's two controllers: out_m = tanh(Σ_i V_mi σ(y_i + θ_i) + Σ_k R_mk in_k + b_m), so a
  * sensor can act on a motor within one step (balance) while the CPG keeps the rhythm.
+ * With `reflexGate` as well, each output has two reflex rows, one for its leg on the ground
+ * (stance) and one in the air (swing or flight), switched by that leg's foot contact
+ * (`Network.stance`): a linear reflex cannot change a velocity's effect on touchdown, as
+ * foot placement in the air and righting the body in stance need (Raibert's hopper).
  *
  * Genes are the parameters in physical units except the time constants, kept as ln τ so that
  * one mutation step size suits every τ. Layout (N > 0): W (N×N, row i = into neuron i), θ (N),
- * ln τ (N), U (N×inputs), V (outputs×N), b (outputs), then R (outputs×inputs) with reflexes.
+ * ln τ (N), U (N×inputs), V (outputs×N), b (outputs), then R (outputs×inputs) with reflexes,
+ * the stance reflexes with the gate, and then the swing reflexes S (outputs×inputs).
  * Layout (N = 0): U (outputs×inputs), b.
  */
 
@@ -30,6 +35,8 @@ export interface NetworkShape {
   neurons: CpgSize;
   /** Direct input → output weights beside the CPG (N > 0 only; N = 0 is reflexes alone). */
   reflexes?: boolean;
+  /** Separate reflex weights in stance and in swing, switched per output by `Network.stance` (with reflexes only). */
+  reflexGate?: boolean;
 }
 
 /** Where each parameter group lives in the genome. */
@@ -42,6 +49,8 @@ export interface GeneLayout {
   outputBiases: GeneRange;
   /** Empty unless `shape.reflexes` (and N > 0). */
   reflexWeights: GeneRange;
+  /** The reflexes of an output whose leg is in the air; empty unless `shape.reflexGate` (and reflexes). */
+  swingReflexWeights: GeneRange;
   size: number;
 }
 export interface GeneRange {
@@ -49,7 +58,7 @@ export interface GeneRange {
   length: number;
 }
 
-export function geneLayout({ inputs, outputs, neurons: n, reflexes = false }: NetworkShape): GeneLayout {
+export function geneLayout({ inputs, outputs, neurons: n, reflexes = false, reflexGate = false }: NetworkShape): GeneLayout {
   let offset = 0;
   const take = (length: number): GeneRange => {
     const range = { offset, length };
@@ -63,7 +72,8 @@ export function geneLayout({ inputs, outputs, neurons: n, reflexes = false }: Ne
   const outputWeights = take(n * outputs);
   const outputBiases = take(outputs);
   const reflexWeights = take(reflexes && n > 0 ? outputs * inputs : 0);
-  return { weights, biases, logTau, inputWeights, outputWeights, outputBiases, reflexWeights, size: offset };
+  const swingReflexWeights = take(reflexGate && reflexWeights.length > 0 ? outputs * inputs : 0);
+  return { weights, biases, logTau, inputWeights, outputWeights, outputBiases, reflexWeights, swingReflexWeights, size: offset };
 }
 
 export function parameterCount(shape: NetworkShape): number {
@@ -100,6 +110,7 @@ export function geneBounds(shape: NetworkShape): { lower: Float32Array; upper: F
   fill(layout.outputWeights, -L.outputWeight.bound, L.outputWeight.bound, L.outputWeight.scale);
   fill(layout.outputBiases, -L.outputBias.bound, L.outputBias.bound, L.outputBias.scale);
   fill(layout.reflexWeights, -L.inputWeight.bound, L.inputWeight.bound, L.inputWeight.scale);
+  fill(layout.swingReflexWeights, -L.inputWeight.bound, L.inputWeight.bound, L.inputWeight.scale);
   return { lower, upper, scales };
 }
 
@@ -115,6 +126,11 @@ export class Network {
   readonly neuronOutputs: Float64Array;
   /** Current outputs in [−1, 1]. */
   readonly outputs: Float64Array;
+  /**
+   * Per output, 1 while its leg's foot is on the ground: which reflex row it uses next step
+   * (with `reflexGate`; otherwise unread). Set by the caller before `step`; starts at 1.
+   */
+  readonly stance: Uint8Array;
   private readonly w: Float64Array;
   private readonly theta: Float64Array;
   private readonly invTau: Float64Array;
@@ -123,13 +139,16 @@ export class Network {
   private readonly b: Float64Array;
   /** Reflex weights (outputs×inputs); empty without reflexes. */
   private readonly r: Float64Array;
+  /** Swing reflex weights (outputs×inputs); empty without the gate. */
+  private readonly sw: Float64Array;
   private readonly y: Float64Array;
   private readonly drive: Float64Array;
 
   constructor(shape: NetworkShape, genome: ArrayLike<number>) {
     const layout = geneLayout(shape);
     if (genome.length !== layout.size) {
-      throw new Error(`genome has ${genome.length} genes; a network with ${shape.inputs} inputs, ${shape.neurons} CPG neurons${layout.reflexWeights.length ? ', reflexes' : ''} and ${shape.outputs} outputs needs ${layout.size}`);
+      const reflexes = layout.swingReflexWeights.length ? ', gated reflexes' : layout.reflexWeights.length ? ', reflexes' : '';
+      throw new Error(`genome has ${genome.length} genes; a network with ${shape.inputs} inputs, ${shape.neurons} CPG neurons${reflexes} and ${shape.outputs} outputs needs ${layout.size}`);
     }
     this.shape = shape;
     // Plain loops: Float64Array.from with a mapping function cost a network 1 µs to build.
@@ -146,10 +165,12 @@ export class Network {
     this.v = slice(layout.outputWeights);
     this.b = slice(layout.outputBiases);
     this.r = slice(layout.reflexWeights);
+    this.sw = slice(layout.swingReflexWeights);
     this.y = new Float64Array(shape.neurons);
     this.drive = new Float64Array(shape.neurons);
     this.neuronOutputs = new Float64Array(shape.neurons);
     this.outputs = new Float64Array(shape.outputs);
+    this.stance = new Uint8Array(shape.outputs);
     this.reset();
   }
 
@@ -161,12 +182,13 @@ export class Network {
     for (let i = 0; i < this.y.length; i++) this.y[i] = 0.1 * (i + 1);
     this.refreshNeuronOutputs();
     this.outputs.fill(0);
+    this.stance.fill(1);
   }
 
   /** Advances the CPG by `dt` seconds under `inputs` and recomputes the outputs. */
   step(inputs: ArrayLike<number>, dt: number): Float64Array {
     const { inputs: nIn, outputs: nOut, neurons: n } = this.shape;
-    const { w, u, v, b, r, y, drive, neuronOutputs: s, outputs } = this;
+    const { w, u, v, b, y, drive, neuronOutputs: s, outputs } = this;
     if (n === 0) {
       for (let m = 0; m < nOut; m++) {
         let a = b[m];
@@ -184,12 +206,10 @@ export class Network {
     }
     for (let i = 0; i < n; i++) y[i] += dt * this.invTau[i] * drive[i];
     this.refreshNeuronOutputs();
-    const reflexes = r.length > 0;
     for (let m = 0; m < nOut; m++) {
       let a = b[m];
       for (let i = 0; i < n; i++) a += v[m * n + i] * s[i];
-      if (reflexes) for (let k = 0; k < nIn; k++) a += r[m * nIn + k] * inputs[k];
-      outputs[m] = tanh(a);
+      outputs[m] = tanh(this.addReflexes(a, m, inputs));
     }
     return outputs;
   }
@@ -200,7 +220,7 @@ export class Network {
    */
   private step3(inputs: ArrayLike<number>, dt: number): Float64Array {
     const { inputs: nIn, outputs: nOut } = this.shape;
-    const { w, u, v, b, r, y, invTau, theta, neuronOutputs: s, outputs } = this;
+    const { w, u, v, b, y, invTau, theta, neuronOutputs: s, outputs } = this;
     const s0 = s[0];
     const s1 = s[1];
     const s2 = s[2];
@@ -224,13 +244,20 @@ export class Network {
     const t0 = s[0];
     const t1 = s[1];
     const t2 = s[2];
-    const reflexes = r.length > 0;
     for (let m = 0; m < nOut; m++) {
-      let a = b[m] + v[3 * m] * t0 + v[3 * m + 1] * t1 + v[3 * m + 2] * t2;
-      if (reflexes) for (let k = 0; k < nIn; k++) a += r[m * nIn + k] * inputs[k];
-      outputs[m] = tanh(a);
+      const a = b[m] + v[3 * m] * t0 + v[3 * m + 1] * t1 + v[3 * m + 2] * t2;
+      outputs[m] = tanh(this.addReflexes(a, m, inputs));
     }
     return outputs;
+  }
+
+  /** `a` plus output m's reflexes (none without them): its stance row, or its swing row while its leg is in the air. */
+  private addReflexes(a: number, m: number, inputs: ArrayLike<number>): number {
+    const nIn = this.shape.inputs;
+    const r = this.sw.length > 0 && this.stance[m] === 0 ? this.sw : this.r;
+    if (r.length === 0) return a;
+    for (let k = 0; k < nIn; k++) a += r[m * nIn + k] * inputs[k];
+    return a;
   }
 
   private refreshNeuronOutputs(): void {

@@ -10,7 +10,7 @@ import { centerCrossingGenome } from '../core/init.ts';
 import { geneBounds, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
-import { characterShape } from '../sim/sensors.ts';
+import { controllerShape } from '../sim/sensors.ts';
 import type { Conditions, Evaluation, Evaluator } from './types.ts';
 
 export interface GenerationRecord {
@@ -170,7 +170,7 @@ export class EvolutionRun {
     private readonly evaluator: Evaluator,
   ) {
     if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
-    this.shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
+    this.shape = controllerShape(spec, settings.controller);
     this.config = esConfigFor(settings, spec, this.shape);
   }
 

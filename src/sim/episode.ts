@@ -13,7 +13,7 @@ import { Network, measureOscillation, type NetworkShape } from '../core/network.
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
 import { gaitPushes, perturbedStart } from './perturb.ts';
-import { characterShape, floorContact, GRAVITY, mapSensors, readInputs, writeControls, type SensorMap } from './sensors.ts';
+import { controllerShape, floorContact, GRAVITY, mapSensors, readInputs, writeControls, writeStance, type SensorMap } from './sensors.ts';
 import type { Sim } from './sim.ts';
 
 const TRIAL_SEED = 0x7e57;
@@ -92,7 +92,7 @@ export class EpisodeRunner {
     readonly settings: Settings,
   ) {
     this.map = mapSensors(sim, spec, settings.controller.tiltGain);
-    this.shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
+    this.shape = controllerShape(spec, settings.controller);
     this.episodeSteps = Math.round(settings.episode.seconds / sim.timestep);
     this.trialStarts = this.trialStartsOf(0);
     this.series = { index: 0, starts: this.trialStarts };
@@ -191,6 +191,8 @@ export class Episode {
   /** Direction (−1, 0, 1) of each actuator target's latest change, and the reversals so far. */
   private readonly ctrlDirection: Int8Array;
   private ctrlReversals = 0;
+  /** The network's reflexes switch on foot contact: its stance flags are set before each step. */
+  private readonly gated: boolean;
   private readonly pushes: readonly GaitPush[];
   /** Index into `pushes` of the next push, and its step (−1: none left). */
   private nextPush = 0;
@@ -205,6 +207,7 @@ export class Episode {
     this.inputs = new Float64Array(map.inputs);
     this.footForces = new Float64Array(map.touchAdr.length);
     this.ctrlDirection = new Int8Array(map.outputs);
+    this.gated = shape.reflexGate === true;
     this.maxSteps = runner.episodeSteps;
     this.pushes = checkedPushes(map, perturbation?.gaitPushes);
     this.nextPushStep = this.pushes.length > 0 ? this.pushes[0].step : -1;
@@ -246,6 +249,7 @@ export class Episode {
     const dt = sim.timestep;
     const step = this.stepsTaken;
 
+    if (this.gated) writeStance(map, footForces, this.runner.settings.fitness.contactThreshold, this.network.stance);
     this.ctrlReversals += writeControls(map, this.network.step(inputs, dt), ctrl, this.ctrlDirection);
     if (step === this.nextPushStep) this.push(qvel);
     sim.step();

@@ -5,6 +5,7 @@
  */
 import type { CharacterSpec } from '../core/character.ts';
 import type { CpgSize, NetworkShape } from '../core/network.ts';
+import type { ControllerSettings } from '../core/settings.ts';
 import type { Sim } from './sim.ts';
 
 /** Standard gravity (m/s²), as in every model's <option gravity>. */
@@ -29,6 +30,8 @@ export interface SensorMap {
   actuatedDof: Int32Array;
   /** qpos address of the joint each actuator drives. */
   actuatedQpos: Int32Array;
+  /** The foot (index into touchAdr) of each actuator's leg, −1 for an actuator of no leg. */
+  actuatorFoot: Int32Array;
   /** qvel address of the root free joint's linear velocity (world frame), or -1 without one. */
   rootDof: number;
   ctrlLo: Float64Array;
@@ -99,6 +102,7 @@ export function mapSensors(sim: Sim, spec: CharacterSpec, tiltGain = 1): SensorM
     floorContactAdr: Int32Array.from(spec.floorContactSensors, adrOf),
     actuatedDof,
     actuatedQpos,
+    actuatorFoot: actuatorFeet(spec),
     rootDof,
     ctrlLo,
     ctrlHi,
@@ -120,9 +124,45 @@ export function inputNames(spec: CharacterSpec): string[] {
   ];
 }
 
-/** The controller's shape for a character, a CPG size and whether it has reflexes beside the CPG. */
-export function characterShape(spec: CharacterSpec, neurons: CpgSize, reflexes = false): NetworkShape {
-  return { inputs: inputNames(spec).length, outputs: spec.actuators.length, neurons, ...(reflexes && neurons > 0 ? { reflexes: true } : {}) };
+/** The foot of each actuator's leg (−1: none); throws when a leg names an unknown actuator or one twice. */
+export function actuatorFeet(spec: CharacterSpec): Int32Array {
+  const feet = new Int32Array(spec.actuators.length).fill(-1);
+  spec.feet.forEach((foot, f) => {
+    for (const name of foot.leg) {
+      const k = spec.actuators.indexOf(name);
+      if (k < 0) throw new Error(`${spec.id}: the leg of '${foot.name}' names no actuator '${name}'`);
+      if (feet[k] >= 0) throw new Error(`${spec.id}: actuator '${name}' is in two legs`);
+      feet[k] = f;
+    }
+  });
+  return feet;
+}
+
+/**
+ * The controller's shape for a character, a CPG size, whether it has reflexes beside the CPG
+ * and whether they are gated by foot contact (both only with a CPG).
+ */
+export function characterShape(spec: CharacterSpec, neurons: CpgSize, reflexes = false, reflexGate = false): NetworkShape {
+  const direct = reflexes && neurons > 0;
+  return { inputs: inputNames(spec).length, outputs: spec.actuators.length, neurons, ...(direct ? { reflexes: true } : {}), ...(direct && reflexGate ? { reflexGate: true } : {}) };
+}
+
+/** `characterShape` from a run's controller settings. */
+export function controllerShape(spec: CharacterSpec, { neurons, reflexes, reflexGate }: ControllerSettings): NetworkShape {
+  return characterShape(spec, neurons, reflexes, reflexGate);
+}
+
+/**
+ * Sets each output's stance flag (1: its leg's foot bears more than `threshold` of the body
+ * weight; an actuator of no leg: any foot does), for gated reflexes.
+ */
+export function writeStance(map: SensorMap, footForces: Float64Array, threshold: number, stance: Uint8Array): void {
+  let any = 0;
+  for (let f = 0; f < footForces.length; f++) if (footForces[f] > threshold) any = 1;
+  for (let k = 0; k < map.outputs; k++) {
+    const f = map.actuatorFoot[k];
+    stance[k] = f < 0 ? any : footForces[f] > threshold ? 1 : 0;
+  }
 }
 
 /** Fills `inputs` and `footForces` (fractions of body weight) from the current state. */

@@ -13,7 +13,7 @@ import { score } from '../core/fitness.ts';
 import { checkGenome } from '../core/genome-url.ts';
 import { DEFAULT_SETTINGS, type Result } from '../core/settings.ts';
 import { WebWorkerPool, defaultWorkerCount } from '../evaluate/web-pool.ts';
-import { characterShape } from '../sim/sensors.ts';
+import { controllerShape } from '../sim/sensors.ts';
 import { FitnessChart } from './chart.ts';
 import { Autosave } from './autosave.ts';
 import { Controls } from './controls.ts';
@@ -260,7 +260,7 @@ async function main(): Promise<void> {
   buttons.evolveHere.addEventListener('click', () => {
     const { shared, settings } = store.get();
     if (!shared) return;
-    const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons, settings.controller.reflexes), shared.genome);
+    const problem = checkGenome(controllerShape(getCharacter(settings.character), settings.controller), shared.genome);
     if (problem) store.set({ error: `Cannot evolve from the link's genome with these settings: ${problem}` });
     else session.evolveFrom(shared.genome);
   });

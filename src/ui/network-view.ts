@@ -31,6 +31,8 @@ export interface NetworkFrame {
   inputs: ArrayLike<number>;
   neuronOutputs: ArrayLike<number>;
   outputs: ArrayLike<number>;
+  /** Per output, 1 while its leg is on the ground (with gated reflexes: which reflex row acts). */
+  stance?: ArrayLike<number>;
   /** The live fitness terms; read only when the view draws. */
   terms: () => FitnessTerms;
 }
@@ -48,6 +50,7 @@ export function replayFrame(replay: Replay): NetworkFrame | undefined {
     inputs: episode.inputs,
     neuronOutputs: network.neuronOutputs,
     outputs: network.outputs,
+    stance: network.stance,
     terms: () => (episode.done ? episode.result().terms : episode.liveTerms()),
   };
 }
@@ -222,8 +225,13 @@ function drawDiagram(ctx: CanvasRenderingContext2D, f: NetworkFrame, x0: number,
     for (let i = 0; i < n; i++) for (let k = 0; k < nIn; k++) edge(inputsAt[k], neuronsAt[i], g[layout.inputWeights.offset + i * nIn + k], GENE_LIMITS.inputWeight.bound);
     for (let m = 0; m < nOut; m++) for (let i = 0; i < n; i++) edge(neuronsAt[i], outputsAt[m], g[layout.outputWeights.offset + m * n + i], GENE_LIMITS.outputWeight.bound);
     // Reflexes beside the CPG: straight input → output lines, under the CPG's.
+    // With the gate, the row each output uses now (its stance or its swing reflexes).
     const r = layout.reflexWeights;
-    if (r.length) for (let m = 0; m < nOut; m++) for (let k = 0; k < nIn; k++) edge(inputsAt[k], outputsAt[m], g[r.offset + m * nIn + k], GENE_LIMITS.inputWeight.bound);
+    const sw = layout.swingReflexWeights;
+    for (let m = 0; r.length && m < nOut; m++) {
+      const row = sw.length && f.stance?.[m] === 0 ? sw : r;
+      for (let k = 0; k < nIn; k++) edge(inputsAt[k], outputsAt[m], g[row.offset + m * nIn + k], GENE_LIMITS.inputWeight.bound);
+    }
     // Recurrent weights W[i][j] (j → i): arcs bulging to the right of the neuron column; self-weights as loops.
     for (let i = 0; i < n; i++) {
       for (let j = 0; j < n; j++) {

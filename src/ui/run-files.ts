@@ -12,7 +12,7 @@ import { checkGenome, encodeGenomeFragment } from '../core/genome-url.ts';
 import type { Result, Settings } from '../core/settings.ts';
 import { esConfigFor, type Best, type GenerationRecord, type SavedRun } from '../evaluate/evolution.ts';
 import { RUN_FILE_FORMAT, RUN_FILE_VERSION, parseRunFile, savedRun, stringifyRunFile, type RunFile } from '../evaluate/run-file.ts';
-import { characterShape } from '../sim/sensors.ts';
+import { controllerShape } from '../sim/sensors.ts';
 import type { EntrySummary } from './saved-runs.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
 
@@ -35,7 +35,7 @@ export function readRunFile(text: string): Result<LoadedRun> {
   const file = parsed.value;
   const settings = file.settings;
   const spec = getCharacter(settings.character);
-  const shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
+  const shape = controllerShape(spec, settings.controller);
   const problem = checkGenome(shape, file.best.genome);
   if (problem) return { ok: false, error: `its best genome does not fit the ${settings.character}: ${problem}` };
   const best: Best = { genome: Float32Array.from(file.best.genome), fitness: file.best.fitness, terms: file.best.terms };

@@ -10,10 +10,10 @@ import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
 import { conditionsAt, EvolutionRun, esConfigFor, evaluationSettingsAt, type Best } from '../evaluate/evolution.ts';
 import type { Evaluator } from '../evaluate/types.ts';
-import { characterShape } from '../sim/sensors.ts';
+import { controllerShape } from '../sim/sensors.ts';
 
 export async function runAround(center: Float32Array, settings: Settings, spec: CharacterSpec, evaluator: Evaluator): Promise<EvolutionRun> {
-  const shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
+  const shape = controllerShape(spec, settings.controller);
   const config = esConfigFor(settings, spec, shape);
   const { lower, upper, scales } = geneBounds(shape);
   const spread = Float64Array.from(scales, (s) => s * config.initialStepSize);

@@ -6,7 +6,7 @@
 import { characterIds, getCharacter, modelChangeOf, modelFingerprintOf } from '../characters/registry.ts';
 import { checkGenome, decodeGenomeFragment, encodeGenomeFragment, type SharedGenome } from '../core/genome-url.ts';
 import type { Result, Settings } from '../core/settings.ts';
-import { characterShape } from '../sim/sensors.ts';
+import { controllerShape } from '../sim/sensors.ts';
 
 /** The page's address (without query or fragment) with the genome's fragment. */
 export function shareLink(pageUrl: string, settings: Settings, genome: Float32Array): string {
@@ -21,7 +21,7 @@ export function readLink(hash: string): Result<SharedGenome> {
   const decoded = decodeGenomeFragment(hash, characterIds);
   if (!decoded.ok) return decoded;
   const { settings, genome } = decoded.value;
-  const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons, settings.controller.reflexes), genome);
+  const problem = checkGenome(controllerShape(getCharacter(settings.character), settings.controller), genome);
   return problem ? { ok: false, error: `the genome link does not fit its character: ${problem}` } : decoded;
 }
 

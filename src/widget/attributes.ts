@@ -7,7 +7,7 @@ import { characterIds, getCharacter, isCharacterId } from '../characters/registr
 import type { CharacterId } from '../characters/types.ts';
 import { checkGenome, decodeGenomeFragment, type SharedGenome } from '../core/genome-url.ts';
 import type { Result } from '../core/settings.ts';
-import { characterShape } from '../sim/sensors.ts';
+import { controllerShape } from '../sim/sensors.ts';
 
 export const CONTROLS = ['none', 'minimal', 'full'] as const;
 export type ControlsMode = (typeof CONTROLS)[number];
@@ -65,7 +65,7 @@ export function readPlayerAttributes(get: (name: string) => string | null): Resu
     const decoded = decodeGenomeFragment(hash, characterIds);
     if (!decoded.ok) return { ok: false, error: `genome: ${decoded.error}` };
     const { settings, genome } = decoded.value;
-    const problem = checkGenome(characterShape(getCharacter(settings.character), settings.controller.neurons, settings.controller.reflexes), genome);
+    const problem = checkGenome(controllerShape(getCharacter(settings.character), settings.controller), genome);
     if (problem) return { ok: false, error: `genome: it does not fit its character: ${problem}` };
     if (character && character !== settings.character) {
       return { ok: false, error: `the genome is for the ${settings.character}, but character says ${character}` };

@@ -11,6 +11,7 @@ import { modelFingerprint, modelMismatch } from '../../src/core/model-fingerprin
 import type { Sim } from '../../src/sim/sim.ts';
 import { ModelError, loadMujoco, type Mujoco } from '../../wasm/mujoco.ts';
 import { createRng } from '../../src/core/random.ts';
+import { actuatorFeet } from '../../src/sim/sensors.ts';
 
 /** Plausible limit on any body's linear speed (m/s): falls from these heights reach ~5. */
 const MAX_BODY_SPEED = 20;
@@ -246,7 +247,13 @@ describe.each(characterIds.map((id) => [id, characters[id]] as const))('%s', (_i
       expect(dim(s)).toBe(1);
       expect(sim.nameOf('site', objid(s))).toBe(`${foot.name}_sole`);
       expect(siteBody[objid(s)]).toBe(b);
+      // Its leg (the gated reflexes' switch): exactly the actuated joints on the chain from the root to the foot.
+      const chain = new Set<number>();
+      for (let body = b; body > 0; body = (m.body_parentid as Int32Array)[body]) chain.add(body);
+      const onChain = spec.actuators.filter((_, a) => chain.has((m.jnt_bodyid as Int32Array)[trnid[2 * a]]));
+      expect(foot.leg, foot.name).toEqual(onChain.filter((name) => name !== 'spine'));
     }
+    expect(Array.from(actuatorFeet(spec)).filter((f) => f < 0).length).toBe(spec.actuators.includes('spine') ? 1 : 0);
 
     // One floor-contact sensor per body that is not a foot, against the floor geom.
     const covered = new Set<number>();

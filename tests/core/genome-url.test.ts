@@ -56,6 +56,21 @@ describe('genome URL', () => {
     expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
   });
 
+  it('carries the reflex gate (format 4), and still reads a link of format 3', () => {
+    const gated = { ...cloneSettings(settings), controller: { ...settings.controller, reflexes: true, reflexGate: true } };
+    const r = decodeGenomeFragment(encodeGenomeFragment(gated, genome, MODEL), known);
+    if (!r.ok) throw new Error(r.error);
+    expect(r.value.settings.controller.reflexGate).toBe(true);
+    // Written by the format-3 encoder (before the gate): biped with reflexes, tilt gain 5, η 0.037, model 00c0ffee, genes 0.5, −1.25, 3.
+    const v3 = 'genome=AwViaXBlZO7_wAACAQEAAAAAAAAUQAAAAAAAACRAAAAAAAAA4D8AAAAAAAAA4D8zMzMzMzPTP4ts5_up8aI_AAAAAAAANEAAAAAAAAAAQACamZmZmZm5P5qZmZmZmak_AAAAAAAA4D8DAAAAAD8AAKC_AABAQH7uns8';
+    const old = decodeGenomeFragment(v3, known);
+    if (!old.ok) throw new Error(old.error);
+    expect(old.value.model).toBe('00c0ffee');
+    expect(old.value.settings.controller).toMatchObject({ reflexes: true, reflexGate: false, tiltGain: 5 });
+    expect(old.value.settings.fitness.eta).toBe(0.037);
+    expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
+  });
+
   it('carries the fingerprint of the model (format 3), and refuses to write a malformed one', () => {
     const r = decodeGenomeFragment(encodeGenomeFragment(settings, genome, '00c0ffee'), known);
     expect(r.ok && r.value.model).toBe('00c0ffee');
@@ -74,7 +89,7 @@ describe('genome URL', () => {
       ['genome=' + body.slice(0, body.length - 7), /truncated|checksum/],
       ['genome=' + body.slice(0, 3), /truncated/],
       ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
-      ['genome=' + 'BA' + body.slice(2), /format version 4/],
+      ['genome=' + 'BQ' + body.slice(2), /format version 5/],
       ['genome=<script>alert(1)</script>', /characters that base64url does not use/],
       ['x'.repeat(MAX_FRAGMENT_LENGTH + 1), /too long/],
     ];

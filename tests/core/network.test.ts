@@ -68,15 +68,56 @@ describe('Network.step', () => {
     expect(parameterCount({ inputs: 3, outputs: 2, neurons: 0, reflexes: true })).toBe(parameterCount({ inputs: 3, outputs: 2, neurons: 0 }));
   });
 
+  it('with the reflex gate: a second reflex matrix acts on the outputs whose leg is in the air, the first on those in stance', () => {
+    const reflexes: NetworkShape = { inputs: 3, outputs: 2, neurons: 3, reflexes: true };
+    const gated: NetworkShape = { ...reflexes, reflexGate: true };
+    const layout = geneLayout(gated);
+    expect(layout.reflexWeights).toEqual(geneLayout(reflexes).reflexWeights);
+    expect(layout.swingReflexWeights).toEqual({ offset: parameterCount(reflexes), length: 6 });
+    expect(layout.size).toBe(parameterCount(reflexes) + 6);
+    // The gate needs reflexes, and they a CPG: without them it adds no genes.
+    expect(parameterCount({ inputs: 3, outputs: 2, neurons: 3, reflexGate: true })).toBe(parameterCount({ inputs: 3, outputs: 2, neurons: 3 }));
+    expect(parameterCount({ inputs: 3, outputs: 2, neurons: 0, reflexes: true, reflexGate: true })).toBe(parameterCount({ inputs: 3, outputs: 2, neurons: 0 }));
+    const { lower, upper } = geneBounds(gated);
+    expect(lower[layout.swingReflexWeights.offset]).toBe(-8);
+    expect(upper[layout.size - 1]).toBe(8);
+
+    const base = centerCrossingGenome(reflexes, createRng(4), { targetPeriod: 0.8 });
+    base[layout.reflexWeights.offset + 2] = 1.5; // R[0][2]
+    const genes = new Float32Array(layout.size);
+    genes.set(base);
+    genes[layout.swingReflexWeights.offset + 3 + 1] = -3; // S[1][1]
+    const inputs = [0.3, -0.7, 1.1];
+    // In stance (the start) the gated network is the ungated one, bit for bit.
+    const plain = new Network(reflexes, base);
+    const net = new Network(gated, genes);
+    expect(Array.from(net.stance)).toEqual([1, 1]);
+    for (let t = 0; t < 20; t++) expect(Array.from(net.step(inputs, 0.01))).toEqual(Array.from(plain.step(inputs, 0.01)));
+    // Output 1's leg lifts: its stance reflexes (none) give way to S[1][1]; output 0 is unchanged.
+    const lifted = new Network(gated, genes);
+    const unchanged = new Network(reflexes, base);
+    for (let t = 0; t < 20; t++) {
+      unchanged.step(inputs, 0.01);
+      lifted.step(inputs, 0.01);
+    }
+    lifted.stance[1] = 0;
+    const out = lifted.step(inputs, 0.01);
+    const ref = unchanged.step(inputs, 0.01);
+    expect(out[0]).toBe(ref[0]);
+    expect(out[1]).toBeCloseTo(Math.tanh(Math.atanh(ref[1]) - 3 * -0.7), 12);
+    lifted.reset();
+    expect(Array.from(lifted.stance)).toEqual([1, 1]);
+  });
+
   it('equals the equations, step by step in their order, bit for bit, for every size (3 has its own kernel)', () => {
     /** The CTRNN of network.ts's header as plain loops: the reference the kernels must match. */
-    function referenceRun(shape: NetworkShape, genome: ArrayLike<number>, inputs: number[][], dt: number): number[][] {
+    function referenceRun(shape: NetworkShape, genome: ArrayLike<number>, inputs: number[][], stances: number[][], dt: number): number[][] {
       const { inputs: nIn, outputs: nOut, neurons: n } = shape;
       const L = geneLayout(shape);
       const g = (r: { offset: number }, i: number) => genome[r.offset + i];
       const y = Array.from({ length: n }, (_, i) => 0.1 * (i + 1));
       let s = y.map((yi, i) => dm.sigmoid(yi + g(L.biases, i)));
-      return inputs.map((x) => {
+      return inputs.map((x, t) => {
         const drive = y.map((yi, i) => {
           let a = -yi;
           for (let j = 0; j < n; j++) a += g(L.weights, i * n + j) * s[j];
@@ -88,22 +129,27 @@ describe('Network.step', () => {
         return Array.from({ length: nOut }, (_, m) => {
           let a = g(L.outputBiases, m);
           for (let i = 0; i < n; i++) a += g(L.outputWeights, m * n + i) * s[i];
-          for (let k = 0; k < L.reflexWeights.length / nOut; k++) a += g(L.reflexWeights, m * nIn + k) * x[k];
+          const reflexes = L.swingReflexWeights.length > 0 && stances[t][m] === 0 ? L.swingReflexWeights : L.reflexWeights;
+          for (let k = 0; k < reflexes.length / nOut; k++) a += g(reflexes, m * nIn + k) * x[k];
           return dm.tanh(a);
         });
       });
     }
     fc.assert(
-      fc.property(fc.constantFrom(2, 3, 4), fc.boolean(), fc.integer({ min: 1, max: 12 }), fc.integer({ min: 0, max: 2 ** 31 - 1 }), (neurons, reflexes, nIn, seed) => {
-        const shape: NetworkShape = { inputs: nIn, outputs: 1 + (seed % 8), neurons: neurons as 2 | 3 | 4, reflexes };
+      fc.property(fc.constantFrom(2, 3, 4), fc.boolean(), fc.boolean(), fc.integer({ min: 1, max: 12 }), fc.integer({ min: 0, max: 2 ** 31 - 1 }), (neurons, reflexes, reflexGate, nIn, seed) => {
+        const shape: NetworkShape = { inputs: nIn, outputs: 1 + (seed % 8), neurons: neurons as 2 | 3 | 4, reflexes, reflexGate };
         const rng = createRng(seed);
         const { lower, upper } = geneBounds(shape);
         // Center-crossing CPGs oscillate unsaturated, where a change of rounding shows at once.
         const genome = seed % 3 > 0 ? centerCrossingGenome(shape, rng, { targetPeriod: 0.5 }) : randomPopulation(1, parameterCount(shape), lower, upper, rng)[0];
         const inputs = Array.from({ length: 20 }, () => Array.from({ length: nIn }, () => rng.uniform(-2, 2)));
+        const stances = inputs.map(() => Array.from({ length: shape.outputs }, () => (rng.next() < 0.5 ? 1 : 0)));
         const net = new Network(shape, genome);
-        const got = inputs.map((x) => Array.from(net.step(x, 0.01)));
-        expect(got).toEqual(referenceRun(shape, genome, inputs, 0.01));
+        const got = inputs.map((x, t) => {
+          net.stance.set(stances[t]);
+          return Array.from(net.step(x, 0.01));
+        });
+        expect(got).toEqual(referenceRun(shape, genome, inputs, stances, 0.01));
       }),
       { numRuns: 80 },
     );

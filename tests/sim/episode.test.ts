@@ -88,6 +88,40 @@ describe('EpisodeRunner', () => {
     expect((await runner(tilted)).map.tiltGain).toBe(3);
   });
 
+  it('with the reflex gate, switches each leg between its stance and swing reflexes on its own foot contact', async () => {
+    const settings = testSettings('biped', { seconds: 3 });
+    settings.controller.reflexes = true;
+    const plain = await runner(settings);
+    const gatedSettings = testSettings('biped', { seconds: 3 });
+    gatedSettings.controller.reflexes = true;
+    gatedSettings.controller.reflexGate = true;
+    const gated = await runner(gatedSettings);
+    const layout = geneLayout(gated.shape);
+    const genome = new Float32Array(layout.size);
+    genome.set(oscillating(settings));
+    const rng = createRng(5);
+    for (let k = 0; k < layout.reflexWeights.length; k++) genome[layout.reflexWeights.offset + k] = rng.uniform(-2, 2);
+    const reflexGenes = genome.subarray(0, layout.swingReflexWeights.offset);
+    // Swing rows equal to the stance rows: the gate changes nothing, bit for bit.
+    genome.copyWithin(layout.swingReflexWeights.offset, layout.reflexWeights.offset, layout.swingReflexWeights.offset);
+    expect(gated.run(genome).terms).toEqual(plain.run(reflexGenes).terms);
+    // Other swing rows: each step's flags are the contact of the actuator's own foot before it.
+    for (let k = 0; k < layout.swingReflexWeights.length; k++) genome[layout.swingReflexWeights.offset + k] = rng.uniform(-4, 4);
+    const footInput = gated.map.jointAdr.length;
+    const threshold = gatedSettings.fitness.contactThreshold;
+    let before: number[] | undefined; // the first step's: the forces at the start, not observed
+    const seen = new Set<string>();
+    gated.run(genome, (_sim, network, inputs) => {
+      if (before) {
+        expect(Array.from(network.stance)).toEqual([before[0], before[0], before[0], before[1], before[1], before[1]]);
+        seen.add(before.join(''));
+      }
+      before = [inputs[footInput] > threshold ? 1 : 0, inputs[footInput + 1] > threshold ? 1 : 0];
+    });
+    expect(seen.size, `contact states seen: ${[...seen]}`).toBeGreaterThan(1);
+    expect(gated.run(genome).terms).not.toEqual(plain.run(reflexGenes).terms);
+  });
+
   it('skips the physics for a genome whose CPG is silent, when eligibility is on', async () => {
     const silent = new Float32Array(geneLayout(characterShape(biped, 3)).size);
     const r = await runner();
