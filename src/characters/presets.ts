@@ -21,15 +21,19 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // (foot placement from the head's velocity within a step), then from generation 50 two
   // disturbed trials per evaluation, their starts drawn afresh every 5 generations, made them
   // robust in 3 of 5 seeds by generation 350 before the vibration guard, in 4 of 5 when those
-  // runs went on to 550 under it; fresh runs of this preset today, in 2 of 5, in under 6½
-  // minutes (EXPERIMENTS.md, "Robust hopping"). μ 50 pays for the trials; seed 4 finds no hop
-  // before they begin.
+  // runs went on to 550 under it; fresh runs of that recipe in 2 of 5, mean robustness 48 %
+  // (EXPERIMENTS.md, "Robust hopping"). μ 50 pays for the trials. With the reflexes gated by
+  // foot contact (stance and flight rows), the initial CPGs at the hop's period (0.5 s, not
+  // 0.8) and 1000 generations, 3 of 5 seeds met every criterion within 8–9½ minutes, mean
+  // robustness 71 %, the hoppers' 83–93 %; seed 5 finds no hop (EXPERIMENTS.md, "Session 11").
   monoped: {
     'step-size': 0.2,
     'min-step-size': 0.2,
-    generations: 550,
+    generations: 1000,
     'stall-window': 60,
     reflexes: true,
+    'reflex-gate': true,
+    'cpg-period': 0.5,
     population: 50,
     trials: 3,
     'trials-from': 50,
