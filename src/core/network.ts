@@ -206,10 +206,11 @@ export class Network {
     }
     for (let i = 0; i < n; i++) y[i] += dt * this.invTau[i] * drive[i];
     this.refreshNeuronOutputs();
+    const reflexes = this.r.length > 0;
     for (let m = 0; m < nOut; m++) {
       let a = b[m];
       for (let i = 0; i < n; i++) a += v[m * n + i] * s[i];
-      outputs[m] = tanh(this.addReflexes(a, m, inputs));
+      outputs[m] = tanh(reflexes ? this.addReflexes(a, m, inputs) : a);
     }
     return outputs;
   }
@@ -244,18 +245,19 @@ export class Network {
     const t0 = s[0];
     const t1 = s[1];
     const t2 = s[2];
+    // Tested once, not per output: the controller without reflexes pays nothing for them.
+    const reflexes = this.r.length > 0;
     for (let m = 0; m < nOut; m++) {
       const a = b[m] + v[3 * m] * t0 + v[3 * m + 1] * t1 + v[3 * m + 2] * t2;
-      outputs[m] = tanh(this.addReflexes(a, m, inputs));
+      outputs[m] = tanh(reflexes ? this.addReflexes(a, m, inputs) : a);
     }
     return outputs;
   }
 
-  /** `a` plus output m's reflexes (none without them): its stance row, or its swing row while its leg is in the air. */
+  /** `a` plus output m's reflexes (the network has them): its stance row, or its swing row while its leg is in the air. */
   private addReflexes(a: number, m: number, inputs: ArrayLike<number>): number {
     const nIn = this.shape.inputs;
     const r = this.sw.length > 0 && this.stance[m] === 0 ? this.sw : this.r;
-    if (r.length === 0) return a;
     for (let k = 0; k < nIn; k++) a += r[m * nIn + k] * inputs[k];
     return a;
   }
