@@ -11,7 +11,7 @@ import { centerCrossingGenome } from '../src/core/init.ts';
 import { createRng } from '../src/core/random.ts';
 import { cloneSettings, DEFAULT_SETTINGS, type Settings } from '../src/core/settings.ts';
 import { EpisodeRunner } from '../src/sim/episode.ts';
-import { characterShape } from '../src/sim/sensors.ts';
+import { controllerShape } from '../src/sim/sensors.ts';
 import type { Sim } from '../src/sim/sim.ts';
 import { heapBytes } from '../wasm/mujoco.ts';
 import { summarise, type Summary } from './stats.ts';
@@ -95,7 +95,7 @@ export function makeWorkload(sim: Sim, spec: CharacterSpec, opts: { seconds: num
       ctrl[i * nu + k] = lo + (hi - lo) * (0.5 + 0.45 * u);
     }
   }
-  const shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
+  const shape = controllerShape(spec, settings.controller);
   const grng = createRng(opts.seed ?? 1).fork(`bench-genomes-${spec.id}`);
   const genomes = Array.from({ length: opts.genomes }, () => Array.from(centerCrossingGenome(shape, grng, { targetPeriod: settings.controller.cpgPeriod })));
   return { character: spec.id, settings, steps, nu, ctrl, genomes };

@@ -10,7 +10,7 @@ import { cloneSettings, DEFAULT_SETTINGS, type Settings } from '../src/core/sett
 import { centerCrossingGenome } from '../src/core/init.ts';
 import { createRng } from '../src/core/random.ts';
 import { EvolutionRun } from '../src/evaluate/evolution.ts';
-import { characterShape } from '../src/sim/sensors.ts';
+import { controllerShape } from '../src/sim/sensors.ts';
 import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { summarise, type Summary } from './stats.ts';
 
@@ -58,7 +58,7 @@ export async function measureWorkers(
   warmupEpisodes: number,
   onProgress?: (line: string) => void,
 ): Promise<WorkerRow[]> {
-  const shape = characterShape(spec, settings.controller.neurons, settings.controller.reflexes);
+  const shape = controllerShape(spec, settings.controller);
   const rng = createRng(settings.seed).fork('bench-warmup');
   const warmGenomes = Array.from({ length: 8 }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod }));
   const warmSettings = cloneSettings(settings);
