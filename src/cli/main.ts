@@ -80,7 +80,8 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   process.once('SIGINT', () => abort.abort());
   try {
     const spec = getCharacter(settings.character);
-    const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator);
+    // Competing starts report their generations but write no file: there is no run yet to resume.
+    const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator, { signal: abort.signal, onGeneration: (p) => progress.update(p) });
     // The file is rewritten after every generation (atomically), so an interrupted run resumes.
     const save = (stopReasons: RunStopReason[]) => {
       writeFileSync(`${out}.tmp`, stringifyRunFile(toRunFile(run.result(stopReasons), evaluator.workers)));

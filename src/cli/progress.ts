@@ -24,7 +24,7 @@ export function progressReporter(total: number, enabled: boolean) {
         started = true;
       } else {
         const eta = p.generation > 0 ? ((total - p.generation) * p.wallSeconds) / p.generation : NaN;
-        process.stderr.write(`gen ${p.generation}/${total} best ${fields.best} mean ${fields.mean} σ ${fields.sigma} ${fields.rate} eval/s ETA ${Number.isFinite(eta) ? eta.toFixed(0) + ' s' : '—'}${p.failed ? ` (${p.failed} failed)` : ''}\n`);
+        process.stderr.write(`${p.start === undefined ? '' : `start ${p.start + 1} · `}gen ${p.generation}/${total} best ${fields.best} mean ${fields.mean} σ ${fields.sigma} ${fields.rate} eval/s ETA ${Number.isFinite(eta) ? eta.toFixed(0) + ' s' : '—'}${p.failed ? ` (${p.failed} failed)` : ''}\n`);
       }
     },
     stop() {

@@ -93,6 +93,15 @@ export interface EvolutionSettings {
    * (0 = off: the run ends with the leader of its last series).
    */
   validationTrials: number;
+  /**
+   * Independent starts: this many initial populations, each from its own random streams, each
+   * evolved for `startsGenerations`; the one whose leader then scores best goes on, the others
+   * are dropped (1 = a single start, the paper's). A multi-start against an unlucky
+   * initialisation that never finds the gait.
+   */
+  starts: number;
+  /** The generations each start is evolved for before the best one is kept. */
+  startsGenerations: number;
   /** A helping hand: an upward force on the head, this fraction of the body weight at generation 0 … */
   assist: number;
   /** … fading linearly to none at this generation. */
@@ -133,6 +142,8 @@ export const DEFAULT_SETTINGS: Settings = {
     trialScore: 'mean',
     trialPushes: 0,
     validationTrials: 0,
+    starts: 1,
+    startsGenerations: 50,
     assist: 0,
     assistGenerations: 20,
   },
@@ -214,6 +225,8 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'trial-scale': { kind: 'number', section: 'evolution', key: 'trialScale', min: 0.25, max: 4, since: 2, help: "the disturbed trials' joint offsets and push as a multiple of the assessment's (1 = the same)" },
   'trial-score': { kind: 'choice', section: 'evolution', key: 'trialScore', choices: TRIAL_SCORES, since: 2, help: "an evaluation's fitness from its trials: 'mean' of their scores, or the 'worst'" },
   'trial-pushes': { kind: 'number', section: 'evolution', key: 'trialPushes', min: 0, max: 10, integer: true, since: 3, help: "pushes at random moments during each disturbed training trial, each the size of the start's push (0 = none)" },
+  starts: { kind: 'number', section: 'evolution', key: 'starts', min: 1, max: 20, integer: true, since: 5, help: 'independent initial populations, each evolved for starts-generations; the best goes on (1 = one start)' },
+  'starts-generations': { kind: 'number', section: 'evolution', key: 'startsGenerations', min: 1, max: 100000, integer: true, since: 5, help: 'generations each start is evolved for before the best one is kept' },
   validation: { kind: 'number', section: 'evolution', key: 'validationTrials', min: 0, max: 100, integer: true, since: 2, help: 'at the end, the leader of every series scored on this many held-out disturbed starts, the best kept (0 = off)' },
 };
 

@@ -52,6 +52,14 @@ export interface Progress extends GenerationRecord {
   failed: number;
   best: number;
   bestSoFar: Best;
+  /** While independent starts compete (`starts` > 1): the start, from 0, this generation belongs to. */
+  start?: number;
+}
+
+/** How the independent starts ended: each one's leader fitness when they were compared, and the one kept. */
+export interface Starts {
+  best: number[];
+  chosen: number;
 }
 
 export interface EvolutionResult {
@@ -67,13 +75,16 @@ export interface EvolutionResult {
   /** Leaders of the finished series (kept only for a validation). */
   hallOfFame: Leader[];
   validation?: Validation;
+  /** Where the run began from several independent starts; the history is the kept one's. */
+  starts?: Starts;
   stopReasons: RunStopReason[];
+  /** Every evaluation the run made, the dropped starts' included. */
   stats: { evaluations: number; physicsSteps: number; wallSeconds: number };
   state: EsState;
 }
 
 /** What `EvolutionRun.resume` needs: the parts of a result that a run file keeps. */
-export type SavedRun = Pick<EvolutionResult, 'settings' | 'state' | 'history' | 'best' | 'stats'> & Partial<Pick<EvolutionResult, 'hallOfFame'>>;
+export type SavedRun = Pick<EvolutionResult, 'settings' | 'state' | 'history' | 'best' | 'stats'> & Partial<Pick<EvolutionResult, 'hallOfFame' | 'starts'>>;
 
 /** Why a run ended: the strategy's reasons, or the user's. */
 export type RunStopReason = StopReason | { reason: 'aborted'; message: string };
@@ -137,9 +148,17 @@ function evaluatedAlike(settings: Settings, a: number, b: number): boolean {
   return x.assist === y.assist && x.trialSeries === y.trialSeries && evaluationSettingsAt(settings, a).evolution.trials === evaluationSettingsAt(settings, b).evolution.trials;
 }
 
-/** The initial population: oscillating center-crossing CPGs, or uniform random genes. */
-export function initialPopulation(settings: Settings, shape: NetworkShape, config: EsConfig): Float32Array[] {
-  const rng = createRng(settings.seed).fork('init');
+/**
+ * The name of one of a start's random streams: start 0 draws the streams a single-start run
+ * does, so that `starts` = 1 is the plain run and start 0 of several is that run too.
+ */
+function streamOf(name: 'init' | 'es', start: number): string {
+  return start === 0 ? name : `${name}/${start}`;
+}
+
+/** The initial population of start `start`: oscillating center-crossing CPGs, or uniform random genes. */
+export function initialPopulation(settings: Settings, shape: NetworkShape, config: EsConfig, start = 0): Float32Array[] {
+  const rng = createRng(settings.seed).fork(streamOf('init', start));
   if (settings.controller.init === 'random') {
     const { lower, upper } = geneBounds(shape);
     return randomPopulation(config.populationSize, config.numDims, lower, upper, rng);
@@ -161,25 +180,58 @@ export class EvolutionRun {
   readonly hallOfFame: Leader[] = [];
   /** The final pick, once `validate` ran; void when the run goes on. */
   private pick: { best: Best; validation: Validation } | undefined;
-  readonly stats = { evaluations: 0, physicsSteps: 0, wallSeconds: 0 };
+  /** How the independent starts ended, once they were compared. */
+  private starts: Starts | undefined;
   private lastFailed = 0;
 
   private constructor(
     readonly settings: Settings,
     readonly spec: CharacterSpec,
     private readonly evaluator: Evaluator,
+    /** Shared by competing starts, so that the totals count every one of them. */
+    readonly stats = { evaluations: 0, physicsSteps: 0, wallSeconds: 0 },
   ) {
     if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
     this.shape = controllerShape(spec, settings.controller);
     this.config = esConfigFor(settings, spec, this.shape);
   }
 
-  /** Creates and evaluates the initial population (generation 0). */
-  static async start(settings: Settings, spec: CharacterSpec, evaluator: Evaluator): Promise<EvolutionRun> {
-    const run = new EvolutionRun(settings, spec, evaluator);
-    const population = initialPopulation(settings, run.shape, run.config);
+  /**
+   * Creates and evaluates the initial population (generation 0). With `starts` > 1, evolves each
+   * start in turn for `startsGenerations` (at most the run's generations; reporting each
+   * generation to `options`) and returns the one whose leader scores best, ties going to the
+   * earlier start. Evaluations are pure and each start draws from its own streams, so the pick
+   * does not depend on the number of workers.
+   */
+  static async start(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, options: EvolveOptions = {}): Promise<EvolutionRun> {
+    const { starts, startsGenerations, maxGenerations } = settings.evolution;
+    if (starts <= 1) return EvolutionRun.begin(settings, spec, evaluator, 0);
+    const until = Math.min(startsGenerations, maxGenerations);
+    const stats = { evaluations: 0, physicsSteps: 0, wallSeconds: 0 };
+    const runs: EvolutionRun[] = [];
+    for (let k = 0; k < starts && !options.signal?.aborted; k++) {
+      const run = await EvolutionRun.begin(settings, spec, evaluator, k, stats);
+      runs.push(run);
+      options.onGeneration?.({ ...run.progress(), start: k });
+      while (run.state.generation < until && run.stopReasons().length === 0 && !options.signal?.aborted) {
+        const progress = await run.next(); // not inside `onGeneration?.(…)`, which would skip it
+        options.onGeneration?.({ ...progress, start: k });
+      }
+    }
+    const best = runs.map((r) => r.best.fitness);
+    // A start whose every evaluation failed (NaN) loses to any that scored.
+    let chosen = 0;
+    for (let k = 1; k < runs.length; k++) if (best[k] > best[chosen] || (Number.isNaN(best[chosen]) && !Number.isNaN(best[k]))) chosen = k;
+    runs[chosen].starts = { best, chosen };
+    return runs[chosen];
+  }
+
+  /** Start `start`'s generation 0. */
+  private static async begin(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, start: number, stats?: EvolutionRun['stats']): Promise<EvolutionRun> {
+    const run = new EvolutionRun(settings, spec, evaluator, stats);
+    const population = initialPopulation(settings, run.shape, run.config, start);
     const results = await run.evaluate(population, 0);
-    run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork('es'));
+    run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork(streamOf('es', start)));
     run.best = bestOf(population, results) ?? { genome: population[0], fitness: NaN, terms: results[0].terms };
     run.history.push({ generation: 0, best: run.state.bestFitness, mean: meanOf(results), sigma: run.state.stepSize });
     return run;
@@ -197,6 +249,7 @@ export class EvolutionRun {
     run.state = saved.state;
     run.best = saved.best;
     run.hallOfFame.push(...(saved.hallOfFame ?? []));
+    run.starts = saved.starts;
     run.history.push(...saved.history);
     Object.assign(run.stats, saved.stats);
     return run;
@@ -249,7 +302,8 @@ export class EvolutionRun {
   result(stopReasons: RunStopReason[]): EvolutionResult {
     const { settings, shape, history, state, pick } = this;
     const picked = pick ? { leader: this.best, validation: pick.validation } : {};
-    return { settings, model: this.spec.modelFingerprint, shape, history, best: this.final, ...picked, hallOfFame: [...this.hallOfFame], stopReasons, stats: { ...this.stats }, state };
+    const starts = this.starts ? { starts: this.starts } : {};
+    return { settings, model: this.spec.modelFingerprint, shape, history, best: this.final, ...picked, ...starts, hallOfFame: [...this.hallOfFame], stopReasons, stats: { ...this.stats }, state };
   }
 
   /**
@@ -300,7 +354,7 @@ export class EvolutionRun {
 
 /** Evolves a controller for `spec` (the character that `settings.character` names) until a stop reason holds. */
 export async function evolve(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, options: EvolveOptions = {}): Promise<EvolutionResult> {
-  return continueRun(await EvolutionRun.start(settings, spec, evaluator), options);
+  return continueRun(await EvolutionRun.start(settings, spec, evaluator, options), options);
 }
 
 /** Drives a started or resumed run until a stop reason holds. */

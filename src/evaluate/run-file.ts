@@ -7,7 +7,7 @@ import { encodeGenomeFragment } from '../core/genome-url.ts';
 import { FINGERPRINT_PATTERN } from '../core/model-fingerprint.ts';
 import { validateSettings, type Result, type Settings } from '../core/settings.ts';
 import { esStateFromJSON, esStateToJSON, type EsStateJSON } from '../core/es/index.ts';
-import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun, Validation } from './evolution.ts';
+import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun, Starts, Validation } from './evolution.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
 
 export const RUN_FILE_FORMAT = 'evogait-run';
@@ -31,6 +31,8 @@ export interface RunFile {
   /** Leaders of the finished series of disturbed starts, kept for the validation. */
   hallOfFame?: { generation: number; genome: number[]; fitness: number }[];
   validation?: Validation;
+  /** Where the run began from independent starts: each one's leader fitness when compared, and the one kept. */
+  starts?: Starts;
   /** `steps`: the physics steps of every trial (older files counted the nominal episodes' alone). */
   stats: { evaluations: number; steps: number; wallSeconds: number; workers: number };
   stopReasons: RunStopReason[];
@@ -64,6 +66,7 @@ export function toRunFile(result: EvolutionResult, workers: number): RunFile {
     ...(result.leader ? { leader: { genome: Array.from(result.leader.genome), fitness: result.leader.fitness, terms: result.leader.terms } } : {}),
     ...(result.hallOfFame.length ? { hallOfFame: result.hallOfFame.map((c) => ({ generation: c.generation, genome: Array.from(c.genome), fitness: c.fitness })) } : {}),
     ...(result.validation ? { validation: result.validation } : {}),
+    ...(result.starts ? { starts: result.starts } : {}),
     stats: { evaluations: result.stats.evaluations, steps: result.stats.physicsSteps, wallSeconds: result.stats.wallSeconds, workers },
     stopReasons: result.stopReasons,
     state: esStateToJSON(result.state),
@@ -80,6 +83,7 @@ export function savedRun(run: RunFile): SavedRun {
     history: run.history,
     best: { genome: Float32Array.from(best.genome), fitness: best.fitness, terms: best.terms },
     hallOfFame: (run.hallOfFame ?? []).map((c) => ({ generation: c.generation, genome: Float32Array.from(c.genome), fitness: c.fitness })),
+    ...(run.starts ? { starts: run.starts } : {}),
     stats: { evaluations: run.stats.evaluations, physicsSteps: run.stats.steps, wallSeconds: run.stats.wallSeconds },
   };
 }
@@ -121,6 +125,8 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
   if (!hallOfFame.ok) return hallOfFame;
   const validation = parseValidation(r.validation);
   if (!validation.ok) return validation;
+  const starts = parseStarts(r.starts);
+  if (!starts.ok) return starts;
   if (!Array.isArray(r.history)) return { ok: false, error: 'the run file has no history list' };
   const history: GenerationRecord[] = [];
   for (const [i, row] of r.history.entries()) {
@@ -137,7 +143,7 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
       return { ok: false, error: `the run file's strategy state is damaged: ${err instanceof Error ? err.message : String(err)}` };
     }
   }
-  const { validation: _unchecked, ...rest } = r;
+  const { validation: _unchecked, starts: _unread, ...rest } = r;
   return {
     ok: true,
     value: {
@@ -148,8 +154,23 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
       ...(leader ? { leader: leader.value } : {}),
       ...(hallOfFame.value.length ? { hallOfFame: hallOfFame.value } : {}),
       ...(validation.value ? { validation: validation.value } : {}),
+      ...(starts.value ? { starts: starts.value } : {}),
     },
   };
+}
+
+/** The independent starts' record: each one's leader fitness (a number, or a non-finite one's string), and the one kept. */
+function parseStarts(raw: unknown): Result<Starts | undefined> {
+  if (raw === undefined) return { ok: true, value: undefined };
+  const v = typeof raw === 'object' && raw !== null ? (raw as Record<string, unknown>) : undefined;
+  const best = Array.isArray(v?.best) ? Object.values(revive(v.best)) : [];
+  if (!v || best.length < 2 || !best.every((b) => typeof b === 'number')) {
+    return { ok: false, error: "the run file's starts must list the leader fitness of each of at least 2 starts" };
+  }
+  if (!Number.isInteger(v.chosen) || (v.chosen as number) < 0 || (v.chosen as number) >= best.length) {
+    return { ok: false, error: `the run file's kept start must be the index of one of its ${best.length} starts` };
+  }
+  return { ok: true, value: { best: best as number[], chosen: v.chosen as number } };
 }
 
 /** A genome as a run file lists it. */

@@ -13,7 +13,7 @@
 import { getCharacter } from '../characters/registry.ts';
 import { score } from '../core/fitness.ts';
 import { EPISODE_SETTING_NAMES, cloneSettings, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
-import { EvolutionRun, conditionsAt, evaluationSettingsAt, type Best, type EvolutionResult, type SavedRun } from '../evaluate/evolution.ts';
+import { EvolutionRun, conditionsAt, evaluationSettingsAt, type Best, type EvolutionResult, type Progress, type SavedRun } from '../evaluate/evolution.ts';
 import type { Evaluation, Evaluator } from '../evaluate/types.ts';
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
 import { applyPreset } from './presets.ts';
@@ -287,7 +287,12 @@ export class EvolutionSession {
     const spec = getCharacter(settings.character);
     const ledger = new TermsLedger(this.evaluatorFor(this.store.get().workers), settings);
     this.progressLabel = 'generation 0';
-    const run = this.center ? await runAround(this.center, settings, spec, ledger) : await EvolutionRun.start(settings, spec, ledger);
+    const of = settings.evolution.starts;
+    // Competing starts run within this one step: the label says which one is being evolved.
+    const label = (p: Progress) => {
+      this.progressLabel = `start ${(p.start ?? 0) + 1} of ${of}, generation ${p.generation + 1}`;
+    };
+    const run = this.center ? await runAround(this.center, settings, spec, ledger) : await EvolutionRun.start(settings, spec, ledger, of > 1 ? { onGeneration: label } : {});
     if (epoch !== this.epoch) return;
     this.run = run;
     this.ledger = ledger;
