@@ -51,7 +51,8 @@ const opts = program.opts<{ quick?: boolean; characters: string[]; variants: str
 const quick = !!opts.quick;
 const seeds = opts.seeds ?? (quick ? 2 : 5);
 const outDir = opts.out ?? (quick ? 'experiments/quick' : 'experiments/results');
-const QUICK_OVERRIDES = { population: 20, generations: 24, 'stall-window': 10000 };
+// A preset's independent starts get a third of the quick run each, not all of it.
+const QUICK_OVERRIDES = { population: 20, generations: 24, 'stall-window': 10000, 'starts-generations': 8 };
 
 const commit = (() => {
   try {

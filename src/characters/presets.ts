@@ -26,6 +26,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // foot contact (stance and flight rows), the initial CPGs at the hop's period (0.5 s, not
   // 0.8) and 1000 generations, 3 of 5 seeds met every criterion within 8–9½ minutes, mean
   // robustness 71 %, the hoppers' 83–93 %; seed 5 finds no hop (EXPERIMENTS.md, "Session 11").
+  // About one start in four finds no hop before the trials begin, so three independent starts
+  // compete until then and the best goes on: all 5 seeds met every criterion in 8–9¼ minutes,
+  // mean robustness 88 % (EXPERIMENTS.md, "Session 12").
   monoped: {
     'step-size': 0.2,
     'min-step-size': 0.2,
@@ -38,6 +41,8 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
     trials: 3,
     'trials-from': 50,
     'trials-resample': 5,
+    starts: 3,
+    'starts-generations': 50,
   },
   // The monoped's recipe: reflexes, σ ≥ 0.2, then disturbed trials. The biped's ankles are only
   // a little stiffer than gravity's toppling (500 against 425 N m/rad): it stands with zero
