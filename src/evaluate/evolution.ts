@@ -213,10 +213,12 @@ export class EvolutionRun {
       const run = await EvolutionRun.begin(settings, spec, evaluator, k, stats);
       runs.push(run);
       options.onGeneration?.({ ...run.progress(), start: k });
-      while (run.state.generation < until && run.stopReasons().length === 0 && !options.signal?.aborted) {
+      while (run.state.generation < until && run.stopReasons().length === 0 && !options.signal?.aborted && !run.allFailed) {
         const progress = await run.next(); // not inside `onGeneration?.(…)`, which would skip it
         options.onGeneration?.({ ...progress, start: k });
       }
+      // Workers that cannot evaluate anything: the caller stops on it at once, not after every start.
+      if (run.allFailed) return run;
     }
     const best = runs.map((r) => r.best.fitness);
     // A start whose every evaluation failed (NaN) loses to any that scored.
@@ -253,6 +255,11 @@ export class EvolutionRun {
     run.history.push(...saved.history);
     Object.assign(run.stats, saved.stats);
     return run;
+  }
+
+  /** Whether every evaluation of the latest generation failed. */
+  get allFailed(): boolean {
+    return this.lastFailed === this.config.populationSize;
   }
 
   /** The strategy's reasons to stop now; empty while the run should go on. */

@@ -7,6 +7,8 @@ import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
 import { parseRunFile, savedRun, stringifyRunFile, toRunFile } from '../../src/evaluate/run-file.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
+import { emptyTerms } from '../../src/core/fitness.ts';
+import type { Evaluator } from '../../src/evaluate/types.ts';
 import { testSettings } from '../fixtures/settings.ts';
 
 const MU = 6;
@@ -76,6 +78,23 @@ describe('independent starts', () => {
     expect(resumed.starts).toEqual(straight.starts);
     expect(resumed.stats.evaluations).toBe(straight.stats.evaluations);
   }, 240_000);
+
+  it('stops at a generation whose every evaluation failed, without evolving the other starts', async () => {
+    let batches = 0;
+    const failing: Evaluator = {
+      workers: 0,
+      evaluate: async (_settings, individuals) => {
+        batches++;
+        return individuals.map(({ id }) => ({ id, fitness: NaN, terms: emptyTerms(), steps: 0, failed: 'a worker could not load MuJoCo' }));
+      },
+      close: async () => {},
+    };
+    const run = await EvolutionRun.start(multiStart(), getCharacter('monoped'), failing);
+    expect(batches).toBe(1);
+    expect(run.allFailed).toBe(true);
+    expect(run.state.generation).toBe(0);
+    expect(run.result([]).starts).toBeUndefined();
+  });
 
   it('refuses a damaged starts record with a reason', () => {
     const text = (starts: unknown) => parseRunFile(JSON.stringify({ ...baseFile(), starts }), characterIds);
