@@ -4,11 +4,12 @@ import { nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { characterIds, getCharacter } from '../../src/characters/registry.ts';
 import { EvolutionRun, continueRun, evolve, initialPopulation, type Progress } from '../../src/evaluate/evolution.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
-import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
-import { parseRunFile, savedRun, stringifyRunFile, toRunFile } from '../../src/evaluate/run-file.ts';
+import { parseRunFile } from '../../src/evaluate/run-file.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { emptyTerms } from '../../src/core/fitness.ts';
 import type { Evaluator } from '../../src/evaluate/types.ts';
+import { evolvedAlike } from '../fixtures/evolved-alike.ts';
+import { throughRunFile } from '../fixtures/resume.ts';
 import { testSettings } from '../fixtures/settings.ts';
 
 const MU = 6;
@@ -24,14 +25,10 @@ describe('independent starts', () => {
   it('evolves each start for startsGenerations, keeps the best leader, and counts every evaluation; alike with workers', async () => {
     const spec = getCharacter('monoped');
     const inline = new InlineEvaluator(await loadMujoco(), nodeCharacterSource);
+    const a = await evolvedAlike(multiStart());
     const reported: { start?: number; generation: number }[] = [];
-    const a = await evolve(multiStart(), spec, inline, { onGeneration: (p: Progress) => reported.push({ start: p.start, generation: p.generation }) });
-    const pool = new NodeWorkerPool({ workers: 2 });
-    const b = await evolve(multiStart(), spec, pool);
-    await pool.close();
-    expect(b.best).toEqual(a.best);
-    expect(b.state).toEqual(a.state);
-    expect(b.starts).toEqual(a.starts);
+    const again = await evolve(multiStart(), spec, inline, { onGeneration: (p: Progress) => reported.push({ start: p.start, generation: p.generation }) });
+    expect(again.state).toEqual(a.state);
 
     // Each start reports generations 0 to 2, then the kept one goes on to 4.
     expect(reported.filter((r) => r.start !== undefined)).toEqual([0, 1, 2].flatMap((start) => [0, 1, 2].map((generation) => ({ start, generation }))));
@@ -66,11 +63,8 @@ describe('independent starts', () => {
     const inline = new InlineEvaluator(await loadMujoco(), nodeCharacterSource);
     const straight = await evolve(multiStart(4), spec, inline);
     const short = await evolve(multiStart(3), spec, inline);
-    const file = parseRunFile(stringifyRunFile(toRunFile(short, 0)), characterIds);
-    if (!file.ok) throw new Error(file.error);
-    expect(file.value.starts).toEqual(short.starts);
-    const saved = savedRun(file.value);
-    saved.settings.evolution.maxGenerations = 4;
+    const { file, saved } = throughRunFile(short, 4);
+    expect(file.starts).toEqual(short.starts);
     const resumed = await continueRun(EvolutionRun.resume(saved, spec, inline));
     await inline.close();
     expect(resumed.state).toEqual(straight.state);

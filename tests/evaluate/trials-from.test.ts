@@ -1,13 +1,11 @@
 import { afterAll, describe, expect, it } from 'vitest';
-import { createCharacterSim, nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
+import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
-import { conditionsAt, evaluationSettingsAt, evolve } from '../../src/evaluate/evolution.ts';
-import { InlineEvaluator } from '../../src/evaluate/inline.ts';
-import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
+import { conditionsAt, evaluationSettingsAt } from '../../src/evaluate/evolution.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
-import type { Settings } from '../../src/core/settings.ts';
+import { evolvedAlike } from '../fixtures/evolved-alike.ts';
 import { shippedRun } from '../fixtures/shipped.ts';
 import { testSettings } from '../fixtures/settings.ts';
 
@@ -20,21 +18,6 @@ async function monopedSim() {
   const sim = createCharacterSim(await loadMujoco(), spec);
   sims.push(sim);
   return { spec, sim };
-}
-
-/** Evolves `settings` inline and on 2 workers; the two runs must end alike, bit for bit. */
-async function evolvedAlike(settings: Settings) {
-  const mj = await loadMujoco();
-  const spec = getCharacter('monoped');
-  const inline = new InlineEvaluator(mj, nodeCharacterSource);
-  const a = await evolve(settings, spec, inline);
-  await inline.close();
-  const pool = new NodeWorkerPool({ workers: 2 });
-  const b = await evolve(settings, spec, pool);
-  await pool.close();
-  expect(b.best).toEqual(a.best);
-  expect(b.state).toEqual(a.state);
-  return a;
 }
 
 function curriculum() {

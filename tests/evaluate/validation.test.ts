@@ -4,13 +4,14 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { continueRun, evolve, EvolutionRun } from '../../src/evaluate/evolution.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
-import { parseRunFile, savedRun, stringifyRunFile, toRunFile } from '../../src/evaluate/run-file.ts';
+import { parseRunFile, stringifyRunFile, toRunFile } from '../../src/evaluate/run-file.ts';
 import { characterIds } from '../../src/characters/registry.ts';
 import { assessmentStart } from '../../src/sim/assess.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import type { Settings } from '../../src/core/settings.ts';
+import { throughRunFile } from '../fixtures/resume.ts';
 import { testSettings } from '../fixtures/settings.ts';
 
 const sims: Sim[] = [];
@@ -67,11 +68,8 @@ describe('the final pick among the series leaders', () => {
 
     // Stopped at generation 2, saved, read back and resumed: the same pick, from the leader, not the pick.
     const short = await evolve(validated(2), spec, inline);
-    const file = parseRunFile(stringifyRunFile(toRunFile(short, 0)), characterIds);
-    if (!file.ok) throw new Error(file.error);
-    const saved = savedRun(file.value);
+    const { saved } = throughRunFile(short, 4);
     expect(saved.best.genome).toEqual(short.leader?.genome ?? short.best.genome);
-    saved.settings.evolution.maxGenerations = 4;
     const resumed = await continueRun(EvolutionRun.resume(saved, spec, inline));
     await inline.close();
     expect(resumed.best).toEqual(a.best);
