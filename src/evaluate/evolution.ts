@@ -198,9 +198,9 @@ export class EvolutionRun {
 
   /**
    * Creates and evaluates the initial population (generation 0). With `starts` > 1, evolves each
-   * start in turn for `startsGenerations` (at most the run's generations; reporting each
-   * generation to `options`) and returns the one whose leader scores best, ties going to the
-   * earlier start. Evaluations are pure and each start draws from its own streams, so the pick
+   * start in turn for `startsGenerations` (at most the run's generations, and then the run
+   * cannot be resumed; reporting each generation to `options`) and returns the one whose leader
+   * scores best, ties going to the earlier start. Evaluations are pure and each start draws from its own streams, so the pick
    * does not depend on the number of workers.
    */
   static async start(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, options: EvolveOptions = {}): Promise<EvolutionRun> {
@@ -245,6 +245,11 @@ export class EvolutionRun {
    */
   static resume(saved: SavedRun, spec: CharacterSpec, evaluator: Evaluator): EvolutionRun {
     const run = new EvolutionRun(saved.settings, spec, evaluator);
+    const { starts, startsGenerations } = saved.settings.evolution;
+    if (starts > 1 && saved.state.generation < startsGenerations) {
+      // The other starts are not in the file, and the straight run would compare them at startsGenerations.
+      throw new Error(`the run ended at generation ${saved.state.generation}, while its ${starts} independent starts still competed (they are compared at generation ${startsGenerations}), so resumed it would not go on as it would have; run it anew with more generations than ${startsGenerations}`);
+    }
     if (saved.state.population.length !== run.config.populationSize || saved.state.population[0].length !== run.config.numDims) {
       throw new Error(`the saved population does not fit these settings (${run.config.populationSize} genomes of ${run.config.numDims} genes expected)`);
     }

@@ -1,7 +1,8 @@
 /**
  * "Evolve from here": a run whose first population is built around a given genome (the first
  * individual is that genome itself, the others mutate every gene by N(0, (σ0·scale)²) within
- * the gene bounds), evaluated, then handed to `EvolutionRun.resume` as generation 0.
+ * the gene bounds), evaluated, then handed to `EvolutionRun.resume` as generation 0. It is a
+ * single start, whatever `starts` says.
  */
 import type { CharacterSpec } from '../core/character.ts';
 import { initState, populationAround } from '../core/es/index.ts';
@@ -36,7 +37,8 @@ export async function runAround(center: Float32Array, settings: Settings, spec: 
   const physicsSteps = results.reduce((n, r) => n + r.steps, 0);
   return EvolutionRun.resume(
     {
-      settings,
+      // One start: the population is this one, built around the genome.
+      settings: { ...settings, evolution: { ...settings.evolution, starts: 1 } },
       state,
       history: [{ generation: 0, best: state.bestFitness, mean, sigma: state.stepSize }],
       best,

@@ -19,6 +19,7 @@ describe('evogait CLI', () => {
   it('evolves and writes a run file', () => {
     const r = evogait('evolve', '--character', 'monoped', '--population', '8', '--generations', '2', '--seconds', '1', '--workers', '1', '--seed', '5', '--out', out);
     expect(r.err).toMatch(/gen 2\/2 best/);
+    expect(r.err).toMatch(/start 3 · gen 2\/2 best/); // the monoped's preset begins with 3 starts
     expect(r.code, r.err).toBe(0);
     const run = JSON.parse(readFileSync(out, 'utf8'));
     expect(run.format).toBe('evogait-run');
@@ -28,7 +29,8 @@ describe('evogait CLI', () => {
     expect(Object.keys(run.history[0]).sort()).toEqual(['best', 'generation', 'mean', 'sigma']);
     expect(run.best.url).toMatch(/^#genome=/);
     expect(run.best.genome.length).toBeGreaterThan(10);
-    expect(run.stats.evaluations).toBe(24);
+    expect(run.stats.evaluations).toBe(3 * 24); // each start: 8 initial + 2 × 8 offspring
+    expect(run.starts.best).toHaveLength(3);
     expect(run.stats.steps).toBeGreaterThan(0);
     expect(run.operators.stepSizeRule).toBe('bounded');
   });
@@ -98,7 +100,8 @@ describe('evogait CLI', () => {
   });
 
   it('resumes a saved run to the same result as an uninterrupted one', () => {
-    const common = ['--character', 'monoped', '--population', '8', '--seconds', '1', '--workers', '1', '--seed', '9', '--quiet'];
+    // One start: a run that ends while its starts compete cannot be resumed (below).
+    const common = ['--character', 'monoped', '--population', '8', '--seconds', '1', '--workers', '1', '--seed', '9', '--quiet', '--starts', '1'];
     const straight = join(dir, 'straight.json');
     const split = join(dir, 'split.json');
     expect(evogait('evolve', ...common, '--generations', '4', '--out', straight).code).toBe(0);
@@ -113,6 +116,11 @@ describe('evogait CLI', () => {
     const refused = evogait('evolve', '--resume', split, '--eta', '0.5');
     expect(refused.code).toBe(2);
     expect(refused.err).toMatch(/a resumed run keeps its settings; drop --eta/);
+    // The file of the first test ended at generation 2, while its 3 starts competed until 50.
+    const midStarts = evogait('evolve', '--resume', out, '--generations', '4', '--workers', '1', '--quiet');
+    expect(midStarts.code).not.toBe(0);
+    expect(midStarts.err).toMatch(/while its 3 independent starts still competed/);
+    expect(JSON.parse(readFileSync(out, 'utf8')).history).toHaveLength(3); // the file is kept as it was
   });
 
   it('has --help', () => {

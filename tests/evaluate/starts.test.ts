@@ -11,6 +11,7 @@ import type { Evaluator } from '../../src/evaluate/types.ts';
 import { evolvedAlike } from '../fixtures/evolved-alike.ts';
 import { throughRunFile } from '../fixtures/resume.ts';
 import { testSettings } from '../fixtures/settings.ts';
+import { runAround } from '../../src/ui/seeded.ts';
 
 const MU = 6;
 
@@ -88,6 +89,18 @@ describe('independent starts', () => {
     expect(run.allFailed).toBe(true);
     expect(run.state.generation).toBe(0);
     expect(run.result([]).starts).toBeUndefined();
+  });
+
+  it('refuses to resume a run that ended before its starts were compared; "evolve from here" is one start', async () => {
+    const spec = getCharacter('monoped');
+    const inline = new InlineEvaluator(await loadMujoco(), nodeCharacterSource);
+    const early = await evolve(multiStart(1), spec, inline);
+    const { saved } = throughRunFile(early, 4);
+    expect(() => EvolutionRun.resume(saved, spec, inline)).toThrow(/ended at generation 1, while its 3 independent starts still competed/);
+    const around = await runAround(early.best.genome, multiStart(), spec, inline);
+    expect(around.state.population[0]).toEqual(early.best.genome);
+    expect(around.settings.evolution.starts).toBe(1);
+    await inline.close();
   });
 
   it('refuses a damaged starts record with a reason', () => {
