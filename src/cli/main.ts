@@ -10,7 +10,7 @@ import { characterIds, getCharacter, modelChangeOf } from '../characters/registr
 import { applyPreset } from '../characters/presets.ts';
 import { COMMANDS } from '../core/fitness.ts';
 import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, withSetting, type Settings } from '../core/settings.ts';
-import { EvolutionRun, continueRun, type RunStopReason, type SavedRun } from '../evaluate/evolution.ts';
+import { EvolutionRun, continueRun, type Progress, type RunStopReason, type SavedRun } from '../evaluate/evolution.ts';
 import { NodeWorkerPool } from '../evaluate/node-pool.ts';
 import { InlineEvaluator } from '../evaluate/inline.ts';
 import { nodeCharacterSource } from '../characters/model-xml-node.ts';
@@ -81,7 +81,15 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   try {
     const spec = getCharacter(settings.character);
     // Competing starts report their generations but write no file: there is no run yet to resume.
-    const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator, { signal: abort.signal, onGeneration: (p) => progress.update(p) });
+    // Views get the kept start's generations once the starts are decided.
+    const startsProgress: Progress[][] = [];
+    const onStartGeneration = (p: Progress) => {
+      progress.update(p);
+      if (server) (startsProgress[p.start ?? 0] ??= []).push(p);
+    };
+    const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator, { signal: abort.signal, onGeneration: onStartGeneration });
+    // The last one is the run's first report below.
+    for (const p of startsProgress[run.starts?.chosen ?? 0]?.slice(0, -1) ?? []) server?.publish(generationMessage(settings, p));
     // The file is rewritten after every generation (atomically), so an interrupted run resumes.
     const save = (stopReasons: RunStopReason[]) => {
       writeFileSync(`${out}.tmp`, stringifyRunFile(toRunFile(run.result(stopReasons), evaluator.workers)));

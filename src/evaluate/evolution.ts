@@ -181,7 +181,7 @@ export class EvolutionRun {
   /** The final pick, once `validate` ran; void when the run goes on. */
   private pick: { best: Best; validation: Validation } | undefined;
   /** How the independent starts ended, once they were compared. */
-  private starts: Starts | undefined;
+  private startsRecord: Starts | undefined;
   private lastFailed = 0;
 
   private constructor(
@@ -224,7 +224,7 @@ export class EvolutionRun {
     // A start whose every evaluation failed (NaN) loses to any that scored.
     let chosen = 0;
     for (let k = 1; k < runs.length; k++) if (best[k] > best[chosen] || (Number.isNaN(best[chosen]) && !Number.isNaN(best[k]))) chosen = k;
-    runs[chosen].starts = { best, chosen };
+    runs[chosen].startsRecord = { best, chosen };
     return runs[chosen];
   }
 
@@ -256,10 +256,15 @@ export class EvolutionRun {
     run.state = saved.state;
     run.best = saved.best;
     run.hallOfFame.push(...(saved.hallOfFame ?? []));
-    run.starts = saved.starts;
+    run.startsRecord = saved.starts;
     run.history.push(...saved.history);
     Object.assign(run.stats, saved.stats);
     return run;
+  }
+
+  /** How the independent starts ended, where the run began from several. */
+  get starts(): Starts | undefined {
+    return this.startsRecord;
   }
 
   /** Whether every evaluation of the latest generation failed. */
@@ -314,7 +319,7 @@ export class EvolutionRun {
   result(stopReasons: RunStopReason[]): EvolutionResult {
     const { settings, shape, history, state, pick } = this;
     const picked = pick ? { leader: this.best, validation: pick.validation } : {};
-    const starts = this.starts ? { starts: this.starts } : {};
+    const starts = this.startsRecord ? { starts: this.startsRecord } : {};
     return { settings, model: this.spec.modelFingerprint, shape, history, best: this.final, ...picked, ...starts, hallOfFame: [...this.hallOfFame], stopReasons, stats: { ...this.stats }, state };
   }
 
