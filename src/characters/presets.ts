@@ -78,13 +78,13 @@ export const PRESETS: Readonly<Record<CharacterId, Readonly<Record<Command, Pres
   characterIds.map((id) => [id, Object.fromEntries(COMMANDS.map((command) => [command, { ...COMMON, ...BY_CHARACTER[id], ...BY_COMMAND[id]?.[command] }]))]),
 ) as Record<CharacterId, Record<Command, Preset>>;
 
-/** `settings` with the preset of its character and command applied (only the names `only` lists, if given). */
-export function applyPreset(settings: Settings, only?: readonly string[]): Result<Settings> {
+/** `settings` with the preset of its character and command applied (only the names `applies` accepts, if given). */
+export function applyPreset(settings: Settings, applies: (name: string) => boolean = () => true): Result<Settings> {
   const preset = PRESETS[settings.character as CharacterId]?.[settings.fitness.command];
   if (!preset) return { ok: false, error: `no preset for ${settings.character} × ${settings.fitness.command}` };
   let next = settings;
   for (const [name, value] of Object.entries(preset)) {
-    if (only && !only.includes(name)) continue;
+    if (!applies(name)) continue;
     const r = withSetting(next, name, value);
     if (!r.ok) return { ok: false, error: `preset ${settings.character} × ${settings.fitness.command}: ${r.error}` };
     next = r.value;

@@ -15,6 +15,5 @@ const NOT_IN_THE_PAGE = new Set(['starts']);
 
 /** `settings` with the preset of its character and command applied, less the independent starts. */
 export function applyPreset(settings: Settings): Result<Settings> {
-  const preset = PRESETS[settings.character as keyof typeof PRESETS]?.[settings.fitness.command];
-  return applyFullPreset(settings, preset ? Object.keys(preset).filter((name) => !NOT_IN_THE_PAGE.has(name)) : undefined);
+  return applyFullPreset(settings, (name) => !NOT_IN_THE_PAGE.has(name));
 }

@@ -26,7 +26,7 @@ describe('presets', () => {
 
   it('applies only the names asked for', () => {
     const base = cloneSettings(DEFAULT_SETTINGS);
-    const r = applyPreset(base, ['eta']);
+    const r = applyPreset(base, (name) => name === 'eta');
     expect(r.ok && r.value.evolution).toEqual(base.evolution);
   });
 
