@@ -82,14 +82,14 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     const spec = getCharacter(settings.character);
     // Competing starts report their generations but write no file: there is no run yet to resume.
     // Views get the kept start's generations once the starts are decided.
-    const startsProgress: Progress[][] = [];
+    const startsProgress: Progress[] = [];
     const onStartGeneration = (p: Progress) => {
       progress.update(p);
-      if (server) (startsProgress[p.start ?? 0] ??= []).push(p);
+      if (server) startsProgress.push(p);
     };
     const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator, { signal: abort.signal, onGeneration: onStartGeneration });
     // The last one is the run's first report below.
-    for (const p of startsProgress[run.starts?.chosen ?? 0]?.slice(0, -1) ?? []) server?.publish(generationMessage(settings, p));
+    for (const p of startsProgress.filter((q) => q.start === run.startIndex).slice(0, -1)) server?.publish(generationMessage(settings, p));
     // The file is rewritten after every generation (atomically), so an interrupted run resumes.
     const save = (stopReasons: RunStopReason[]) => {
       writeFileSync(`${out}.tmp`, stringifyRunFile(toRunFile(run.result(stopReasons), evaluator.workers)));

@@ -188,6 +188,8 @@ export class EvolutionRun {
     readonly settings: Settings,
     readonly spec: CharacterSpec,
     private readonly evaluator: Evaluator,
+    /** Which of the independent starts this run is (0 for a single start, and for a resumed run). */
+    readonly startIndex = 0,
     /** Shared by competing starts, so that the totals count every one of them. */
     readonly stats = { evaluations: 0, physicsSteps: 0, wallSeconds: 0 },
   ) {
@@ -230,7 +232,7 @@ export class EvolutionRun {
 
   /** Start `start`'s generation 0. */
   private static async begin(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, start: number, stats?: EvolutionRun['stats']): Promise<EvolutionRun> {
-    const run = new EvolutionRun(settings, spec, evaluator, stats);
+    const run = new EvolutionRun(settings, spec, evaluator, start, stats);
     const population = initialPopulation(settings, run.shape, run.config, start);
     const results = await run.evaluate(population, 0);
     run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork(streamOf('es', start)));

@@ -43,6 +43,7 @@ describe('independent starts', () => {
     expect(new Set(best).size).toBe(3); // the starts differ
     expect(best[chosen]).toBe(Math.max(...best));
     expect(chosen).not.toBe(0); // with this seed a later start wins: the run goes on from it
+    expect((await EvolutionRun.start(multiStart(), spec, inline)).startIndex).toBe(chosen);
     expect(a.history[2].best).toBe(best[chosen]);
 
     // Start 0 is the plain run: a single start for 2 generations ends where start 0 did.
@@ -87,6 +88,7 @@ describe('independent starts', () => {
     const run = await EvolutionRun.start(multiStart(), getCharacter('monoped'), failing);
     expect(batches).toBe(1);
     expect(run.allFailed).toBe(true);
+    expect(run.startIndex).toBe(0);
     expect(run.state.generation).toBe(0);
     expect(run.result([]).starts).toBeUndefined();
   });
