@@ -11,7 +11,6 @@ import { geneBounds, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
 import { controllerShape } from '../sim/sensors.ts';
-import { CostMemory } from './costs.ts';
 import type { Conditions, Evaluation, Evaluator } from './types.ts';
 
 export interface GenerationRecord {
@@ -184,8 +183,6 @@ export class EvolutionRun {
   /** How the independent starts ended, once they were compared. */
   private startsRecord: Starts | undefined;
   private lastFailed = 0;
-  /** Each parent's cost, to schedule its children by (a hint; no result depends on it). */
-  private readonly costs = new CostMemory();
 
   private constructor(
     readonly settings: Settings,
@@ -297,11 +294,9 @@ export class EvolutionRun {
       this.best = bestOf(parents, rescored) ?? this.best;
     }
     const asked = ask(this.config, this.state);
-    const parents = Array.from(asked.parentIndex, (p) => asked.state.population[p]);
-    const results = await this.evaluate(asked.offspring, g, parents);
+    const results = await this.evaluate(asked.offspring, g);
     const told = tell(this.config, asked.state, asked.offspring, asked.parentIndex, results.map((r) => r.fitness));
     this.state = told.state;
-    this.costs.retain(this.state.population);
     const challenger = bestOf(asked.offspring, results);
     if (challenger && !(challenger.fitness <= this.best.fitness)) this.best = challenger;
     this.history.push({ generation: told.metrics.generation, best: this.state.bestFitness, mean: told.metrics.mean, sigma: this.state.stepSize });
@@ -360,16 +355,14 @@ export class EvolutionRun {
     this.hallOfFame.push({ generation: g, genome: this.best.genome, fitness: this.best.fitness });
   }
 
-  /** Evaluates `genomes` (children of `parents`, where given) under the conditions of generation `g`. */
-  private evaluate(genomes: Float32Array[], g: number, parents?: Float32Array[]): Promise<Evaluation[]> {
-    return this.evaluateUnder(evaluationSettingsAt(this.settings, g), genomes, conditionsAt(this.settings, g), parents);
+  /** Evaluates `genomes` under the conditions of generation `g`. */
+  private evaluate(genomes: Float32Array[], g: number): Promise<Evaluation[]> {
+    return this.evaluateUnder(evaluationSettingsAt(this.settings, g), genomes, conditionsAt(this.settings, g));
   }
 
-  private async evaluateUnder(settings: Settings, genomes: Float32Array[], conditions: Conditions, parents?: Float32Array[]): Promise<Evaluation[]> {
+  private async evaluateUnder(settings: Settings, genomes: Float32Array[], conditions: Conditions): Promise<Evaluation[]> {
     const started = performance.now();
-    const individuals = genomes.map((genome, id) => ({ id, genome, cost: this.costs.hint(genome, parents?.[id]) }));
-    const results = await this.evaluator.evaluate(settings, individuals, conditions);
-    this.costs.record(genomes, results.map((r) => (r.failed ? NaN : r.steps)));
+    const results = await this.evaluator.evaluate(settings, genomes.map((genome, id) => ({ id, genome })), conditions);
     this.stats.evaluations += results.length;
     for (const r of results) this.stats.physicsSteps += r.steps;
     this.stats.wallSeconds += (performance.now() - started) / 1000;

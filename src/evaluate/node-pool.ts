@@ -8,7 +8,7 @@ import os from 'node:os';
 import { fileURLToPath } from 'node:url';
 import workerpool from 'workerpool';
 import type { Settings } from '../core/settings.ts';
-import { packBatch, scheduleBatches, type BatchResult } from './protocol.ts';
+import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
 import { collect } from './results.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 
@@ -49,7 +49,7 @@ export class NodeWorkerPool implements Evaluator {
 
   async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (this.closed) throw new Error('the worker pool was closed');
-    const batches = scheduleBatches(individuals, this.workers * this.options.batchesPerWorker);
+    const batches = splitBatches(individuals, this.workers * this.options.batchesPerWorker);
     const failures = new Map<number, string>();
     const results = await Promise.all(
       batches.map(async (batch) => {

@@ -38,18 +38,6 @@ export function packBatch(settings: Settings, individuals: readonly Individual[]
   return { settings, ids, genes, assist, trialSeries };
 }
 
-/**
- * `individuals` split into at most `count` batches, to be queued in order: by expected cost,
- * costliest first (those without a cost first of all, as they may be long), so that the end of
- * a generation is short episodes that the workers share, not one long one while the others idle.
- */
-export function scheduleBatches(individuals: readonly Individual[], count: number): Individual[][] {
-  const cost = (ind: Individual) => ind.cost ?? Infinity;
-  // Array.prototype.sort is stable: equal costs keep the caller's order.
-  const order = [...individuals].sort((a, b) => (cost(a) === cost(b) ? 0 : cost(a) > cost(b) ? -1 : 1));
-  return splitBatches(order, count);
-}
-
 /** Splits `items` into at most `count` nearly equal batches. */
 export function splitBatches<T>(items: readonly T[], count: number): T[][] {
   // Strided, not contiguous: neighbours in a population are siblings of one parent and cost

@@ -14,11 +14,6 @@ export interface Individual {
   /** Caller's key; results carry it back. */
   id: number;
   genome: Float32Array;
-  /**
-   * Its expected cost in physics steps (its parent's, say), where known: pools start the
-   * costliest first. A scheduling hint only; no result depends on it.
-   */
-  cost?: number;
 }
 
 export interface Evaluation {

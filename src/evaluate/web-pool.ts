@@ -9,7 +9,7 @@ import workerpool from 'workerpool';
 import workerUrl from './web-worker.ts?worker&url';
 import type { Settings } from '../core/settings.ts';
 import type { LoadFailureEvent } from './web-worker.ts';
-import { packBatch, scheduleBatches, type BatchResult } from './protocol.ts';
+import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
 import { collect } from './results.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 
@@ -60,7 +60,7 @@ export class WebWorkerPool implements Evaluator {
     if (this.closed) throw new Error('the worker pool was closed');
     const { batchesPerWorker, minBatchSize } = this.options;
     const count = Math.max(this.workers, Math.min(this.workers * batchesPerWorker, Math.ceil(individuals.length / minBatchSize)));
-    const batches = scheduleBatches(individuals, count);
+    const batches = splitBatches(individuals, count);
     const failures = new Map<number, string>();
     let done = 0;
     this.options.onProgress(0, individuals.length);
