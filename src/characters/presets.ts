@@ -68,9 +68,27 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
     'trials-from': 80,
     'trials-resample': 5,
   },
-  // μ 100 rather than the paper's 250 (2.5× the generations in the same time) and σ ≥ 0.2: seed 1
-  // walked 3.7 m, straight (8°) and penalty-free, in 150 generations (EXPERIMENTS.md, tuning log).
-  quadruped: { population: 100, 'step-size': 0.2, 'min-step-size': 0.2, generations: 150, 'stall-window': 60 },
+  // σ ≥ 0.2 and μ 50 rather than the paper's 250 (5× the generations in the same time): with μ 100
+  // and 150 generations seed 1 walked 3.7 m, straight (8°) and penalty-free, not robustly
+  // (EXPERIMENTS.md, tuning log). The monoped's recipe, reflexes and from generation 50 two
+  // disturbed trials drawn afresh every 5, for 250 generations, made 2 seeds of 5 meet every
+  // criterion; the others were too slow, veered or were not robust (sessions 3–9). With three
+  // independent starts compared at generation 25, seeds 1–4 met every criterion in 329–589 s
+  // (seed 4 with 11 s to spare) and seed 5 was not robust: 4 of 5, mean robustness 69 %
+  // (EXPERIMENTS.md, "Session 12" and "Session 13").
+  quadruped: {
+    reflexes: true,
+    population: 50,
+    'step-size': 0.2,
+    'min-step-size': 0.2,
+    generations: 250,
+    'stall-window': 60,
+    trials: 3,
+    'trials-from': 50,
+    'trials-resample': 5,
+    starts: 3,
+    'starts-generations': 25,
+  },
 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {};
 
