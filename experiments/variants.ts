@@ -28,7 +28,7 @@ const set =
 export const VARIANTS: readonly Variant[] = [
   {
     id: 'default',
-    label: 'CPG 3, center-crossing init (default)',
+    label: 'the preset: CPG 3 with reflexes, center-crossing init (default)',
     change: set({}),
     paper: {
       monoped: 'up to 6 jumps, then fell (run 9)',
@@ -62,10 +62,12 @@ export const VARIANTS: readonly Variant[] = [
     paper: { monoped: 'no locomotion', biped: '', quadruped: '' },
   },
   {
-    id: 'reflexes',
-    label: 'CPG 3 + reflexes (direct sensor → motor weights; beyond the paper)',
-    change: set({ reflexes: true }),
-    paper: { monoped: 'not tried', biped: 'not tried', quadruped: 'not tried' },
+    // Every preset now has reflexes beside the CPG (beyond the paper), so "with reflexes" would
+    // repeat the default row: this row is the paper's network, the CPG alone, to show what they add.
+    id: 'no-reflexes',
+    label: 'CPG 3 without reflexes (the paper’s network; the presets add direct sensor → motor weights)',
+    change: set({ reflexes: false, 'reflex-gate': false }),
+    paper: { monoped: 'the paper’s network: see the default row', biped: 'the paper’s network: see the default row', quadruped: 'the paper’s network: see the default row' },
   },
   {
     id: 'distance-only',
