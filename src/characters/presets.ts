@@ -68,8 +68,8 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
     'trials-from': 80,
     'trials-resample': 5,
   },
-  // σ ≥ 0.2 and μ 50 rather than the paper's 250 (5× the generations in the same time): with μ 100
-  // and 150 generations seed 1 walked 3.7 m, straight (8°) and penalty-free, not robustly
+  // σ ≥ 0.2 and μ 50 rather than the paper's 250 (a generation costs a fifth): with μ 100 and
+  // 150 generations seed 1 walked 3.7 m, straight (8°) and penalty-free, not robustly
   // (EXPERIMENTS.md, tuning log). The monoped's recipe, reflexes and from generation 50 two
   // disturbed trials drawn afresh every 5, for 250 generations, made 2 seeds of 5 meet every
   // criterion; the others were too slow, veered or were not robust (sessions 3–9). With three
