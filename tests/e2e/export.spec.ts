@@ -168,11 +168,18 @@ test('a ctrl+drag pushes the character off its replay; "Replay from start" resto
   expect(Math.abs(pushed.finalError - best.finalError)).toBeGreaterThan(0.01);
 
   // Nudged in the next episode, then restarted: the episode is the evaluation again, bit for bit.
-  await expect(page.locator('#view')).toHaveAttribute('data-perturbed', 'false', { timeout: 10_000 });
-  await push(page, 20, 0);
-  await expect(page.locator('#view')).toHaveAttribute('data-perturbed', 'true');
+  // The 3 s episode can end, and clear the mark itself, before the push returns on a loaded
+  // machine: push again in the new episode until the mark outlives the push.
+  const view = page.locator('#view');
+  await expect(view).toHaveAttribute('data-perturbed', 'false', { timeout: 10_000 });
+  let marked = false;
+  for (let attempt = 0; attempt < 3 && !marked; attempt++) {
+    await push(page, 20, 0);
+    marked = (await view.getAttribute('data-perturbed')) === 'true';
+  }
+  expect(marked, 'a push whose mark outlives it, so that the restart is what clears it').toBe(true);
   await page.getByRole('button', { name: 'Replay from start' }).click();
-  await expect(page.locator('#view')).toHaveAttribute('data-perturbed', 'false');
+  await expect(view).toHaveAttribute('data-perturbed', 'false');
   await expect(page.locator('#perturbed')).toBeHidden();
   await expect(check).toHaveAttribute('data-perturbed', 'false', { timeout: 30_000 });
   await expect(check).toHaveAttribute('data-matches', 'true');
