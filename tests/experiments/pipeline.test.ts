@@ -1,0 +1,70 @@
+/**
+ * A smoke run of `npm run experiments` in --quick mode, on one character, two variants and one
+ * seed: it writes the table, the plots and each run's record and run file, and a second
+ * invocation keeps every run whose settings are unchanged and recomputes one whose are not. The
+ * full table is made over several sessions on that reuse, so it must not keep a stale run.
+ */
+import { spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { characterIds } from '../../src/characters/registry.ts';
+import { parseRunFile } from '../../src/evaluate/run-file.ts';
+
+const root = new URL('../..', import.meta.url).pathname;
+const out = mkdtempSync(join(tmpdir(), 'evogait-experiments-'));
+const table = join(out, 'TABLE.md');
+const runs = join(out, 'runs');
+
+function experiments(): string {
+  const run = spawnSync(
+    process.execPath,
+    ['--import', 'tsx', 'experiments/run.ts', '--quick', '--characters', 'monoped', '--variants', 'default,cpg0', '--seeds', '1', '--out', out, '--table', table],
+    { cwd: root, encoding: 'utf8', timeout: 240_000 },
+  );
+  expect(run.status, run.stderr).toBe(0);
+  return run.stdout;
+}
+
+let first: string;
+beforeAll(() => {
+  first = experiments();
+}, 250_000);
+
+describe('npm run experiments --quick', () => {
+  it('writes the table with a row per variant, the plot, and every run', () => {
+    expect(first).toContain('[1/2] monoped × default, seed 1 …');
+    expect(first).toContain('[2/2] monoped × cpg0, seed 1 …');
+    const text = readFileSync(table, 'utf8');
+    expect(text).toContain('2 of 2 runs computed in this invocation');
+    expect(text).toMatch(/\| monoped \| the preset: CPG 3 with reflexes.*\|/);
+    expect(text).toMatch(/\| monoped \| CPG 0 \(reflexes only\).*\|/);
+    expect(readFileSync(join(out, 'plots', 'monoped.svg'), 'utf8')).toMatch(/^<svg[\s\S]*<\/svg>\s*$/);
+    for (const variant of ['default', 'cpg0']) {
+      const record = JSON.parse(readFileSync(join(runs, `monoped-${variant}-seed1.json`), 'utf8'));
+      expect(record.plan).toMatchObject({ character: 'monoped', variant, seed: 1 });
+      expect(record.model).toMatch(/^[0-9a-f]{16}$/);
+      // The run file replays; it is committed for the full table, so it leaves out the strategy state.
+      const file = parseRunFile(readFileSync(join(runs, `monoped-${variant}-seed1.run.json`), 'utf8'), characterIds);
+      expect(file.ok, file.ok ? '' : file.error).toBe(true);
+      if (file.ok) expect(file.value.state).toBeUndefined();
+    }
+  });
+
+  it('keeps the runs whose settings are unchanged, and recomputes one whose are not', () => {
+    const path = join(runs, 'monoped-cpg0-seed1.json');
+    const record = JSON.parse(readFileSync(path, 'utf8'));
+    const fitness = record.final.fitness;
+    record.settings.fitness.eta *= 2;
+    writeFileSync(path, JSON.stringify(record));
+
+    const second = experiments();
+    expect(second).toContain('[1/2] monoped × default, seed 1: kept from');
+    expect(second).toContain('[2/2] monoped × cpg0, seed 1 …');
+    expect(readFileSync(table, 'utf8')).toContain('1 of 2 runs computed in this invocation');
+    // Deterministic: the recomputed run is the first one again.
+    expect(JSON.parse(readFileSync(path, 'utf8')).final.fitness).toBe(fitness);
+    expect(existsSync(join(runs, 'monoped-default-seed1.run.json'))).toBe(true);
+  }, 250_000);
+});
