@@ -4,13 +4,25 @@
  */
 import { readFileSync } from 'node:fs';
 import type { Mujoco } from '../../wasm/mujoco.ts';
+import { modelFingerprint } from '../core/model-fingerprint.ts';
 import { Sim } from '../sim/sim.ts';
 import { getCharacter } from './registry.ts';
 import type { CharacterSpec } from './types.ts';
 
-/** The MJCF text of `spec.modelFile`. */
+/**
+ * The MJCF text of `spec.modelFile`. Throws when it is not the model whose fingerprint the spec
+ * records: every run file written from it would otherwise name a model it was not evolved on.
+ */
 export function readModelXml(spec: CharacterSpec): string {
-  return readFileSync(new URL(`../../public/models/${spec.modelFile}`, import.meta.url), 'utf8');
+  const xml = readFileSync(new URL(`../../public/models/${spec.modelFile}`, import.meta.url), 'utf8');
+  const found = modelFingerprint(xml);
+  if (found !== spec.modelFingerprint) {
+    throw new Error(
+      `public/models/${spec.modelFile} has changed: its fingerprint is ${found}, but the ${spec.id}'s spec records ${spec.modelFingerprint}. ` +
+        `Links and run files carry it, so that a gait evolved on another version of the model says so: set modelFingerprint to '${found}' in src/characters/${spec.id}.ts.`,
+    );
+  }
+  return xml;
 }
 
 /**

@@ -142,12 +142,16 @@ describe('registry', () => {
 
   it("records each model's fingerprint, which a comment or an indentation does not change, and physics does", () => {
     for (const id of characterIds) {
-      const xml = readModelXml(characters[id]);
-      // Edited the model? Update modelFingerprint in src/characters/<id>.ts: gaits evolved before then replay with a warning.
+      const xml = readModelXml(characters[id]); // throws if the spec's fingerprint is not the file's
       expect(characters[id].modelFingerprint, `${id}: src/characters/${id}.ts`).toBe(modelFingerprint(xml));
       expect(modelFingerprint(xml.replace(/\n/g, '\r\n  ').replace('<mujoco', '<!-- a new comment -->\n<mujoco'))).toBe(modelFingerprint(xml));
       expect(modelFingerprint(xml.replace(/mass="(\d)/, 'mass="1$1'))).not.toBe(modelFingerprint(xml));
     }
+    // An edited model whose spec still records the old fingerprint is refused, naming the fix.
+    expect(() => readModelXml({ ...characters.biped, modelFingerprint: '40f515be' })).toThrow(
+      `public/models/biped.xml has changed: its fingerprint is ${characters.biped.modelFingerprint}, but the biped's spec records 40f515be. ` +
+        `Links and run files carry it, so that a gait evolved on another version of the model says so: set modelFingerprint to '${characters.biped.modelFingerprint}' in src/characters/biped.ts.`,
+    );
     // The biped before session 8 narrowed its hips from 0.2 to 0.14 m.
     expect(characters.biped.modelFingerprint).not.toBe('40f515be');
     expect(modelMismatch('biped', characters.biped.modelFingerprint, '40f515be')).toMatch(/^it was evolved on another version of the biped model \(fingerprint 40f515be; this evogait's is [0-9a-f]{8}\), so it may move differently/);
