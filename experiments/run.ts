@@ -57,7 +57,8 @@ const QUICK_OVERRIDES = { population: 20, generations: 24, 'stall-window': 10000
 const commit = (() => {
   try {
     const head = execFileSync('git', ['rev-parse', '--short', 'HEAD'], { encoding: 'utf8' }).trim();
-    const dirty = execFileSync('git', ['status', '--porcelain', '--untracked-files=no'], { encoding: 'utf8' }).trim() !== '';
+    // EXPERIMENTS.md is this command's own output: a table written by an earlier invocation is no change to what makes the runs.
+    const dirty = execFileSync('git', ['status', '--porcelain', '--untracked-files=no', '--', '.', ':!EXPERIMENTS.md'], { encoding: 'utf8' }).trim() !== '';
     return dirty ? `${head} + uncommitted changes` : head;
   } catch {
     return 'unknown';
