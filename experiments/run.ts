@@ -102,8 +102,8 @@ for (const [i, plan] of plans.entries()) {
       `period ${f.period.toFixed(2)} s, ${f.noPenalty ? 'no penalty' : 'penalty'}, disturbed ${f.perturbed.map((d) => d.toFixed(1)).join('/')} → ${f.success ? 'SUCCESS' : 'no'}`,
   );
   writeFileSync(file, JSON.stringify({ ...record, commit, model }, null, 1));
-  // Without the strategy state (`--resume`'s 290 KB): the full table's runs are committed, so
-  // that it can be made over several sessions, and 135 of them stay under 10 MB.
+  // Without the strategy state (`--resume`'s, 290 KB in a biped run): the full table's runs are
+  // committed, so that it can be made over several sessions, and 135 come to about 17 MB.
   const { state: _state, ...runFile } = toRunFile(result, plan.workers);
   writeFileSync(file.replace(/\.json$/, '.run.json'), stringifyRunFile(runFile));
   records.push(record);
