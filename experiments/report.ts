@@ -55,8 +55,8 @@ export function summaryTable(records: readonly RunRecord[]): string {
 /** Every run: its seed and how its best individual fared against each criterion. */
 export function runTable(records: readonly RunRecord[]): string {
   const rows = [
-    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | penalty-free | disturbed starts ≥ 3 m | exploit signs | success (at gen.) |',
-    '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|',
+    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | penalty-free | disturbed starts ≥ 3 m | exploit signs | success (at gen.) | commit |',
+    '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|',
   ];
   for (const cell of groupCells(records)) {
     for (const r of [...cell.runs].sort((a, b) => a.plan.seed - b.plan.seed)) {
@@ -64,11 +64,22 @@ export function runTable(records: readonly RunRecord[]): string {
       rows.push(
         `| ${cell.character} | ${cell.variant} | ${r.plan.seed} | ${r.history.length - 1} | ${fmt(r.stats.wallSeconds, 0)} | ${fmt(f.distance)} | ${fmt(f.headingError, 1)} | ${fmt(f.period)} | ` +
           `${f.touchdowns} | ${fmt(f.maxGap)} | ${f.noPenalty ? 'yes' : f.fell ? 'no (fell)' : 'no'} | ${f.perturbed.filter((d) => d >= 3).length}/${f.perturbed.length} | ${f.exploits?.length ? f.exploits.join('; ') : 'none'} | ` +
-          `${f.success ? 'yes' : 'no'}${r.successAt !== null ? ` (${r.successAt})` : ''} |`,
+          `${f.success ? 'yes' : 'no'}${r.successAt !== null ? ` (${r.successAt})` : ''} | ${r.commit ?? 'unknown'} |`,
       );
     }
   }
   return rows.join('\n');
+}
+
+/**
+ * The commits the runs were made at, with how many each: a table is made over several
+ * invocations (and sessions), each run kept at the commit it was computed at.
+ */
+export function provenance(records: readonly RunRecord[]): string {
+  const counts = new Map<string, number>();
+  for (const r of records) counts.set(r.commit ?? 'unknown', (counts.get(r.commit ?? 'unknown') ?? 0) + 1);
+  const parts = [...counts].map(([commit, n]) => `${commit} (${n} run${n === 1 ? '' : 's'})`);
+  return `The runs were made at commit${parts.length === 1 ? '' : 's'} ${parts.join(', ')}.`;
 }
 
 /** Best fitness per generation, median and min–max over seeds, one panel per variant. */

@@ -53,6 +53,9 @@ export interface RunRecord {
   final: AssessmentSummary;
   stats: EvolutionResult['stats'];
   stopReasons: string[];
+  /** The commit it was made at, and its model's fingerprint (written by `npm run experiments`; a kept run keeps its own). */
+  commit?: string;
+  model?: string;
 }
 
 export function planSettings(plan: RunPlan): Settings {

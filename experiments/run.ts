@@ -19,7 +19,7 @@ import { characterIds, getCharacter } from '../src/characters/registry.ts';
 import { readModelXml } from '../src/characters/model-xml-node.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
-import { fitnessPlot, runTable, summaryTable } from './report.ts';
+import { fitnessPlot, provenance, runTable, summaryTable } from './report.ts';
 import { planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
 import { VARIANTS, getVariant } from './variants.ts';
 
@@ -86,7 +86,7 @@ for (const [i, plan] of plans.entries()) {
   const settings = planSettings(plan);
   const model = modelHash(plan.character);
   if (!opts.fresh && existsSync(file)) {
-    const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord & { model?: string };
+    const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord;
     if (JSON.stringify(kept.settings) === JSON.stringify(settings) && kept.model === model) {
       records.push(kept);
       console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
@@ -101,12 +101,13 @@ for (const [i, plan] of plans.entries()) {
     `  ${record.history.length - 1} generations, ${record.stats.wallSeconds.toFixed(0)} s: distance ${f.distance.toFixed(2)} m, heading ${f.headingError.toFixed(1)}°, ` +
       `period ${f.period.toFixed(2)} s, ${f.noPenalty ? 'no penalty' : 'penalty'}, disturbed ${f.perturbed.map((d) => d.toFixed(1)).join('/')} → ${f.success ? 'SUCCESS' : 'no'}`,
   );
-  writeFileSync(file, JSON.stringify({ ...record, commit, model }, null, 1));
+  const made = { ...record, commit, model };
+  writeFileSync(file, JSON.stringify(made, null, 1));
   // Without the strategy state (`--resume`'s, 290 KB in a biped run): the full table's runs are
   // committed, so that it can be made over several sessions, and 135 come to about 17 MB.
   const { state: _state, ...runFile } = toRunFile(result, plan.workers);
   writeFileSync(file.replace(/\.json$/, '.run.json'), stringifyRunFile(runFile));
-  records.push(record);
+  records.push(made);
 }
 const minutes = (performance.now() - started) / 60000;
 
@@ -117,7 +118,8 @@ for (const character of opts.characters) {
 const machine = `${os.cpus()[0]?.model.trim() ?? 'unknown CPU'}, ${os.availableParallelism()} cores, Node ${process.version}`;
 const header = [
   `Made by \`npm run experiments${process.argv.length > 2 ? ` -- ${process.argv.slice(2).join(' ')}` : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}; ${machine}; ` +
-    `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models.`,
+    `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models. ` +
+    `${provenance(records)} Wall times are those of the machine each run was made on.`,
   '',
   `Success = the best individual of the run travels ≥ 3 m along the target in a 10 s episode, never enters a penalty state, touches down rhythmically ` +
     `(≥ 6 touchdowns, no second without one), and from 5 disturbed starts (joint offsets ±5 % of range, a 0.2 m/s push) still travels ≥ 3 m in 4; ` +

@@ -38,6 +38,7 @@ describe('npm run experiments --quick', () => {
     expect(first).toContain('[2/2] monoped × cpg0, seed 1 …');
     const text = readFileSync(table, 'utf8');
     expect(text).toContain('2 of 2 runs computed in this invocation');
+    expect(text).toMatch(/The runs were made at commit [^,]+ \(2 runs\)\./);
     expect(text).toMatch(/\| monoped \| the preset: CPG 3 with reflexes.*\|/);
     expect(text).toMatch(/\| monoped \| CPG 0 \(reflexes only\).*\|/);
     expect(readFileSync(join(out, 'plots', 'monoped.svg'), 'utf8')).toMatch(/^<svg[\s\S]*<\/svg>\s*$/);
@@ -58,11 +59,19 @@ describe('npm run experiments --quick', () => {
     const fitness = record.final.fitness;
     record.settings.fitness.eta *= 2;
     writeFileSync(path, JSON.stringify(record));
+    // A kept run keeps the commit it was made at, and the table says so.
+    const keptPath = join(runs, 'monoped-default-seed1.json');
+    writeFileSync(keptPath, JSON.stringify({ ...JSON.parse(readFileSync(keptPath, 'utf8')), commit: 'feedbee' }));
 
     const second = experiments();
     expect(second).toContain('[1/2] monoped × default, seed 1: kept from');
     expect(second).toContain('[2/2] monoped × cpg0, seed 1 …');
-    expect(readFileSync(table, 'utf8')).toContain('1 of 2 runs computed in this invocation');
+    const text = readFileSync(table, 'utf8');
+    expect(text).toContain('1 of 2 runs computed in this invocation');
+    const now = JSON.parse(readFileSync(path, 'utf8')).commit;
+    expect(now).not.toBe('feedbee');
+    expect(text).toContain(`The runs were made at commits feedbee (1 run), ${now} (1 run).`);
+    expect(text).toMatch(/\| monoped \| default \| 1 \|.*\| feedbee \|$/m);
     // Deterministic: the recomputed run is the first one again.
     expect(JSON.parse(readFileSync(path, 'utf8')).final.fitness).toBe(fitness);
     expect(existsSync(join(runs, 'monoped-default-seed1.run.json'))).toBe(true);
