@@ -3,7 +3,7 @@
  */
 import * as vega from 'vega';
 import { compile, type TopLevelSpec } from 'vega-lite';
-import type { RunRecord } from './run-one.ts';
+import type { RunPlan, RunRecord } from './run-one.ts';
 import { VARIANTS } from './variants.ts';
 
 export function median(xs: readonly number[]): number {
@@ -80,6 +80,31 @@ export function provenance(records: readonly RunRecord[]): string {
   for (const r of records) counts.set(r.commit ?? 'unknown', (counts.get(r.commit ?? 'unknown') ?? 0) + 1);
   const parts = [...counts].map(([commit, n]) => `${commit} (${n} run${n === 1 ? '' : 's'})`);
   return `The runs were made at commit${parts.length === 1 ? '' : 's'} ${parts.join(', ')}.`;
+}
+
+/** The runs of a table not made yet, by character × variant: "Not yet made: monoped × cpg0 (seeds 1–5), …." */
+export function notYetMade(plans: readonly RunPlan[]): string {
+  if (plans.length === 0) return '';
+  const cells = new Map<string, number[]>();
+  for (const p of plans) {
+    const key = `${p.character} × ${p.variant}`;
+    cells.set(key, [...(cells.get(key) ?? []), p.seed]);
+  }
+  const parts = [...cells].map(([cell, seeds]) => `${cell} (${seeds.length === 1 ? 'seed' : 'seeds'} ${seedRanges(seeds)})`);
+  return `Not yet made, ${plans.length} run${plans.length === 1 ? '' : 's'}: ${parts.join(', ')}.`;
+}
+
+/** 1, 2, 3, 5 → "1–3, 5". */
+function seedRanges(seeds: readonly number[]): string {
+  const s = [...seeds].sort((a, b) => a - b);
+  const ranges: string[] = [];
+  for (let i = 0; i < s.length; ) {
+    let j = i;
+    while (j + 1 < s.length && s[j + 1] === s[j] + 1) j++;
+    ranges.push(j > i ? `${s[i]}–${s[j]}` : `${s[i]}`);
+    i = j + 1;
+  }
+  return ranges.join(', ');
 }
 
 /** Best fitness per generation, median and min–max over seeds, one panel per variant. */

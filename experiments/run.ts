@@ -3,6 +3,7 @@
  *
  *   npm run experiments                   # every character × variant, 5 seeds, the presets' budgets
  *   npm run experiments -- --quick        # 2 seeds of small, short runs: the pipeline in minutes
+ *   npm run experiments -- --kept-only    # the table of the runs made so far, computing none
  *
  * Each run is kept in <out>/runs/ and reused by a later invocation with identical settings
  * and an identical character model (so an interrupted table continues), unless --fresh. The
@@ -14,12 +15,12 @@ import { createHash } from 'node:crypto';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { Command, InvalidArgumentError } from 'commander';
+import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter } from '../src/characters/registry.ts';
 import { readModelXml } from '../src/characters/model-xml-node.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
-import { fitnessPlot, provenance, runTable, summaryTable } from './report.ts';
+import { fitnessPlot, notYetMade, provenance, runTable, summaryTable } from './report.ts';
 import { planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
 import { VARIANTS, getVariant } from './variants.ts';
 
@@ -42,12 +43,13 @@ const program = new Command('experiments')
   .option('--seeds <n>', 'seeds 1 … n (default 5, quick 2)', positive)
   .option('--workers <n>', 'worker threads per run', positive, 2)
   .option('--out <dir>', 'where runs, plots and (quick) the table go (default experiments/results, quick experiments/quick)')
-  .option('--fresh', 'rerun every run, even one already in <out>/runs with identical settings')
+  .addOption(new Option('--fresh', 'rerun every run, even one already in <out>/runs with identical settings').conflicts('keptOnly'))
+  .option('--kept-only', 'compute none: the table of the runs already made (a full table is made over several sessions; this shows it so far)')
   .option('--table <file>', 'where the table goes (default: between the markers of EXPERIMENTS.md; quick: <out>/RESULTS.md)')
   .option('--ship', "write the best default run of each character as public/genomes/<character>-forward.json")
   .parse();
 
-const opts = program.opts<{ quick?: boolean; characters: string[]; variants: string[]; seeds?: number; workers: number; out?: string; table?: string; fresh?: boolean; ship?: boolean }>();
+const opts = program.opts<{ quick?: boolean; characters: string[]; variants: string[]; seeds?: number; workers: number; out?: string; table?: string; fresh?: boolean; keptOnly?: boolean; ship?: boolean }>();
 const quick = !!opts.quick;
 const seeds = opts.seeds ?? (quick ? 2 : 5);
 const outDir = opts.out ?? (quick ? 'experiments/quick' : 'experiments/results');
@@ -79,6 +81,7 @@ mkdirSync(path.join(outDir, 'runs'), { recursive: true });
 mkdirSync(path.join(outDir, 'plots'), { recursive: true });
 const mj = await loadMujoco();
 const records: RunRecord[] = [];
+const missing: RunPlan[] = [];
 const started = performance.now();
 let computed = 0;
 for (const [i, plan] of plans.entries()) {
@@ -92,6 +95,10 @@ for (const [i, plan] of plans.entries()) {
       console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
       continue;
     }
+  }
+  if (opts.keptOnly) {
+    missing.push(plan);
+    continue;
   }
   console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${getVariant(plan.variant).id}, seed ${plan.seed} …`);
   const { record, result } = await runOne(mj, plan, console.log);
@@ -111,22 +118,26 @@ for (const [i, plan] of plans.entries()) {
 }
 const minutes = (performance.now() - started) / 60000;
 
-for (const character of opts.characters) {
+// A character none of whose runs is made yet (--kept-only) has no plot.
+const plotted = opts.characters.filter((c) => records.some((r) => r.plan.character === c));
+for (const character of plotted) {
   writeFileSync(path.join(outDir, 'plots', `${character}.svg`), await fitnessPlot(character, records));
 }
 
 const machine = `${os.cpus()[0]?.model.trim() ?? 'unknown CPU'}, ${os.availableParallelism()} cores, Node ${process.version}`;
 const header = [
-  `Made by \`npm run experiments${process.argv.length > 2 ? ` -- ${process.argv.slice(2).join(' ')}` : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}; ${machine}; ` +
-    `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models. ` +
-    `${provenance(records)} Wall times are those of the machine each run was made on.`,
+  `Made by \`npm run experiments${process.argv.length > 2 ? ` -- ${process.argv.slice(2).join(' ')}` : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}${opts.keptOnly ? '' : `; ${machine}`}; ` +
+    (opts.keptOnly
+      ? `${records.length} of ${plans.length} runs made so far, kept from earlier invocations with identical settings and models; none computed in this one. ${notYetMade(missing)} `
+      : `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models. `) +
+    `${records.length ? provenance(records) : ''} Wall times are those of the machine each run was made on.`,
   '',
   `Success = the best individual of the run travels ≥ 3 m along the target in a 10 s episode, never enters a penalty state, touches down rhythmically ` +
     `(≥ 6 touchdowns, no second without one), and from 5 disturbed starts (joint offsets ±5 % of range, a 0.2 m/s push) still travels ≥ 3 m in 4; ` +
     `the quadruped also ends within 10° of the target's heading. Generations to success: the first generation whose best met all of it.`,
 ].join('\n');
 const tableFile = opts.table ?? (quick ? path.join(outDir, 'RESULTS.md') : 'EXPERIMENTS.md');
-const plotLinks = opts.characters.map((c) => `![${c}](${path.relative(path.dirname(tableFile), path.join(outDir, 'plots', `${c}.svg`))})`).join('\n');
+const plotLinks = plotted.map((c) => `![${c}](${path.relative(path.dirname(tableFile), path.join(outDir, 'plots', `${c}.svg`))})`).join('\n');
 const body = `${header}\n\n${summaryTable(records)}\n\n### Every run\n\n${runTable(records)}\n\n### Fitness per generation\n\n${plotLinks}\n`;
 
 if (tableFile !== 'EXPERIMENTS.md') {

@@ -5,7 +5,7 @@
  * full table is made over several sessions on that reuse, so it must not keep a stale run.
  */
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
@@ -17,10 +17,10 @@ const out = mkdtempSync(join(tmpdir(), 'evogait-experiments-'));
 const table = join(out, 'TABLE.md');
 const runs = join(out, 'runs');
 
-function experiments(): string {
+function experiments(...extra: string[]): string {
   const run = spawnSync(
     process.execPath,
-    ['--import', 'tsx', 'experiments/run.ts', '--quick', '--characters', 'monoped', '--variants', 'default,cpg0', '--seeds', '1', '--out', out, '--table', table],
+    ['--import', 'tsx', 'experiments/run.ts', '--quick', '--characters', 'monoped', '--variants', 'default,cpg0', '--seeds', '1', '--out', out, '--table', table, ...extra],
     { cwd: root, encoding: 'utf8', timeout: 240_000 },
   );
   expect(run.status, run.stderr).toBe(0);
@@ -76,4 +76,17 @@ describe('npm run experiments --quick', () => {
     expect(JSON.parse(readFileSync(path, 'utf8')).final.fitness).toBe(fitness);
     expect(existsSync(join(runs, 'monoped-default-seed1.run.json'))).toBe(true);
   }, 250_000);
+
+  it('with --kept-only computes none, and tables the runs made so far with those still to make', () => {
+    rmSync(join(runs, 'monoped-cpg0-seed1.json'));
+    const output = experiments('--kept-only');
+    expect(output).toContain('[1/2] monoped × default, seed 1: kept from');
+    expect(output).not.toContain('…');
+    expect(existsSync(join(runs, 'monoped-cpg0-seed1.json'))).toBe(false);
+    const text = readFileSync(table, 'utf8');
+    expect(text).toContain('1 of 2 runs made so far, kept from earlier invocations with identical settings and models; none computed in this one. Not yet made, 1 run: monoped × cpg0 (seed 1).');
+    // Its one run, succeeded or not (0/1, 1/1).
+    expect(text).toMatch(/\| monoped \| the preset: CPG 3 with reflexes[^|]*\| [01]\/1 \|/);
+    expect(text).not.toMatch(/\| monoped \| CPG 0/);
+  }, 60_000);
 });
