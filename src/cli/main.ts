@@ -34,6 +34,12 @@ const integer = (name: string, min: number) => (value: string) => {
   return n;
 };
 
+const positiveNumber = (name: string) => (value: string) => {
+  const n = Number(value);
+  if (!Number.isFinite(n) || n <= 0) throw new InvalidArgumentError(`${name} must be a number > 0`);
+  return n;
+};
+
 const port = (name: string) => (value: string) => {
   const n = Number(value);
   if (!Number.isInteger(n) || n < 1 || n > 65535) throw new InvalidArgumentError(`${name} must be a port number from 1 to 65535`);
@@ -47,6 +53,7 @@ const evolveCommand = program
   .option('--workers <n>', 'worker threads (0 = evaluate in this thread)', integer('--workers', 0), Math.max(1, os.availableParallelism()))
   .option('--out <file>', 'where to write the run (rewritten after every generation, so it can be resumed)')
   .option('--resume <file>', 'continue the run saved in this file (its settings; --generations may raise the cap)')
+  .option('--max-minutes <m>', 'stop once the run has taken this much wall time, after the generation in flight (the run file records the generations it reached)', positiveNumber('--max-minutes'))
   .option('--deadline <ms>', 'abandon and retry a batch that runs longer than this (0 = never)', integer('--deadline', 0), 0)
   .option('--serve <port>', 'serve the run live to browser views at ws://127.0.0.1:PORT (the app\'s view.html?serve=ws://127.0.0.1:PORT); after the run it goes on serving until Ctrl-C', port('--serve'))
   .option('--quiet', 'no progress output')
@@ -97,6 +104,7 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     };
     const result = await continueRun(run, {
       signal: abort.signal,
+      ...(opts.maxMinutes !== undefined ? { maxWallSeconds: 60 * (opts.maxMinutes as number) } : {}),
       onGeneration: (p) => {
         progress.update(p);
         save([]);

@@ -86,13 +86,19 @@ export interface EvolutionResult {
 /** What `EvolutionRun.resume` needs: the parts of a result that a run file keeps. */
 export type SavedRun = Pick<EvolutionResult, 'settings' | 'state' | 'history' | 'best' | 'stats'> & Partial<Pick<EvolutionResult, 'hallOfFame' | 'starts'>>;
 
-/** Why a run ended: the strategy's reasons, or the user's. */
-export type RunStopReason = StopReason | { reason: 'aborted'; message: string };
+/** Why a run ended: the strategy's reasons, or the user's (an abort, a wall-time cap). */
+export type RunStopReason = StopReason | { reason: 'aborted' | 'wallTime'; message: string };
 
 export interface EvolveOptions {
   onGeneration?: (progress: Progress) => void;
   /** Aborting stops after the generation in flight. */
   signal?: AbortSignal;
+  /**
+   * A cap on the run's wall time (s, its `stats.wallSeconds`): no generation begins after it,
+   * and the run ends as one whose budget is spent (with its final pick). Where it stops depends
+   * on the machine, so a capped run is reproduced by the generation count it reached, not by the cap.
+   */
+  maxWallSeconds?: number;
 }
 
 /** The strategy's configuration for these settings. */
@@ -379,12 +385,15 @@ export async function evolve(settings: Settings, spec: CharacterSpec, evaluator:
 /** Drives a started or resumed run until a stop reason holds. */
 export async function continueRun(run: EvolutionRun, options: EvolveOptions = {}): Promise<EvolutionResult> {
   options.onGeneration?.(run.progress());
-  let reasons: RunStopReason[] = run.stopReasons();
+  const cap = options.maxWallSeconds ?? Infinity;
+  const overCap = (): RunStopReason[] =>
+    run.stats.wallSeconds >= cap ? [{ reason: 'wallTime', message: `wall-time cap of ${(cap / 60).toPrecision(3)} min reached (${run.stats.wallSeconds.toFixed(0)} s)` }] : [];
+  let reasons: RunStopReason[] = [...run.stopReasons(), ...overCap()];
   while (reasons.length === 0 && !options.signal?.aborted) {
     // Not `onGeneration?.(await run.next())`: optional chaining would skip the generation itself.
     const progress = await run.next();
     options.onGeneration?.(progress);
-    reasons = run.stopReasons();
+    reasons = [...run.stopReasons(), ...overCap()];
   }
   if (options.signal?.aborted) reasons = [...reasons, { reason: 'aborted', message: 'stopped by the user' }];
   else await run.validate();

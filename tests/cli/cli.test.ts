@@ -35,6 +35,18 @@ describe('evogait CLI', () => {
     expect(run.operators.stepSizeRule).toBe('bounded');
   });
 
+  it('stops at a wall-time cap, after the generation in flight, as a run whose budget is spent', () => {
+    const capped = join(dir, 'capped.json');
+    // A cap of 6 ms: generation 0 alone takes longer, so no generation follows it.
+    const r = evogait('evolve', '--character', 'monoped', '--starts', '1', '--population', '8', '--generations', '50', '--seconds', '1', '--workers', '1', '--max-minutes', '0.0001', '--out', capped);
+    expect(r.code, r.err).toBe(0);
+    expect(r.out).toMatch(/stopped: wall-time cap of 0\.000100 min reached \(\d+ s\)/);
+    const run = JSON.parse(readFileSync(capped, 'utf8'));
+    expect(run.history).toHaveLength(1);
+    expect(run.stopReasons.map((x: { reason: string }) => x.reason)).toEqual(['wallTime']);
+    expect(evogait('evolve', '--max-minutes', '0').err).toMatch(/^error: .*--max-minutes must be a number > 0/);
+  });
+
   it('replays a run file, its URL and a bare fragment to the same terms, and writes a trajectory', () => {
     const run = JSON.parse(readFileSync(out, 'utf8'));
     const traj = join(dir, 'traj.json');
