@@ -16,7 +16,7 @@ import { InlineEvaluator } from '../evaluate/inline.ts';
 import { nodeCharacterSource } from '../characters/model-xml-node.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { progressReporter } from './progress.ts';
-import { ViewServer, generationMessage, untilStopped } from './serve.ts';
+import { ViewServer, generationMessage, startsMessage, untilStopped } from './serve.ts';
 import { formatTerms, readGenomeSource, replay, replayMismatch, writeTrajectory } from './replay.ts';
 import { exportMotion } from './export.ts';
 import { motionFormatOf } from '../export/format.ts';
@@ -88,11 +88,14 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   try {
     const spec = getCharacter(settings.character);
     // Competing starts report their generations but write no file: there is no run yet to resume.
-    // Views get the kept start's generations once the starts are decided.
+    // Views hear how far they are, and get the kept start's generations once they are decided.
     const startsProgress: Progress[] = [];
     const onStartGeneration = (p: Progress) => {
       progress.update(p);
-      if (server) startsProgress.push(p);
+      if (!server) return;
+      startsProgress.push(p);
+      // Until the starts are decided a view has no run to follow: it is told how far they are.
+      if (p.start !== undefined) server.publish(startsMessage(settings, p));
     };
     const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator, { signal: abort.signal, onGeneration: onStartGeneration });
     // The last one is the run's first report below.

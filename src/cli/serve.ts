@@ -2,7 +2,7 @@
  * `evogait evolve --serve PORT`: the headless run, watched live from browser views. A WebSocket
  * server (the `ws` package) on this machine's loopback address sends each view the run's best
  * after every generation, as the same messages the app sends its view windows
- * (src/core/view-message.ts). A view that connects late gets every message sent so far first,
+ * (src/core/view-message.ts), and while competing starts run, how far they are, in words. A view that connects late gets every message sent so far first,
  * so it knows the whole run. Only pages served from this machine (a loopback origin) may
  * connect; other origins are refused with close code 1008.
  */
@@ -10,7 +10,7 @@ import { WebSocketServer, type WebSocket } from 'ws';
 import { modelFingerprintOf } from '../characters/registry.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
 import type { Settings } from '../core/settings.ts';
-import type { BestMessage, ViewMessage } from '../core/view-message.ts';
+import type { BestMessage, ProgressMessage, ViewMessage } from '../core/view-message.ts';
 import type { Progress } from '../evaluate/evolution.ts';
 
 /** Where the server listens: this machine only. */
@@ -91,6 +91,15 @@ export function generationMessage(settings: Settings, p: Progress): BestMessage 
     fitness: p.bestSoFar.fitness,
     genome: encodeGenomeFragment(settings, p.bestSoFar.genome, modelFingerprintOf(settings.character)),
     summary: { generation: p.generation, best: p.best, mean: p.mean, sigma: p.sigma },
+  };
+}
+
+/** The message for a generation of a start that competes with others (`starts` > 1): words, since it may be dropped. */
+export function startsMessage(settings: Settings, p: Progress): ProgressMessage {
+  const { starts, startsGenerations } = settings.evolution;
+  return {
+    kind: 'progress',
+    text: `Choosing among ${starts} starts: start ${(p.start ?? 0) + 1}, generation ${p.generation} of ${startsGenerations}, best Z = ${Number(p.bestSoFar.fitness.toPrecision(6))}`,
   };
 }
 

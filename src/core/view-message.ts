@@ -42,7 +42,19 @@ export interface EndMessage {
   reasons: string[];
 }
 
-export type ViewMessage = BestMessage | HelloMessage | EndMessage;
+/**
+ * Work before there is a best to show, in words: the competing starts of a run with `starts` > 1
+ * (`evolve --serve` keeps only the kept start's generations, once the starts are decided).
+ */
+export interface ProgressMessage {
+  kind: 'progress';
+  text: string;
+}
+
+export type ViewMessage = BestMessage | HelloMessage | EndMessage | ProgressMessage;
+
+/** The longest progress text a view shows. */
+export const MAX_PROGRESS_TEXT = 200;
 
 const isNumber = (x: unknown): x is number => typeof x === 'number';
 /** JSON writes NaN and infinities as null: they come back as NaN. */
@@ -68,6 +80,9 @@ export function parseViewMessage(data: unknown): Result<ViewMessage> {
       const reasons = Array.isArray(m.reasons) ? m.reasons.filter((r): r is string => typeof r === 'string').slice(0, 16) : [];
       return { ok: true, value: { kind: 'end', reasons } };
     }
+    case 'progress':
+      if (typeof m.text !== 'string') return { ok: false, error: 'a progress message has no text' };
+      return { ok: true, value: { kind: 'progress', text: m.text.slice(0, MAX_PROGRESS_TEXT) } };
     case 'best': {
       const generation = m.generation;
       const fitness = numberOrNaN(m.fitness);

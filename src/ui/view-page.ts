@@ -76,6 +76,7 @@ async function main(): Promise<void> {
   const onMessage = (m: ViewMessage): void => {
     const handle = async (): Promise<void> => {
       if (m.kind === 'best') await onBest(m);
+      else if (m.kind === 'progress' && Number(status.dataset.generation) < 0) status.textContent = m.text;
       else if (m.kind === 'end') status.textContent = `The run ended after generation ${status.dataset.generation}: ${m.reasons.join('; ') || 'stopped'}`;
     };
     queue = queue.then(handle).catch((err: unknown) => void (errorBox.textContent = messageOf(err)));

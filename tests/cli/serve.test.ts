@@ -72,6 +72,43 @@ describe('evolve --serve', () => {
     for (const o of ['https://example.org', 'null', 'http://localhost.example.org', 'file://']) expect(isLoopbackOrigin(o), o).toBe(false);
   });
 
+  it('tells views how far the competing starts are, then sends the kept start\'s generations', async () => {
+    // A free port for the command: taken here, then released.
+    const probe = await ViewServer.start(0);
+    const port = probe.port;
+    await probe.close();
+    const cli = spawn(
+      process.execPath,
+      ['--import', 'tsx', 'src/cli/main.ts', 'evolve', '--serve', String(port), '--character', 'monoped', '--starts', '2', '--starts-generations', '1', '--generations', '2', '--population', '4', '--seconds', '0.5', '--workers', '0', '--seed', '3', '--out', '/dev/null', '--quiet'],
+      { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] },
+    );
+    try {
+      const listening = new Promise<void>((resolve) => cli.stdout.on('data', (d: Buffer) => String(d).includes('serving the run') && resolve()));
+      await listening;
+      const all: ViewMessage[] = [];
+      await new Promise<void>((resolve, reject) => {
+        const ws = new WebSocket(`ws://127.0.0.1:${port}`);
+        ws.on('message', (data) => {
+          const m = JSON.parse(String(data)) as ViewMessage;
+          all.push(m);
+          if (m.kind === 'end') {
+            ws.close();
+            resolve();
+          }
+        });
+        ws.on('error', reject);
+      });
+      const kinds = all.map((m) => m.kind);
+      // Generations 0 and 1 of each start in words, then the kept start's 0 … 2 and the end.
+      expect(kinds).toEqual(['progress', 'progress', 'progress', 'progress', 'best', 'best', 'best', 'end']);
+      expect(all[0]).toMatchObject({ kind: 'progress', text: expect.stringMatching(/^Choosing among 2 starts: start 1, generation 0 of 1, best Z = /) });
+      expect(all[3]).toMatchObject({ kind: 'progress', text: expect.stringMatching(/^Choosing among 2 starts: start 2, generation 1 of 1, /) });
+      expect(all.slice(4, 7).map((m) => (m.kind === 'best' ? m.generation : -1))).toEqual([0, 1, 2]);
+    } finally {
+      cli.kill('SIGTERM');
+    }
+  }, 120_000);
+
   it('refuses a bad or taken port before any work starts', async () => {
     const bad = await evogait('evolve', '--serve', '70000', '--workers', '0');
     expect(bad.code).not.toBe(0);

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { MAX_VIEW_MESSAGE_LENGTH, parseViewMessage } from '../../src/core/view-message.ts';
+import { MAX_PROGRESS_TEXT, MAX_VIEW_MESSAGE_LENGTH, parseViewMessage } from '../../src/core/view-message.ts';
 
 describe('view messages', () => {
   const best = { kind: 'best', generation: 3, fitness: 1.25, genome: 'genome=AQ', summary: { generation: 3, best: 1.25, mean: 0.5, sigma: 0.1 } };
@@ -9,6 +9,12 @@ describe('view messages', () => {
     expect(parseViewMessage(JSON.stringify(best))).toEqual({ ok: true, value: best });
     expect(parseViewMessage({ kind: 'hello' })).toEqual({ ok: true, value: { kind: 'hello' } });
     expect(parseViewMessage('{"kind":"end","reasons":["done",3]}')).toEqual({ ok: true, value: { kind: 'end', reasons: ['done'] } });
+    expect(parseViewMessage('{"kind":"progress","text":"start 1 of 3"}')).toEqual({ ok: true, value: { kind: 'progress', text: 'start 1 of 3' } });
+  });
+
+  it('cut a progress text to the length a view shows', () => {
+    const r = parseViewMessage({ kind: 'progress', text: 'x'.repeat(MAX_PROGRESS_TEXT + 50) });
+    expect(r.ok && r.value.kind === 'progress' && r.value.text.length).toBe(MAX_PROGRESS_TEXT);
   });
 
   it('turn the nulls JSON writes for NaN back into NaN', () => {
@@ -26,6 +32,7 @@ describe('view messages', () => {
       [{ kind: 'best', generation: 1, fitness: '1', genome: '' }, /fitness/],
       [{ kind: 'best', generation: 1, fitness: 1 }, /genome/],
       [{ ...best, summary: { generation: 1 } }, /summary/],
+      [{ kind: 'progress', text: 3 }, /progress message has no text/],
       [{ kind: '<script>' }, /unknown message kind/],
     ];
     for (const [data, why] of bad) {
