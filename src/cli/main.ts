@@ -97,7 +97,8 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
       // Until the starts are decided a view has no run to follow: it is told how far they are.
       if (p.start !== undefined) server.publish(startsMessage(settings, p));
     };
-    const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator, { signal: abort.signal, onGeneration: onStartGeneration });
+    const cap = opts.maxMinutes !== undefined ? { maxWallSeconds: 60 * (opts.maxMinutes as number) } : {};
+    const run = resumed ? EvolutionRun.resume(resumed, spec, evaluator) : await EvolutionRun.start(settings, spec, evaluator, { signal: abort.signal, onGeneration: onStartGeneration, ...cap });
     // The last one is the run's first report below.
     for (const p of startsProgress.filter((q) => q.start === run.startIndex).slice(0, -1)) server?.publish(generationMessage(settings, p));
     // The file is rewritten after every generation (atomically), so an interrupted run resumes.
@@ -107,7 +108,7 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     };
     const result = await continueRun(run, {
       signal: abort.signal,
-      ...(opts.maxMinutes !== undefined ? { maxWallSeconds: 60 * (opts.maxMinutes as number) } : {}),
+      ...cap,
       onGeneration: (p) => {
         progress.update(p);
         save([]);

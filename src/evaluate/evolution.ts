@@ -94,8 +94,9 @@ export interface EvolveOptions {
   /** Aborting stops after the generation in flight. */
   signal?: AbortSignal;
   /**
-   * A cap on the run's wall time (s, its `stats.wallSeconds`): no generation begins after it,
-   * and the run ends as one whose budget is spent (with its final pick). Where it stops depends
+   * A cap on the run's wall time (s, its `stats.wallSeconds`): no generation begins after it
+   * (competing starts included: the pick is then among those begun), and the run ends as one
+   * whose budget is spent (with its final pick). Where it stops depends
    * on the machine, so a capped run is reproduced by the generation count it reached, not by the cap.
    */
   maxWallSeconds?: number;
@@ -217,11 +218,13 @@ export class EvolutionRun {
     const until = Math.min(startsGenerations, maxGenerations);
     const stats = { evaluations: 0, physicsSteps: 0, wallSeconds: 0 };
     const runs: EvolutionRun[] = [];
-    for (let k = 0; k < starts && !options.signal?.aborted; k++) {
+    // An abort or the wall-time cap ends the starts early, as it would the run: the pick is among the starts so far.
+    const halted = () => !!options.signal?.aborted || stats.wallSeconds >= (options.maxWallSeconds ?? Infinity);
+    for (let k = 0; k < starts && !halted(); k++) {
       const run = await EvolutionRun.begin(settings, spec, evaluator, k, stats);
       runs.push(run);
       options.onGeneration?.({ ...run.progress(), start: k });
-      while (run.state.generation < until && run.stopReasons().length === 0 && !options.signal?.aborted && !run.allFailed) {
+      while (run.state.generation < until && run.stopReasons().length === 0 && !halted() && !run.allFailed) {
         const progress = await run.next(); // not inside `onGeneration?.(…)`, which would skip it
         options.onGeneration?.({ ...progress, start: k });
       }

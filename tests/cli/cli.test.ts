@@ -44,6 +44,13 @@ describe('evogait CLI', () => {
     const run = JSON.parse(readFileSync(capped, 'utf8'));
     expect(run.history).toHaveLength(1);
     expect(run.stopReasons.map((x: { reason: string }) => x.reason)).toEqual(['wallTime']);
+    // The competing starts end at the cap too: the pick is among those begun.
+    const startsCapped = join(dir, 'starts-capped.json');
+    const withStarts = evogait('evolve', '--character', 'monoped', '--starts', '3', '--population', '8', '--generations', '50', '--seconds', '1', '--workers', '1', '--max-minutes', '0.0001', '--out', startsCapped);
+    expect(withStarts.code, withStarts.err).toBe(0);
+    const started = JSON.parse(readFileSync(startsCapped, 'utf8'));
+    expect(started.starts.best).toHaveLength(1);
+    expect(started.history).toHaveLength(1);
     expect(evogait('evolve', '--max-minutes', '0').err).toMatch(/^error: .*--max-minutes must be a number > 0/);
   });
 
