@@ -77,7 +77,7 @@ export function runTable(records: readonly RunRecord[]): string {
  */
 export function provenance(records: readonly RunRecord[]): string {
   const counts = new Map<string, number>();
-  for (const r of records) counts.set(r.commit ?? 'unknown', (counts.get(r.commit ?? 'unknown') ?? 0) + 1);
+  for (const { commit = 'unknown' } of records) counts.set(commit, (counts.get(commit) ?? 0) + 1);
   const parts = [...counts].map(([commit, n]) => `${commit} (${n} run${n === 1 ? '' : 's'})`);
   return `The runs were made at commit${parts.length === 1 ? '' : 's'} ${parts.join(', ')}.`;
 }

@@ -83,21 +83,9 @@ describe('evolve --serve', () => {
       { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] },
     );
     try {
-      const listening = new Promise<void>((resolve) => cli.stdout.on('data', (d: Buffer) => String(d).includes('serving the run') && resolve()));
-      await listening;
-      const all: ViewMessage[] = [];
-      await new Promise<void>((resolve, reject) => {
-        const ws = new WebSocket(`ws://127.0.0.1:${port}`);
-        ws.on('message', (data) => {
-          const m = JSON.parse(String(data)) as ViewMessage;
-          all.push(m);
-          if (m.kind === 'end') {
-            ws.close();
-            resolve();
-          }
-        });
-        ws.on('error', reject);
-      });
+      await new Promise<void>((resolve) => cli.stdout.on('data', (d: Buffer) => String(d).includes('serving the run') && resolve()));
+      // Every message so far comes first (the backlog), then the live ones, up to the end.
+      const { messages: all } = await listen(`ws://127.0.0.1:${port}`, 8);
       const kinds = all.map((m) => m.kind);
       // Generations 0 and 1 of each start in words, then the kept start's 0 … 2 and the end.
       expect(kinds).toEqual(['progress', 'progress', 'progress', 'progress', 'best', 'best', 'best', 'end']);
