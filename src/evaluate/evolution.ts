@@ -298,12 +298,12 @@ export class EvolutionRun {
       // children meet.
       this.keepLeader(g - 1);
       const parents = this.state.population;
-      const rescored = await this.evaluate(parents, g, this.state.fitness);
+      const rescored = await this.evaluate(parents, g);
       this.state = rescoreParents(this.state, rescored.map((r) => r.fitness));
       this.best = bestOf(parents, rescored) ?? this.best;
     }
     const asked = ask(this.config, this.state);
-    const results = await this.evaluate(asked.offspring, g, Array.from(asked.parentIndex, (p) => asked.state.fitness[p]));
+    const results = await this.evaluate(asked.offspring, g);
     const told = tell(this.config, asked.state, asked.offspring, asked.parentIndex, results.map((r) => r.fitness));
     this.state = told.state;
     const challenger = bestOf(asked.offspring, results);
@@ -349,7 +349,7 @@ export class EvolutionRun {
       candidates.push({ generation: this.state.generation, genome: this.best.genome, fitness: this.best.fitness });
     }
     const settings = { ...this.settings, evolution: { ...this.settings.evolution, trials: trials + 1 } };
-    const results = await this.evaluateUnder(settings, candidates.map((c) => c.genome), { trialSeries: 'validation' }, candidates.map((c) => c.fitness));
+    const results = await this.evaluateUnder(settings, candidates.map((c) => c.genome), { trialSeries: 'validation' });
     const chosen = bestIndex(results);
     if (chosen < 0) return undefined; // every evaluation failed: the leader stays
     const validation = { trials, candidates: candidates.map((c, i) => ({ generation: c.generation, fitness: c.fitness, validation: results[i].fitness })), chosen };
@@ -364,16 +364,14 @@ export class EvolutionRun {
     this.hallOfFame.push({ generation: g, genome: this.best.genome, fitness: this.best.fitness });
   }
 
-  /** Evaluates `genomes` under the conditions of generation `g`; `costs` as in `evaluateUnder`. */
-  private evaluate(genomes: Float32Array[], g: number, costs?: ArrayLike<number>): Promise<Evaluation[]> {
-    return this.evaluateUnder(evaluationSettingsAt(this.settings, g), genomes, conditionsAt(this.settings, g), costs);
+  /** Evaluates `genomes` under the conditions of generation `g`. */
+  private evaluate(genomes: Float32Array[], g: number): Promise<Evaluation[]> {
+    return this.evaluateUnder(evaluationSettingsAt(this.settings, g), genomes, conditionsAt(this.settings, g));
   }
 
-  /** `costs[i]`: an estimate of genome i's cost (its own or its parent's fitness), for the pools' order of work. */
-  private async evaluateUnder(settings: Settings, genomes: Float32Array[], conditions: Conditions, costs?: ArrayLike<number>): Promise<Evaluation[]> {
+  private async evaluateUnder(settings: Settings, genomes: Float32Array[], conditions: Conditions): Promise<Evaluation[]> {
     const started = performance.now();
-    const individuals = genomes.map((genome, id) => (costs ? { id, genome, cost: costs[id] } : { id, genome }));
-    const results = await this.evaluator.evaluate(settings, individuals, conditions);
+    const results = await this.evaluator.evaluate(settings, genomes.map((genome, id) => ({ id, genome })), conditions);
     this.stats.evaluations += results.length;
     for (const r of results) this.stats.physicsSteps += r.steps;
     this.stats.wallSeconds += (performance.now() - started) / 1000;

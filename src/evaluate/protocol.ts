@@ -38,29 +38,12 @@ export function packBatch(settings: Settings, individuals: readonly Individual[]
   return { settings, ids, genes, assist, trialSeries };
 }
 
-/**
- * Splits `items` into at most `count` nearly equal batches, in the order to hand them out.
- * When every item carries a cost estimate, the batches are cut from the items sorted dearest
- * first (longest processing time first): a generation ends on its cheapest batches, so no
- * worker waits long on another's last one. Without estimates they are strided.
- */
-export function splitBatches<T extends { cost?: number }>(items: readonly T[], count: number): T[][] {
-  const n = Math.max(1, Math.min(count, items.length));
-  if (items.length > 0 && items.every((item) => item.cost !== undefined)) {
-    // NaN (a failed parent) sorts as the cheapest; equal costs keep the given order.
-    const key = (item: T) => (Number.isNaN(item.cost) ? -Infinity : item.cost!);
-    const sorted = items.map((item, i) => ({ item, i })).sort((a, b) => key(b.item) - key(a.item) || a.i - b.i);
-    const batches: T[][] = [];
-    for (let b = 0, start = 0; b < n; b++) {
-      const size = Math.floor(items.length / n) + (b < items.length % n ? 1 : 0);
-      batches.push(sorted.slice(start, start + size).map((s) => s.item));
-      start += size;
-    }
-    return batches;
-  }
+/** Splits `items` into at most `count` nearly equal batches. */
+export function splitBatches<T>(items: readonly T[], count: number): T[][] {
   // Strided, not contiguous: neighbours in a population are siblings of one parent and cost
   // alike (all fall early, or all walk the whole episode), so contiguous batches would finish
   // at very different times and leave workers idle at the end of a generation.
+  const n = Math.max(1, Math.min(count, items.length));
   const batches: T[][] = Array.from({ length: n }, () => []);
   items.forEach((item, i) => batches[i % n].push(item));
   return batches.filter((b) => b.length > 0);

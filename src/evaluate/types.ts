@@ -14,12 +14,6 @@ export interface Individual {
   /** Caller's key; results carry it back. */
   id: number;
   genome: Float32Array;
-  /**
-   * An estimate of what evaluating it costs, on any scale (the caller's: a child's parent's
-   * fitness, since a fitter parent's children tend to stay up longer). The pools hand out the
-   * dearest first, so a call's last batches are short ones. It changes no result.
-   */
-  cost?: number;
 }
 
 export interface Evaluation {
