@@ -4,11 +4,12 @@
  * generation of first success is known.
  */
 import { applyPreset } from '../src/characters/presets.ts';
-import { getCharacter } from '../src/characters/registry.ts';
+import { characterIds, getCharacter } from '../src/characters/registry.ts';
 import { createCharacterSim } from '../src/characters/model-xml-node.ts';
 import { cloneSettings, DEFAULT_SETTINGS, withSetting, type Settings } from '../src/core/settings.ts';
 import { evolve, type EvolutionResult, type GenerationRecord } from '../src/evaluate/evolution.ts';
 import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
+import { parseRunFile } from '../src/evaluate/run-file.ts';
 import { assessGait, defaultCriteria, type GaitAssessment } from '../src/sim/assess.ts';
 import { EpisodeRunner } from '../src/sim/episode.ts';
 import { scanForExploits } from '../src/sim/exploits.ts';
@@ -94,6 +95,34 @@ export function summarise(a: GaitAssessment, exploits: string[] = []): Assessmen
   };
 }
 
+/** The table's verdict on a run's best: the gait criteria and the exploit scan. */
+export function assessBest(runner: EpisodeRunner, settings: Settings, genome: Float32Array): AssessmentSummary {
+  const criteria = defaultCriteria(settings.character, settings.fitness.command);
+  return summarise(assessGait(runner, genome, criteria), scanForExploits(runner, genome).flags);
+}
+
+/**
+ * Why a run kept from an earlier invocation is not what today's code makes of it, or '' when it
+ * is: its best, assessed again now, must give the very verdict it recorded, bit for bit. The
+ * settings and the model are compared before this; a change to the episode, fitness or
+ * assessment code shows here. A change to the strategy alone would not (the kept best still
+ * replays as recorded; today's code would evolve another).
+ */
+export function keptRunMismatch(mj: Mujoco, record: RunRecord, runFileText: string | undefined): string {
+  if (runFileText === undefined) return 'its run file is missing';
+  const file = parseRunFile(runFileText, characterIds);
+  if (!file.ok) return `its run file is unreadable (${file.error})`;
+  const spec = getCharacter(record.settings.character);
+  const sim = createCharacterSim(mj, spec);
+  try {
+    const now = assessBest(new EpisodeRunner(sim, spec, record.settings), record.settings, Float32Array.from(file.value.best.genome));
+    if (JSON.stringify(now) === JSON.stringify(record.final)) return '';
+    return `its best replays differently today (distance ${now.distance.toFixed(3)} m, recorded ${record.final.distance.toFixed(3)} m; fitness ${now.fitness}, recorded ${record.final.fitness}): the code changed what it makes`;
+  } finally {
+    sim.dispose();
+  }
+}
+
 export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => void = () => {}): Promise<{ record: RunRecord; result: EvolutionResult }> {
   const settings = planSettings(plan);
   const spec = getCharacter(settings.character);
@@ -120,7 +149,7 @@ export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => v
         }
       },
     });
-    const final = summarise(assessGait(runner, result.best.genome, criteria), scanForExploits(runner, result.best.genome).flags);
+    const final = assessBest(runner, settings, result.best.genome);
     const record: RunRecord = {
       plan,
       settings,

@@ -6,7 +6,8 @@
  *   npm run experiments -- --kept-only    # the table of the runs made so far, computing none
  *
  * Each run is kept in <out>/runs/ and reused by a later invocation with identical settings
- * and an identical character model (so an interrupted table continues), unless --fresh. The
+ * and an identical character model whose best, assessed again, gives the very verdict it
+ * recorded (so an interrupted table continues, but not on changed code), unless --fresh. The
  * table goes between the markers of EXPERIMENTS.md (full mode), into <out>/RESULTS.md (quick
  * mode) or into --table FILE; plots go to <out>/plots/.
  */
@@ -21,7 +22,7 @@ import { readModelXml } from '../src/characters/model-xml-node.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
 import { fitnessPlot, notYetMade, provenance, runTable, summaryTable } from './report.ts';
-import { planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
+import { keptRunMismatch, planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
 import { VARIANTS, getVariant } from './variants.ts';
 
 const list = (known: readonly string[]) => (value: string) => {
@@ -72,6 +73,9 @@ function modelHash(character: string): string {
   return createHash('sha256').update(readModelXml(getCharacter(character))).digest('hex').slice(0, 16);
 }
 
+/** A record's run file (the CLI's format: the best's genome, for replays and the kept-run check). */
+const runFilePath = (recordFile: string) => recordFile.replace(/\.json$/, '.run.json');
+
 const plans: RunPlan[] = [];
 for (const character of opts.characters)
   for (const variant of opts.variants)
@@ -91,9 +95,14 @@ for (const [i, plan] of plans.entries()) {
   if (!opts.fresh && existsSync(file)) {
     const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord;
     if (JSON.stringify(kept.settings) === JSON.stringify(settings) && kept.model === model) {
-      records.push(kept);
-      console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
-      continue;
+      const runFile = runFilePath(file);
+      const mismatch = keptRunMismatch(mj, kept, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
+      if (!mismatch) {
+        records.push(kept);
+        console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
+        continue;
+      }
+      console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: not kept: ${mismatch}`);
     }
   }
   if (opts.keptOnly) {
@@ -113,7 +122,7 @@ for (const [i, plan] of plans.entries()) {
   // Without the strategy state (`--resume`'s, 290 KB in a biped run): the full table's runs are
   // committed, so that it can be made over several sessions, and 135 come to about 17 MB.
   const { state: _state, ...runFile } = toRunFile(result, plan.workers);
-  writeFileSync(file.replace(/\.json$/, '.run.json'), stringifyRunFile(runFile));
+  writeFileSync(runFilePath(file), stringifyRunFile(runFile));
   records.push(made);
 }
 const minutes = (performance.now() - started) / 60000;
@@ -128,8 +137,8 @@ const machine = `${os.cpus()[0]?.model.trim() ?? 'unknown CPU'}, ${os.availableP
 const header = [
   `Made by \`npm run experiments${process.argv.length > 2 ? ` -- ${process.argv.slice(2).join(' ')}` : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}${opts.keptOnly ? '' : `; ${machine}`}; ` +
     (opts.keptOnly
-      ? `${records.length} of ${plans.length} runs made so far, kept from earlier invocations with identical settings and models; none computed in this one. ${notYetMade(missing)} `
-      : `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models. `) +
+      ? `${records.length} of ${plans.length} runs made so far, kept from earlier invocations with identical settings and models, their bests replaying as recorded; none computed in this one. ${notYetMade(missing)} `
+      : `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models, their bests replaying as recorded. `) +
     `${records.length ? provenance(records) : ''} Wall times are those of the machine each run was made on.`,
   '',
   `Success = the best individual of the run travels ≥ 3 m along the target in a 10 s episode, never enters a penalty state, touches down rhythmically ` +
