@@ -1,7 +1,8 @@
 /**
  * Worker scaling: the same evolution run (same seed, so the very same genomes every
- * generation) on NodeWorkerPools of 1, 2, … workers, their generations timed in turn; seconds
- * per generation (ask, evaluate, tell) and evaluations per second. Each pool first runs
+ * generation) on NodeWorkerPools of 1, 2, … workers, their generations timed in turn (the
+ * order alternating generation by generation); seconds per generation (ask, evaluate, tell)
+ * and evaluations per second. Each pool first runs
  * `warmupEpisodes` full-length episodes per worker (a fresh thread's WebAssembly runs 2–3×
  * slower until it has tiered up), then generation 0, untimed.
  */
@@ -66,7 +67,9 @@ export async function measureWorkers(
   // One pool and one run per worker count, all alive at once, stepped generation by generation
   // in turn: the same seed makes every run the very same work, and each generation is timed on
   // every pool within seconds of the others, so a burst of load from a neighbour falls on all
-  // of them rather than on one worker count's whole series. (An idle pool costs no CPU.)
+  // of them rather than on one worker count's whole series. (An idle pool costs no CPU.) The
+  // order alternates, forward then backward: in a fixed order two identical 2-worker lanes
+  // differed by 10 % (session 16), the position in the turn biasing each lane's times.
   const lanes: { workers: number; pool: NodeWorkerPool; run?: EvolutionRun; times: number[]; steps: number; evaluations: number }[] = [];
   const rows: WorkerRow[] = [];
   try {
@@ -80,7 +83,7 @@ export async function measureWorkers(
     }
     onProgress?.(`${spec.id}: ${generations} generations timed on ${workerCounts.join(', ')} workers in turn`);
     for (let g = 0; g < generations; g++) {
-      for (const lane of lanes) {
+      for (const lane of g % 2 ? [...lanes].reverse() : lanes) {
         const run = lane.run!;
         const before = { ...run.stats };
         const t = performance.now();
