@@ -12,6 +12,7 @@ import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { parseRunFile } from '../src/evaluate/run-file.ts';
 import { assessGait, defaultCriteria, type GaitAssessment } from '../src/sim/assess.ts';
 import { EpisodeRunner } from '../src/sim/episode.ts';
+import type { Sim } from '../src/sim/sim.ts';
 import { scanForExploits } from '../src/sim/exploits.ts';
 import type { Mujoco } from '../wasm/mujoco.ts';
 import { getVariant } from './variants.ts';
@@ -106,21 +107,17 @@ export function assessBest(runner: EpisodeRunner, settings: Settings, genome: Fl
  * is: its best, assessed again now, must give the very verdict it recorded, bit for bit. The
  * settings and the model are compared before this; a change to the episode, fitness or
  * assessment code shows here. A change to the strategy alone would not (the kept best still
- * replays as recorded; today's code would evolve another).
+ * replays as recorded; today's code would evolve another). `sim` must be the record's character's;
+ * an episode resets it, so one serves every kept run of a character.
  */
-export function keptRunMismatch(mj: Mujoco, record: RunRecord, runFileText: string | undefined): string {
+export function keptRunMismatch(sim: Sim, record: RunRecord, runFileText: string | undefined): string {
   if (runFileText === undefined) return 'its run file is missing';
   const file = parseRunFile(runFileText, characterIds);
   if (!file.ok) return `its run file is unreadable (${file.error})`;
   const spec = getCharacter(record.settings.character);
-  const sim = createCharacterSim(mj, spec);
-  try {
-    const now = assessBest(new EpisodeRunner(sim, spec, record.settings), record.settings, Float32Array.from(file.value.best.genome));
-    if (JSON.stringify(now) === JSON.stringify(record.final)) return '';
-    return `its best replays differently today (distance ${now.distance.toFixed(3)} m, recorded ${record.final.distance.toFixed(3)} m; fitness ${now.fitness}, recorded ${record.final.fitness}): the code changed what it makes`;
-  } finally {
-    sim.dispose();
-  }
+  const now = assessBest(new EpisodeRunner(sim, spec, record.settings), record.settings, Float32Array.from(file.value.best.genome));
+  if (JSON.stringify(now) === JSON.stringify(record.final)) return '';
+  return `its best replays differently today (distance ${now.distance.toFixed(3)} m, recorded ${record.final.distance.toFixed(3)} m; fitness ${now.fitness}, recorded ${record.final.fitness}): the code changed what it makes`;
 }
 
 export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => void = () => {}): Promise<{ record: RunRecord; result: EvolutionResult }> {

@@ -18,12 +18,13 @@ import os from 'node:os';
 import path from 'node:path';
 import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter } from '../src/characters/registry.ts';
-import { readModelXml } from '../src/characters/model-xml-node.ts';
+import { createCharacterSim, readModelXml } from '../src/characters/model-xml-node.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
 import { fitnessPlot, notYetMade, provenance, runTable, summaryTable } from './report.ts';
 import { keptRunMismatch, planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
 import { VARIANTS, getVariant } from './variants.ts';
+import type { Sim } from '../src/sim/sim.ts';
 
 const list = (known: readonly string[]) => (value: string) => {
   const items = value.split(',').map((x) => x.trim()).filter(Boolean);
@@ -84,6 +85,13 @@ for (const character of opts.characters)
 mkdirSync(path.join(outDir, 'runs'), { recursive: true });
 mkdirSync(path.join(outDir, 'plots'), { recursive: true });
 const mj = await loadMujoco();
+// The kept-run check's Sims, one per character (building one costs about 0.2 s).
+const keptSims = new Map<string, Sim>();
+function keptSim(character: string): Sim {
+  let sim = keptSims.get(character);
+  if (!sim) keptSims.set(character, (sim = createCharacterSim(mj, getCharacter(character))));
+  return sim;
+}
 const records: RunRecord[] = [];
 const missing: RunPlan[] = [];
 const started = performance.now();
@@ -96,7 +104,7 @@ for (const [i, plan] of plans.entries()) {
     const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord;
     if (JSON.stringify(kept.settings) === JSON.stringify(settings) && kept.model === model) {
       const runFile = runFilePath(file);
-      const mismatch = keptRunMismatch(mj, kept, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
+      const mismatch = keptRunMismatch(keptSim(plan.character), kept, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
       if (!mismatch) {
         records.push(kept);
         console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
@@ -125,6 +133,7 @@ for (const [i, plan] of plans.entries()) {
   writeFileSync(runFilePath(file), stringifyRunFile(runFile));
   records.push(made);
 }
+for (const sim of keptSims.values()) sim.dispose();
 const minutes = (performance.now() - started) / 60000;
 
 // A character none of whose runs is made yet (--kept-only) has no plot.
