@@ -57,12 +57,16 @@ const seeds = opts.seeds ?? (quick ? 2 : 5);
 const outDir = opts.out ?? (quick ? 'experiments/quick' : 'experiments/results');
 // A preset's independent starts get a third of the quick run each, not all of it.
 const QUICK_OVERRIDES = { population: 20, generations: 24, 'stall-window': 10000, 'starts-generations': 8 };
+const tableFile = opts.table ?? (quick ? path.join(outDir, 'RESULTS.md') : 'EXPERIMENTS.md');
 
 const commit = (() => {
   try {
     const head = execFileSync('git', ['rev-parse', '--short', 'HEAD'], { encoding: 'utf8' }).trim();
-    // EXPERIMENTS.md is this command's own output: a table written by an earlier invocation is no change to what makes the runs.
-    const dirty = execFileSync('git', ['status', '--porcelain', '--untracked-files=no', '--', '.', ':!EXPERIMENTS.md'], { encoding: 'utf8' }).trim() !== '';
+    // The table, plots and runs are this command's own output: written by an earlier invocation
+    // (its plots are tracked files), they are no change to what makes the runs.
+    const inside = [tableFile, outDir].map((p) => path.relative('.', p)).filter((p) => p && !p.startsWith('..') && !path.isAbsolute(p));
+    const output = inside.map((p) => `:!${p}`);
+    const dirty = execFileSync('git', ['status', '--porcelain', '--untracked-files=no', '--', '.', ...output], { encoding: 'utf8' }).trim() !== '';
     return dirty ? `${head} + uncommitted changes` : head;
   } catch {
     return 'unknown';
@@ -154,7 +158,6 @@ const header = [
     `(≥ 6 touchdowns, no second without one), and from 5 disturbed starts (joint offsets ±5 % of range, a 0.2 m/s push) still travels ≥ 3 m in 4; ` +
     `the quadruped also ends within 10° of the target's heading. Generations to success: the first generation whose best met all of it.`,
 ].join('\n');
-const tableFile = opts.table ?? (quick ? path.join(outDir, 'RESULTS.md') : 'EXPERIMENTS.md');
 const plotLinks = plotted.map((c) => `![${c}](${path.relative(path.dirname(tableFile), path.join(outDir, 'plots', `${c}.svg`))})`).join('\n');
 const body = `${header}\n\n${summaryTable(records)}\n\n### Every run\n\n${runTable(records)}\n\n### Fitness per generation\n\n${plotLinks}\n`;
 
