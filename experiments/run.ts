@@ -11,7 +11,6 @@
  * table goes between the markers of EXPERIMENTS.md (full mode), into <out>/RESULTS.md (quick
  * mode) or into --table FILE; plots go to <out>/plots/.
  */
-import { execFileSync } from 'node:child_process';
 import { createHash } from 'node:crypto';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
@@ -20,11 +19,12 @@ import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter } from '../src/characters/registry.ts';
 import { createCharacterSim, readModelXml } from '../src/characters/model-xml-node.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
+import type { Sim } from '../src/sim/sim.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
+import { commitLabel } from './commit-label.ts';
 import { fitnessPlot, notYetMade, provenance, runTable, summaryTable } from './report.ts';
 import { keptRunMismatch, planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
 import { VARIANTS, getVariant } from './variants.ts';
-import type { Sim } from '../src/sim/sim.ts';
 
 const list = (known: readonly string[]) => (value: string) => {
   const items = value.split(',').map((x) => x.trim()).filter(Boolean);
@@ -59,19 +59,7 @@ const outDir = opts.out ?? (quick ? 'experiments/quick' : 'experiments/results')
 const QUICK_OVERRIDES = { population: 20, generations: 24, 'stall-window': 10000, 'starts-generations': 8 };
 const tableFile = opts.table ?? (quick ? path.join(outDir, 'RESULTS.md') : 'EXPERIMENTS.md');
 
-const commit = (() => {
-  try {
-    const head = execFileSync('git', ['rev-parse', '--short', 'HEAD'], { encoding: 'utf8' }).trim();
-    // The table, plots and runs are this command's own output: written by an earlier invocation
-    // (its plots are tracked files), they are no change to what makes the runs.
-    const inside = [tableFile, outDir].map((p) => path.relative('.', p)).filter((p) => p && !p.startsWith('..') && !path.isAbsolute(p));
-    const output = inside.map((p) => `:!${p}`);
-    const dirty = execFileSync('git', ['status', '--porcelain', '--untracked-files=no', '--', '.', ...output], { encoding: 'utf8' }).trim() !== '';
-    return dirty ? `${head} + uncommitted changes` : head;
-  } catch {
-    return 'unknown';
-  }
-})();
+const commit = commitLabel(process.cwd(), [tableFile, outDir]);
 
 /** The character's MJCF, fingerprinted: a run evolved on another model is not reused (the biped's hips moved in session 8). */
 function modelHash(character: string): string {
