@@ -53,7 +53,7 @@ const evolveCommand = program
   .option('--workers <n>', 'worker threads (0 = evaluate in this thread)', integer('--workers', 0), Math.max(1, os.availableParallelism()))
   .option('--out <file>', 'where to write the run (rewritten after every generation, so it can be resumed)')
   .option('--resume <file>', 'continue the run saved in this file (its settings; --generations may raise the cap)')
-  .option('--max-minutes <m>', 'stop once the run has taken this much wall time, after the generation in flight (the run file records the generations it reached)', positiveNumber('--max-minutes'))
+  .option('--max-minutes <m>', 'stop once the run has taken this much wall time in all (a resumed run\'s earlier time counts), after the generation in flight (the run file records the generations it reached)', positiveNumber('--max-minutes'))
   .option('--deadline <ms>', 'abandon and retry a batch that runs longer than this (0 = never)', integer('--deadline', 0), 0)
   .option('--serve <port>', 'serve the run live to browser views at ws://127.0.0.1:PORT (the app\'s view.html?serve=ws://127.0.0.1:PORT); after the run it goes on serving until Ctrl-C', port('--serve'))
   .option('--quiet', 'no progress output')

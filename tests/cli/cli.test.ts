@@ -44,6 +44,10 @@ describe('evogait CLI', () => {
     const run = JSON.parse(readFileSync(capped, 'utf8'));
     expect(run.history).toHaveLength(1);
     expect(run.stopReasons.map((x: { reason: string }) => x.reason)).toEqual(['wallTime']);
+    // The cap is on the run's whole wall time: resumed, the spent run makes no generation.
+    const resumed = evogait('evolve', '--resume', capped, '--max-minutes', '0.0001', '--out', join(dir, 'capped-resumed.json'));
+    expect(resumed.code, resumed.err).toBe(0);
+    expect(JSON.parse(readFileSync(join(dir, 'capped-resumed.json'), 'utf8')).history).toHaveLength(1);
     // The competing starts end at the cap too: the pick is among those begun.
     const startsCapped = join(dir, 'starts-capped.json');
     const withStarts = evogait('evolve', '--character', 'monoped', '--starts', '3', '--population', '8', '--generations', '50', '--seconds', '1', '--workers', '1', '--max-minutes', '0.0001', '--out', startsCapped);
