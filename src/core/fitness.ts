@@ -173,6 +173,9 @@ export class FitnessAccumulator {
   private rawOnCount = -1;
   private periodSum = 0;
   private periodCount = 0;
+  /** Turning: the angle swept about the arc's centre, unwrapped step by step, and its last raw value in (−π, π]. */
+  private swept = 0;
+  private sweptRaw = 0;
   private terms: FitnessTerms = emptyTerms();
 
   constructor(
@@ -195,6 +198,8 @@ export class FitnessAccumulator {
     this.lastTouchdownFoot = -1;
     this.periodSum = 0;
     this.periodCount = 0;
+    this.swept = 0;
+    this.sweptRaw = 0;
     let on = 0;
     for (let f = 0; f < this.feetCount; f++) {
       const c = footForces[f] > this.settings.contactThreshold ? 1 : 0;
@@ -222,6 +227,7 @@ export class FitnessAccumulator {
       tz = this.z0;
     } else {
       targetAt(st, this.t, this.x0, this.y0, this.z0, this.target);
+      if (st.command !== 'still') this.trackSwept(s.hx, s.hy);
       tx = this.target[0];
       ty = this.target[1];
       tz = this.target[2];
@@ -253,10 +259,12 @@ export class FitnessAccumulator {
     const mx = hx - this.x0;
     const my = hy - this.y0;
     if (st.command === 'left' || st.command === 'right') {
-      // Progress along the arc: the angle the head has swept about the arc's centre.
+      // Progress along the arc: the angle the head has swept about the arc's centre, unwrapped,
+      // so that a walker turning tighter than the arc, round past its far side, is not read as
+      // one that went the other way.
+      this.trackSwept(hx, hy);
       const side = st.command === 'left' ? 1 : -1;
-      const cy = this.y0 + side * st.turnRadius;
-      const swept = dm.atan2(hx - this.x0, side * (cy - hy));
+      const swept = this.swept;
       terms.distance = swept * st.turnRadius;
       // Off the arc: the displacement against the chord to the arc's point at the same swept
       // angle (a walker that goes straight for 3 m is 28° off on a 2 m arc; one on it, 0°).
@@ -267,6 +275,17 @@ export class FitnessAccumulator {
     }
     terms.stepPeriod = this.periodCount > 0 ? this.periodSum / this.periodCount : NaN;
     return { ...terms };
+  }
+
+  private trackSwept(hx: number, hy: number): void {
+    const st = this.settings;
+    const side = st.command === 'left' ? 1 : -1;
+    const raw = dm.atan2(hx - this.x0, side * (this.y0 + side * st.turnRadius - hy));
+    let d = raw - this.sweptRaw;
+    if (d > Math.PI) d -= 2 * Math.PI;
+    else if (d < -Math.PI) d += 2 * Math.PI;
+    this.swept += d;
+    this.sweptRaw = raw;
   }
 
   private countSteps(forces: ArrayLike<number>): void {

@@ -158,6 +158,24 @@ describe('targets and commands', () => {
     expect(straight.distance).toBeCloseTo(Math.atan2(3, 2) * R, 6);
     expect(straight.headingError).toBeCloseTo((Math.atan2(3, 2) / 2) * (180 / Math.PI), 6);
   });
+  it('counts the arc past its far side, not as a walk the other way', () => {
+    // On the arc itself, 200° round in 14 s.
+    const R = 2;
+    const along = episode({ command: 'left' }, 14, (t) => [R * Math.sin((0.5 * t) / R), R * (1 - Math.cos((0.5 * t) / R)), 1], () => [1, 1]).terms;
+    expect(along.distance).toBeCloseTo(7, 6);
+    expect(along.headingError).toBeCloseTo(0, 6);
+    // Turning tighter than the arc (radius 1.5 m): 6 m of its own circle takes the head round the
+    // arc's centre, 247° about it, where a plain atan2 reads −113° (a quadruped's disturbed starts did this).
+    for (const [command, side] of [['left', 1], ['right', -1]] as const) {
+      const r = 1.5;
+      const head = (t: number): [number, number, number] => [r * Math.sin((0.6 * t) / r), side * r * (1 - Math.cos((0.6 * t) / r)), 1];
+      const [hx, hy] = head(10);
+      const swept = 2 * Math.PI + Math.atan2(hx, side * (side * R - hy));
+      expect(swept).toBeGreaterThan(Math.PI);
+      const tight = episode({ command }, 10, head, () => [1, 1]).terms;
+      expect(tight.distance).toBeCloseTo(swept * R, 6);
+    }
+  });
   it('reports the heading error of a forward walk that drifts sideways', () => {
     const { terms } = episode({}, 10, (t) => [0.5 * t, 0.05 * t, 1], () => [1, 1]);
     expect(terms.headingError).toBeCloseTo((Math.atan2(0.5, 5) * 180) / Math.PI, 6);
