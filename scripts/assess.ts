@@ -2,8 +2,10 @@
  * Checks the best genome of run files against the gait criteria of issue 4, and measures its
  * robustness on 40 further disturbed starts:
  *   npx tsx scripts/assess.ts runs/*.json
+ * Each disturbed start prints its distance, with ! after a penalty and its heading error where
+ * that was beyond the criteria's (a turn off its arc).
  */
-import { assessGait, defaultCriteria, robustness } from '../src/sim/assess.ts';
+import { assessGait, defaultCriteria, robustness, type EpisodeCheck, type GaitCriteria } from '../src/sim/assess.ts';
 import { eachRun } from './each-run.ts';
 
 await eachRun(process.argv.slice(2), (file, runner, genome) => {
@@ -14,6 +16,11 @@ await eachRun(process.argv.slice(2), (file, runner, genome) => {
   console.log(
     `${file}: ${a.success ? 'SUCCESS' : 'fail (' + fails.join(', ') + ')'}  d=${n.terms.distance.toFixed(2)} m  heading ${n.terms.headingError.toFixed(1)}°  ` +
       `touchdowns ${n.rhythm.touchdowns} period ${n.rhythm.period.toFixed(2)} s maxGap ${n.rhythm.maxGap.toFixed(2)} s  penalty ${n.noPenalty ? 'none' : n.terms.penaltyTime.toFixed(2) + ' s'}  ` +
-      `perturbed [${a.perturbed.map((p) => p.terms.distance.toFixed(1) + (p.noPenalty ? '' : '!')).join(' ')}]  fitness ${n.fitness.toFixed(1)}  robustness ${(100 * robustness(runner, genome, criteria)).toFixed(0)} % of 40 starts`,
+      `perturbed [${a.perturbed.map((p) => disturbed(p, criteria)).join(' ')}]  fitness ${n.fitness.toFixed(1)}  robustness ${(100 * robustness(runner, genome, criteria)).toFixed(0)} % of 40 starts`,
   );
 });
+
+function disturbed(p: EpisodeCheck, criteria: GaitCriteria): string {
+  const off = p.terms.headingError > criteria.maxPerturbedHeadingError ? ` (${p.terms.headingError.toFixed(0)}° off)` : '';
+  return p.terms.distance.toFixed(1) + (p.noPenalty ? '' : '!') + off;
+}

@@ -1,12 +1,12 @@
 /**
- * Which part of a disturbed start fells a gait: its share of successes (≥ the criteria's
- * distance, never a penalty) over the robustness series' starts with the whole disturbance,
+ * Which part of a disturbed start fells a gait: its share of successes (the criteria's
+ * distance, on course when turning, never a penalty) over the robustness series' starts with the whole disturbance,
  * the push alone, the joint offsets alone, and the push's forward (x) and sideways (y) parts
  * alone; and, for the falls under the whole disturbance, which way the head went (the larger
  * of its sideways and forward or backward way over the episode's last second):
  *   npx tsx scripts/disturbances.ts runs/*.json [--starts 40]
  */
-import { defaultCriteria, penaltyFree, robustnessStart } from '../src/sim/assess.ts';
+import { defaultCriteria, penaltyFree, reaches, robustnessStart } from '../src/sim/assess.ts';
 import type { StartPerturbation } from '../src/sim/episode.ts';
 import { eachRun } from './each-run.ts';
 
@@ -42,7 +42,7 @@ await eachRun(args, (file, runner, genome) => {
         ys.push(sim.views.xpos[head + 1]);
       }, part(start));
       const penalty = !penaltyFree(terms);
-      if (!penalty && terms.distance >= criteria.minDistance) ok++;
+      if (!penalty && reaches(terms, criteria)) ok++;
       else if (name === 'whole' && penalty) {
         // The fall: the head's way over the episode's last second (it ends 0.5 s after a fall).
         const from = Math.max(0, xs.length - 1 - Math.round(1 / runner.sim.timestep));

@@ -19,6 +19,12 @@ export interface GaitCriteria {
   minTouchdowns: number;
   /** Largest heading error (degrees) at the end; Infinity where straightness is not asked. */
   maxHeadingError: number;
+  /**
+   * Largest heading error (degrees) at the end of a disturbed start that still counts: a turn
+   * must still follow the arc, else a walker circling near its centre sweeps the angle of 3 m
+   * along it in a few steps. Infinity walking forward, where the issue asks the distance alone.
+   */
+  maxPerturbedHeadingError: number;
   /** Disturbed starts, and how many of them must still reach `minDistance`. */
   perturbedStarts: number;
   minPerturbedSuccesses: number;
@@ -28,7 +34,8 @@ export interface GaitCriteria {
  * Issue 4's bar: 3 m along the target, rhythmic, no penalty, 4 of 5 disturbed starts; the
  * quadruped walking forward ends within 10° of straight. Turning (our measure): 3 m along the
  * arc, and the displacement within 15° of the chord to the arc at the angle swept — a walker
- * that goes straight for 3 m instead of turning is 28° off a 2 m-radius arc.
+ * that goes straight for 3 m instead of turning is 28° off a 2 m-radius arc — from the nominal
+ * start and from each disturbed start that counts.
  */
 export function defaultCriteria(characterId: string, command: string): GaitCriteria {
   const turning = command === 'left' || command === 'right';
@@ -37,6 +44,7 @@ export function defaultCriteria(characterId: string, command: string): GaitCrite
     maxContactGap: 1,
     minTouchdowns: 6,
     maxHeadingError: turning ? 15 : characterId === 'quadruped' && command === 'forward' ? 10 : Infinity,
+    maxPerturbedHeadingError: turning ? 15 : Infinity,
     perturbedStarts: 5,
     minPerturbedSuccesses: 4,
   };
@@ -119,15 +127,20 @@ export function rhythmOf(touchdowns: number[][], duration: number): Rhythm {
   return { touchdowns: all.length, period, maxGap };
 }
 
+/** Whether a disturbed start's episode still counts: far enough along the target, and on course where that is asked. */
+export function reaches(terms: FitnessTerms, criteria: GaitCriteria): boolean {
+  return terms.distance >= criteria.minDistance && terms.headingError <= criteria.maxPerturbedHeadingError;
+}
+
 /**
  * The share of `starts` disturbed starts (a series of their own, apart from training's, the
- * validation's and the assessment's) from which the gait still reaches `criteria.minDistance`:
+ * validation's and the assessment's) from which the gait still `reaches` (the criteria's distance):
  * the chance that one disturbed start succeeds, measured with less noise than by the
  * assessment's five. A gait that succeeds from 75 % of starts passes 4 of 5 only 63 % of the time.
  */
 export function robustness(runner: EpisodeRunner, genome: ArrayLike<number>, criteria: GaitCriteria, starts = 40, seed = 1): number {
   let far = 0;
-  for (let i = 0; i < starts; i++) if (runner.run(genome, undefined, robustnessStart(runner, seed, i)).terms.distance >= criteria.minDistance) far++;
+  for (let i = 0; i < starts; i++) if (reaches(runner.run(genome, undefined, robustnessStart(runner, seed, i)).terms, criteria)) far++;
   return far / starts;
 }
 
@@ -140,13 +153,12 @@ export function robustnessStart(runner: EpisodeRunner, seed: number, index: numb
 export function assessGait(runner: EpisodeRunner, genome: ArrayLike<number>, criteria: GaitCriteria, seed = 1): GaitAssessment {
   const nominal = checkEpisode(runner, genome);
   const perturbed = Array.from({ length: criteria.perturbedStarts }, (_, i) => checkEpisode(runner, genome, assessmentStart(runner, seed, i)));
-  const far = (c: EpisodeCheck) => c.terms.distance >= criteria.minDistance;
   const passes = {
-    distance: far(nominal),
+    distance: nominal.terms.distance >= criteria.minDistance,
     noPenalty: nominal.noPenalty,
     rhythmic: nominal.rhythm.touchdowns >= criteria.minTouchdowns && nominal.rhythm.maxGap <= criteria.maxContactGap,
     straight: nominal.terms.headingError <= criteria.maxHeadingError,
-    robust: perturbed.filter(far).length >= criteria.minPerturbedSuccesses,
+    robust: perturbed.filter((c) => reaches(c.terms, criteria)).length >= criteria.minPerturbedSuccesses,
   };
   return { nominal, perturbed, passes, success: Object.values(passes).every(Boolean) };
 }

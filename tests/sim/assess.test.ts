@@ -3,8 +3,9 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
-import { assessGait, assessmentStart, checkEpisode, defaultCriteria, rhythmOf, robustness } from '../../src/sim/assess.ts';
-import { shippedRun } from '../fixtures/shipped.ts';
+import { assessGait, assessmentStart, checkEpisode, defaultCriteria, reaches, rhythmOf, robustness } from '../../src/sim/assess.ts';
+import { emptyTerms } from '../../src/core/fitness.ts';
+import { keptRun, shippedRun } from '../fixtures/shipped.ts';
 import { PERTURBATION } from '../../src/sim/perturb.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
@@ -77,6 +78,34 @@ describe('assessGait', () => {
     expect(a.passes.distance).toBe(false);
     expect(a.success).toBe(false);
     expect(a.passes.straight).toBe(true); // not asked of the biped
+  });
+});
+
+describe('reaches', () => {
+  it('asks a disturbed start walking forward for the distance alone, and a turn to stay on its arc as well', () => {
+    const terms = { ...emptyTerms(), distance: 3.2, headingError: 40 };
+    expect(reaches(terms, defaultCriteria('quadruped', 'forward'))).toBe(true);
+    expect(reaches({ ...terms, distance: 2.9, headingError: 0 }, defaultCriteria('quadruped', 'forward'))).toBe(false);
+    expect(reaches(terms, defaultCriteria('quadruped', 'left'))).toBe(false);
+    expect(reaches({ ...terms, headingError: 15 }, defaultCriteria('biped', 'right'))).toBe(true);
+  });
+
+  it('refuses a disturbed turn that circles tighter than the arc: 9 m "along" it in 10 s, 18° off its chord', async () => {
+    // The quadruped's right turn of session 22, seed 3: from the fifth disturbed start it turns
+    // so tightly that it sweeps 260° about the arc's centre, which read as 9.1 m along the arc.
+    const file = keptRun('experiments/robust/q-preset-right-s3.json', 'quadruped');
+    const spec = getCharacter('quadruped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const runner = new EpisodeRunner(sim, spec, file.settings);
+    const criteria = defaultCriteria('quadruped', 'right');
+    const a = assessGait(runner, Float32Array.from(file.best.genome), criteria);
+    const circling = a.perturbed[4].terms;
+    expect(circling.distance).toBeGreaterThan(9);
+    expect(circling.headingError).toBeGreaterThan(15);
+    expect(reaches(circling, criteria)).toBe(false);
+    expect(a.perturbed.filter((c) => reaches(c.terms, criteria))).toHaveLength(4);
+    expect(a.success).toBe(true); // 4 of 5 is still enough
   });
 });
 
