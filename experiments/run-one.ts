@@ -7,9 +7,10 @@ import { applyPreset } from '../src/characters/presets.ts';
 import { characterIds, getCharacter } from '../src/characters/registry.ts';
 import { createCharacterSim } from '../src/characters/model-xml-node.ts';
 import { cloneSettings, DEFAULT_SETTINGS, withSetting, type Settings } from '../src/core/settings.ts';
-import { evolve, type EvolutionResult, type GenerationRecord } from '../src/evaluate/evolution.ts';
+import { evolve, EvolutionRun, type EvolutionResult, type GenerationRecord } from '../src/evaluate/evolution.ts';
 import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { parseRunFile } from '../src/evaluate/run-file.ts';
+import type { Evaluator } from '../src/evaluate/types.ts';
 import { assessGait, defaultCriteria, type GaitAssessment } from '../src/sim/assess.ts';
 import { EpisodeRunner } from '../src/sim/episode.ts';
 import type { Sim } from '../src/sim/sim.ts';
@@ -102,22 +103,39 @@ export function assessBest(runner: EpisodeRunner, settings: Settings, genome: Fl
   return summarise(assessGait(runner, genome, criteria), scanForExploits(runner, genome).flags);
 }
 
+/** Generations after the 0th that the kept-run check evolves again. */
+export const REDONE_GENERATIONS = 2;
+
 /**
  * Why a run kept from an earlier invocation is not what today's code makes of it, or '' when it
- * is: its best, assessed again now, must give the very verdict it recorded, bit for bit. The
- * settings and the model are compared before this; a change to the episode, fitness or
- * assessment code shows here. A change to the strategy alone would not (the kept best still
- * replays as recorded; today's code would evolve another). `sim` must be the record's character's;
- * an episode resets it, so one serves every kept run of a character.
+ * is. Its best, assessed again now, must give the very verdict it recorded, bit for bit: a
+ * change to the episode, fitness or assessment code shows here. And its kept start's
+ * generations 0 to `REDONE_GENERATIONS`, evolved again from its seed on `evaluator`, must give
+ * the best, mean and σ it recorded, bit for bit: a change to the initialisation or the strategy,
+ * which leaves the kept best replaying as recorded, shows there if it shows that early (a target
+ * success rate 0.21 instead of 0.2 did in 2 of 5 quadruped runs, and in none of the monoped's,
+ * whose σ sits at its floor). A sample of the run, not a proof: with the replay, 1.3 s a run on
+ * 2 cores, 3 minutes for the 135 of the full table. The settings and the model are
+ * compared before this. `sim` must be the record's character's; an episode resets it, so one
+ * serves every kept run of a character.
  */
-export function keptRunMismatch(sim: Sim, record: RunRecord, runFileText: string | undefined): string {
+export async function keptRunMismatch(sim: Sim, evaluator: Evaluator, record: RunRecord, runFileText: string | undefined): Promise<string> {
   if (runFileText === undefined) return 'its run file is missing';
   const file = parseRunFile(runFileText, characterIds);
   if (!file.ok) return `its run file is unreadable (${file.error})`;
   const spec = getCharacter(record.settings.character);
   const now = assessBest(new EpisodeRunner(sim, spec, record.settings), record.settings, Float32Array.from(file.value.best.genome));
-  if (JSON.stringify(now) === JSON.stringify(record.final)) return '';
-  return `its best replays differently today (distance ${now.distance.toFixed(3)} m, recorded ${record.final.distance.toFixed(3)} m; fitness ${now.fitness}, recorded ${record.final.fitness}): the code changed what it makes`;
+  if (JSON.stringify(now) !== JSON.stringify(record.final)) {
+    return `its best replays differently today (distance ${now.distance.toFixed(3)} m, recorded ${record.final.distance.toFixed(3)} m; fitness ${now.fitness}, recorded ${record.final.fitness}): the code changed what it makes`;
+  }
+  const run = await EvolutionRun.begin(record.settings, spec, evaluator, file.value.starts?.chosen ?? 0);
+  const redo = Math.min(REDONE_GENERATIONS, record.history.length - 1);
+  while (run.state.generation < redo) await run.next();
+  // Through JSON, as the record was written (a NaN is null there).
+  const differs = run.history.findIndex((h, g) => JSON.stringify(h) !== JSON.stringify(record.history[g]));
+  if (differs < 0) return '';
+  const [was, is] = [record.history[differs], run.history[differs]];
+  return `its generation ${differs} evolves differently today (best ${is.best}, mean ${is.mean}, σ ${is.sigma}; recorded ${was.best}, ${was.mean}, ${was.sigma}): the initialisation or the strategy changed what it makes`;
 }
 
 export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => void = () => {}): Promise<{ record: RunRecord; result: EvolutionResult }> {

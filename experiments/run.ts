@@ -7,7 +7,8 @@
  *
  * Each run is kept in <out>/runs/ and reused by a later invocation with identical settings
  * and an identical character model whose best, assessed again, gives the very verdict it
- * recorded (so an interrupted table continues, but not on changed code), unless --fresh. The
+ * recorded, and whose first generations, evolved again, the very scores (so an interrupted
+ * table continues, but not on changed code), unless --fresh. The
  * table goes between the markers of EXPERIMENTS.md (full mode), into <out>/RESULTS.md (quick
  * mode) or into --table FILE; plots go to <out>/plots/.
  */
@@ -18,6 +19,7 @@ import path from 'node:path';
 import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter } from '../src/characters/registry.ts';
 import { createCharacterSim, readModelXml } from '../src/characters/model-xml-node.ts';
+import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
 import type { Sim } from '../src/sim/sim.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
@@ -84,6 +86,8 @@ function keptSim(character: string): Sim {
   if (!sim) keptSims.set(character, (sim = createCharacterSim(mj, getCharacter(character))));
   return sim;
 }
+// The kept-run check's workers, started at the first kept run and shared by all.
+let keptPool: NodeWorkerPool | undefined;
 const records: RunRecord[] = [];
 const missing: RunPlan[] = [];
 const started = performance.now();
@@ -96,7 +100,8 @@ for (const [i, plan] of plans.entries()) {
     const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord;
     if (JSON.stringify(kept.settings) === JSON.stringify(settings) && kept.model === model) {
       const runFile = runFilePath(file);
-      const mismatch = keptRunMismatch(keptSim(plan.character), kept, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
+      keptPool ??= new NodeWorkerPool({ workers: opts.workers });
+      const mismatch = await keptRunMismatch(keptSim(plan.character), keptPool, kept, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
       if (!mismatch) {
         records.push(kept);
         console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
@@ -126,6 +131,7 @@ for (const [i, plan] of plans.entries()) {
   records.push(made);
 }
 for (const sim of keptSims.values()) sim.dispose();
+await keptPool?.close();
 const minutes = (performance.now() - started) / 60000;
 
 // A character none of whose runs is made yet (--kept-only) has no plot.
@@ -138,8 +144,8 @@ const machine = `${os.cpus()[0]?.model.trim() ?? 'unknown CPU'}, ${os.availableP
 const header = [
   `Made by \`npm run experiments${process.argv.length > 2 ? ` -- ${process.argv.slice(2).join(' ')}` : ''}\` at commit ${commit} on ${new Date().toISOString().slice(0, 10)}${opts.keptOnly ? '' : `; ${machine}`}; ` +
     (opts.keptOnly
-      ? `${records.length} of ${plans.length} runs made so far, kept from earlier invocations with identical settings and models, their bests replaying as recorded; none computed in this one. ${notYetMade(missing)} `
-      : `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models, their bests replaying as recorded. `) +
+      ? `${records.length} of ${plans.length} runs made so far, kept from earlier invocations with identical settings and models, their bests replaying and their first generations evolving again as recorded; none computed in this one. ${notYetMade(missing)} `
+      : `${opts.workers} workers per run; ${computed} of ${plans.length} runs computed in this invocation (${minutes.toFixed(1)} min), the others kept from earlier ones with identical settings and models, their bests replaying and their first generations evolving again as recorded. `) +
     `${records.length ? provenance(records) : ''} Wall times are those of the machine each run was made on.`,
   '',
   `Success = the best individual of the run travels ≥ 3 m along the target in a 10 s episode, never enters a penalty state, touches down rhythmically ` +

@@ -239,8 +239,11 @@ export class EvolutionRun {
     return runs[chosen];
   }
 
-  /** Start `start`'s generation 0. */
-  private static async begin(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, start: number, stats?: EvolutionRun['stats']): Promise<EvolutionRun> {
+  /**
+   * Start `start`'s generation 0, alone: as it begins among competing starts, from its own
+   * streams (the experiments redo a kept start's first generations to check today's code).
+   */
+  static async begin(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, start: number, stats?: EvolutionRun['stats']): Promise<EvolutionRun> {
     const run = new EvolutionRun(settings, spec, evaluator, start, stats);
     const population = initialPopulation(settings, run.shape, run.config, start);
     const results = await run.evaluate(population, 0);

@@ -2,7 +2,7 @@
  * A smoke run of `npm run experiments` in --quick mode, on one character, two variants and one
  * seed: it writes the table, the plots and each run's record and run file, and a second
  * invocation keeps every run whose settings are unchanged and recomputes one whose are not, or
- * whose best no longer replays as recorded. The full table is made over several sessions on
+ * whose best no longer replays as recorded, or whose first generations no longer evolve as recorded. The full table is made over several sessions on
  * that reuse, so it must not keep a stale run.
  */
 import { spawnSync } from 'node:child_process';
@@ -93,6 +93,20 @@ describe('npm run experiments --quick', () => {
     expect(experiments('--kept-only')).toContain('[2/2] monoped × cpg0, seed 1: kept from');
   }, 60_000);
 
+  it('keeps no run whose first generations evolve differently today (as after a change to the strategy code)', () => {
+    const path = join(runs, 'monoped-cpg0-seed1.json');
+    const original = readFileSync(path, 'utf8');
+    const record = JSON.parse(original);
+    // What a changed strategy would do to the scores (its best still replays as recorded).
+    record.history[1].mean += 2 ** -20;
+    writeFileSync(path, JSON.stringify(record));
+    const output = experiments('--kept-only');
+    expect(output).toContain('[1/2] monoped × default, seed 1: kept from');
+    expect(output).toMatch(/\[2\/2\] monoped × cpg0, seed 1: not kept: its generation 1 evolves differently today \(best [-\d.e]+, mean [-\d.e]+, σ [\d.e-]+; recorded /);
+    writeFileSync(path, original);
+    expect(experiments('--kept-only')).toContain('[2/2] monoped × cpg0, seed 1: kept from');
+  }, 60_000);
+
   it('with --kept-only computes none, and tables the runs made so far with those still to make', () => {
     rmSync(join(runs, 'monoped-cpg0-seed1.json'));
     const output = experiments('--kept-only');
@@ -100,7 +114,7 @@ describe('npm run experiments --quick', () => {
     expect(output).not.toContain('…');
     expect(existsSync(join(runs, 'monoped-cpg0-seed1.json'))).toBe(false);
     const text = readFileSync(table, 'utf8');
-    expect(text).toContain('1 of 2 runs made so far, kept from earlier invocations with identical settings and models, their bests replaying as recorded; none computed in this one. Not yet made, 1 run: monoped × cpg0 (seed 1).');
+    expect(text).toContain('1 of 2 runs made so far, kept from earlier invocations with identical settings and models, their bests replaying and their first generations evolving again as recorded; none computed in this one. Not yet made, 1 run: monoped × cpg0 (seed 1).');
     // Its one run, succeeded or not (0/1, 1/1).
     expect(text).toMatch(/\| monoped \| the preset: CPG 3 with reflexes[^|]*\| [01]\/1 \|/);
     expect(text).not.toMatch(/\| monoped \| CPG 0/);
