@@ -4,13 +4,16 @@
  * genome; one that holds the strategy's state can be resumed.
  *
  * Everything from a file or from storage goes through `readRunFile` before the page uses it,
- * and is shown as text, never markup. A file that is refused changes nothing.
+ * and is shown as text, never markup. A file that is refused changes nothing. Under the list, a
+ * line says how much storage the runs take and whether the browser may clear them; an explicit
+ * save or import asks it to keep them.
  *
- * For tests: `#gallery-list > li[data-id]` with `data-name`, `data-origin`, `data-resumable`.
+ * For tests: `#gallery-list > li[data-id]` with `data-name`, `data-origin`, `data-resumable`;
+ * `#gallery-usage`.
  */
 import type { Result } from '../core/settings.ts';
 import { MAX_RUN_FILE_BYTES, fileNameOf, readRunFile, type LoadedRun } from './run-files.ts';
-import type { SavedEntry, SavedRuns } from './saved-runs.ts';
+import { describeStorageUse, requestPersistence, storageUse, type SavedEntry, type SavedRuns } from './saved-runs.ts';
 import { byId, messageOf } from './dom.ts';
 
 export interface GalleryActions {
@@ -40,6 +43,7 @@ export class Gallery {
   private readonly panel = byId('gallery', HTMLElement);
   private readonly list = byId('gallery-list', HTMLUListElement);
   private readonly empty = byId('gallery-empty', HTMLElement);
+  private readonly usage = byId('gallery-usage', HTMLElement);
   private readonly input = byId('gallery-import', HTMLInputElement);
   private refreshing: Promise<void> = Promise.resolve();
 
@@ -99,6 +103,7 @@ export class Gallery {
       }
       const name = file.name.replace(/\.json$/i, '');
       if (this.storage) {
+        void requestPersistence();
         try {
           await this.storage.put({ ...read.value.run.summary, id: crypto.randomUUID(), name, origin: 'import', savedAt: Date.now() }, read.value.text);
         } catch (err) {
@@ -140,6 +145,7 @@ export class Gallery {
       this.actions.report({ ok: false, error: `The genome could not be saved: ${read.error}` });
       return;
     }
+    void requestPersistence();
     try {
       await this.storage.put({ ...read.value.summary, id: crypto.randomUUID(), name: genome.value.name, origin: 'genome', savedAt: Date.now() }, genome.value.text);
       this.actions.report({ ok: true, value: `Saved the genome as “${genome.value.name}”.` });
@@ -170,9 +176,11 @@ export class Gallery {
       this.list.replaceChildren();
       this.empty.textContent = `Nothing can be saved: ${this.unavailable}`;
       this.empty.hidden = false;
+      this.usage.textContent = '';
       return;
     }
-    const entries = await this.storage.list();
+    const [entries, use] = await Promise.all([this.storage.list(), storageUse()]);
+    this.usage.textContent = use ? describeStorageUse(use) : '';
     this.empty.textContent = 'Nothing saved yet. Runs are saved here as they evolve; import run files written by evogait evolve --out.';
     this.empty.hidden = entries.length > 0;
     this.list.replaceChildren(...entries.map((e) => this.item(e)));

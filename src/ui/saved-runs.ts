@@ -80,3 +80,57 @@ export class SavedRuns {
     this.db.close();
   }
 }
+
+/** How much storage this page's origin uses, of how much it may, and whether the browser keeps it under storage pressure. */
+export interface StorageUse {
+  usage: number;
+  quota: number;
+  /** False: best-effort storage, which the browser may clear when the disk runs short. */
+  persisted: boolean;
+}
+
+/** The origin's storage use (the saved runs, mostly), or undefined where the browser does not tell it. */
+export async function storageUse(storage: StorageManager | undefined = globalThis.navigator?.storage): Promise<StorageUse | undefined> {
+  if (!storage?.estimate) return undefined;
+  try {
+    const { usage = 0, quota = 0 } = await storage.estimate();
+    return { usage, quota, persisted: storage.persisted ? await storage.persisted() : false };
+  } catch {
+    return undefined;
+  }
+}
+
+/**
+ * Asks the browser to keep the saved runs when the disk runs short (by default it may clear a
+ * site's storage then). Called on a person's explicit save or import: a browser that asks its
+ * user (Firefox) asks then, not on opening the page. Resolves to whether it will keep them.
+ */
+export async function requestPersistence(storage: StorageManager | undefined = globalThis.navigator?.storage): Promise<boolean> {
+  try {
+    if (!storage?.persist) return false;
+    return (await storage.persisted?.()) || (await storage.persist());
+  } catch {
+    return false;
+  }
+}
+
+/** Bytes for a person: 3 significant digits, in B, kB, MB or GB (powers of 1000, as browsers report quotas). */
+export function formatBytes(bytes: number): string {
+  const units = ['B', 'kB', 'MB', 'GB', 'TB'];
+  let value = Math.max(0, bytes);
+  let unit = 0;
+  while (value >= 999.5 && unit < units.length - 1) {
+    value /= 1000;
+    unit++;
+  }
+  return `${unit === 0 ? Math.round(value) : Number(value.toPrecision(3))} ${units[unit]}`;
+}
+
+/** The gallery's line on storage: what is used, what may be, and whether the browser may clear it. */
+export function describeStorageUse(use: StorageUse): string {
+  const kept = use.persisted
+    ? 'the browser keeps them until you delete them'
+    : 'the browser may clear them when the disk runs short, so export the runs you want to keep';
+  const quota = use.quota > 0 ? ` of at most ${formatBytes(use.quota)}` : '';
+  return `Saved in this browser: ${formatBytes(use.usage)}${quota}; ${kept}.`;
+}

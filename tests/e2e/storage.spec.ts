@@ -164,6 +164,8 @@ test('the gallery imports a CLI run file, replays its best, resumes and exports 
   await expect(items.first()).toHaveAttribute('data-origin', 'import');
   await expect(items.first()).toHaveAttribute('data-resumable', 'true');
   await expect(items.first().locator('.meta')).toContainText('monoped · forward · seed 1 · generation 1');
+  // What the runs take of this browser's storage, and whether it may clear them.
+  await expect(page.locator('#gallery-usage')).toHaveText(/^Saved in this browser: [\d.]+ (B|kB|MB)( of at most [\d.]+ [kMGT]?B)?; the browser (keeps them|may clear them)/);
 
   // Bad files: each refused with its reason; the gallery and the replay stay as they were.
   const bad = [
