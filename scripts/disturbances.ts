@@ -1,9 +1,10 @@
 /**
  * Which part of a disturbed start fells a gait: its share of successes (the criteria's
- * distance, on course when turning, never a penalty) over the robustness series' starts with the whole disturbance,
- * the push alone, the joint offsets alone, and the push's forward (x) and sideways (y) parts
- * alone; and, for the falls under the whole disturbance, which way the head went (the larger
- * of its sideways and forward or backward way over the episode's last second):
+ * distance, on course when turning, never a penalty) over the robustness series' starts with
+ * the whole disturbance, the push alone, the joint offsets alone, and the push's forward (x)
+ * and sideways (y) parts alone; and, for the falls under the whole disturbance, which way the
+ * head went (the larger of its sideways and forward or backward way over the episode's last
+ * second):
  *   npx tsx scripts/disturbances.ts runs/*.json [--starts 40]
  */
 import { defaultCriteria, penaltyFree, reaches, robustnessStart } from '../src/sim/assess.ts';

@@ -95,6 +95,7 @@ export class Gallery {
   async importFiles(files: readonly File[]): Promise<void> {
     const refused: string[] = [];
     let last: { run: LoadedRun; name: string } | undefined;
+    let stored = false;
     for (const file of files) {
       const read = await this.readFile(file);
       if (!read.ok) {
@@ -103,15 +104,17 @@ export class Gallery {
       }
       const name = file.name.replace(/\.json$/i, '');
       if (this.storage) {
-        void requestPersistence();
         try {
           await this.storage.put({ ...read.value.run.summary, id: crypto.randomUUID(), name, origin: 'import', savedAt: Date.now() }, read.value.text);
+          stored = true;
         } catch (err) {
           refused.push(`“${file.name}” could not be stored in this browser: ${messageOf(err)}`);
         }
       }
       last = { run: read.value.run, name };
     }
+    // Once per import, not per file: a browser that asks its user asks once.
+    if (stored) void requestPersistence();
     await this.refresh();
     if (last) await this.actions.replay(last.run, `the run file “${last.name}”`);
     if (refused.length) this.actions.report({ ok: false, error: refused.join('\n') });
