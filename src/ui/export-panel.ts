@@ -10,6 +10,7 @@
 import { score } from '../core/fitness.ts';
 import type { Result } from '../core/settings.ts';
 import { MOTION_FORMATS, writeMotion, type MotionFormat } from '../export/format.ts';
+import { formatBytes } from './bytes.ts';
 import { PushControl } from './push.ts';
 import type { Replay } from './replay.ts';
 import { VIDEO_SIZES, recordVideo, videoProblem } from './video.ts';
@@ -125,7 +126,7 @@ export class ExportPanel {
       const name = `evogait-${settings.character}-${settings.fitness.command}.${format}`;
       download(new Blob([bytes as Uint8Array<ArrayBuffer>], { type: MOTION_FORMATS[format].mime }), name);
       const fps = Number((1 / recorded.frames.frameTime).toFixed(3));
-      this.setStatus('done', `Saved ${name}: ${recorded.frames.qpos.length} frames at ${fps} fps, ${kilobytes(bytes.length)}.`);
+      this.setStatus('done', `Saved ${name}: ${recorded.frames.qpos.length} frames at ${fps} fps, ${formatBytes(bytes.length)}.`);
     } catch (err) {
       this.setStatus('failed', '');
       this.report({ ok: false, error: `The motion could not be exported: ${err instanceof Error ? err.message : String(err)}` });
@@ -147,7 +148,7 @@ export class ExportPanel {
       const blob = await recordVideo(this.viewer, this.canvas, options);
       const name = `evogait-${this.replay.spec?.id ?? 'view'}-${width}x${height}.webm`;
       download(blob, name);
-      this.setStatus('done', `Saved ${name}: ${options.seconds} s, ${kilobytes(blob.size)}.`);
+      this.setStatus('done', `Saved ${name}: ${options.seconds} s, ${formatBytes(blob.size)}.`);
     } catch (err) {
       this.setStatus('failed', '');
       this.report({ ok: false, error: `No video recorded: ${err instanceof Error ? err.message : String(err)}` });
@@ -182,10 +183,6 @@ function download(blob: Blob, name: string): void {
   a.remove();
   // Give the download time to read the data before the URL goes.
   setTimeout(() => URL.revokeObjectURL(url), 30_000);
-}
-
-function kilobytes(n: number): string {
-  return n < 1e6 ? `${Math.max(1, Math.round(n / 1e3))} kB` : `${(n / 1e6).toFixed(1)} MB`;
 }
 
 function element<K extends keyof HTMLElementTagNameMap>(tag: K, props: Partial<HTMLElementTagNameMap[K]> = {}): HTMLElementTagNameMap[K] {

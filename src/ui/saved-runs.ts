@@ -7,6 +7,7 @@
  * Summaries and texts sit in two object stores, so listing the gallery never reads every file.
  */
 import { openDB, type DBSchema, type IDBPDatabase } from 'idb';
+import { formatBytes } from './bytes.ts';
 
 export const DATABASE_NAME = 'evogait';
 const DATABASE_VERSION = 1;
@@ -112,18 +113,6 @@ export async function requestPersistence(storage: StorageManager | undefined = g
   } catch {
     return false;
   }
-}
-
-/** Bytes for a person: 3 significant digits, in B, kB, MB or GB (powers of 1000, as browsers report quotas). */
-export function formatBytes(bytes: number): string {
-  const units = ['B', 'kB', 'MB', 'GB', 'TB'];
-  let value = Math.max(0, bytes);
-  let unit = 0;
-  while (value >= 999.5 && unit < units.length - 1) {
-    value /= 1000;
-    unit++;
-  }
-  return `${unit === 0 ? Math.round(value) : Number(value.toPrecision(3))} ${units[unit]}`;
 }
 
 /** The gallery's line on storage: what is used, what may be, and whether the browser may clear it. */

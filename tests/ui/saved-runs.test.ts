@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { describeStorageUse, formatBytes, requestPersistence, storageUse } from '../../src/ui/saved-runs.ts';
+import { describeStorageUse, requestPersistence, storageUse } from '../../src/ui/saved-runs.ts';
 
 /** A StorageManager as a browser gives it, with the answers a test sets. */
 function manager(o: { usage?: number; quota?: number; persisted?: boolean; grants?: boolean; fails?: boolean }) {
@@ -22,19 +22,6 @@ function manager(o: { usage?: number; quota?: number; persisted?: boolean; grant
   };
   return { storage: m as unknown as StorageManager, asked: () => asked };
 }
-
-describe('formatBytes', () => {
-  it('gives three significant digits in powers of 1000', () => {
-    expect(formatBytes(0)).toBe('0 B');
-    expect(formatBytes(999)).toBe('999 B');
-    expect(formatBytes(1000)).toBe('1 kB');
-    expect(formatBytes(123_456)).toBe('123 kB');
-    expect(formatBytes(1_234_567)).toBe('1.23 MB');
-    expect(formatBytes(999_999)).toBe('1 MB');
-    expect(formatBytes(10_737_418_240)).toBe('10.7 GB');
-    expect(formatBytes(-5)).toBe('0 B');
-  });
-});
 
 describe('the gallery storage line', () => {
   it('says what is used, of how much, and whether the browser may clear it', async () => {
