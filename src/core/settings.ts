@@ -88,6 +88,13 @@ export interface EvolutionSettings {
    */
   trialPushes: number;
   /**
+   * The disturbed training trials in mirrored pairs: every second one is the one before with
+   * its pushes reversed (the same joint offsets). A gait that stands a shove one way and falls
+   * to it the other (most of the biped's, session 27) then pays in every evaluation, not only
+   * when the draw happens to push it its weak way.
+   */
+  trialPairs: boolean;
+  /**
    * At the end of a run, score the leader of every series of disturbed starts anew on this
    * many held-out starts (neither training's nor the assessment's) and keep the best of them
    * (0 = off: the run ends with the leader of its last series).
@@ -141,6 +148,7 @@ export const DEFAULT_SETTINGS: Settings = {
     trialScale: 1,
     trialScore: 'mean',
     trialPushes: 0,
+    trialPairs: false,
     validationTrials: 0,
     starts: 1,
     startsGenerations: 50,
@@ -225,6 +233,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'trial-scale': { kind: 'number', section: 'evolution', key: 'trialScale', min: 0.25, max: 4, since: 2, help: "the disturbed trials' joint offsets and push as a multiple of the assessment's (1 = the same)" },
   'trial-score': { kind: 'choice', section: 'evolution', key: 'trialScore', choices: TRIAL_SCORES, since: 2, help: "an evaluation's fitness from its trials: 'mean' of their scores, or the 'worst'" },
   'trial-pushes': { kind: 'number', section: 'evolution', key: 'trialPushes', min: 0, max: 10, integer: true, since: 3, help: "pushes at random moments during each disturbed training trial, each the size of the start's push (0 = none)" },
+  'trial-pairs': { kind: 'flag', section: 'evolution', key: 'trialPairs', since: 6, help: 'the disturbed training trials in mirrored pairs: every second one is the one before with its pushes reversed' },
   starts: { kind: 'number', section: 'evolution', key: 'starts', min: 1, max: 20, integer: true, since: 5, help: 'independent initial populations, each evolved for starts-generations; the best goes on (1 = one start)' },
   'starts-generations': { kind: 'number', section: 'evolution', key: 'startsGenerations', min: 1, max: 100000, integer: true, since: 5, help: 'generations each start is evolved for before the best one is kept' },
   validation: { kind: 'number', section: 'evolution', key: 'validationTrials', min: 0, max: 100, integer: true, since: 2, help: 'at the end, the leader of every series scored on this many held-out disturbed starts, the best kept (0 = off)' },

@@ -110,15 +110,21 @@ export class EpisodeRunner {
     const rng = index === 'validation' ? trials.fork('validation') : index === 0 ? base : base.fork(`series ${index}`);
     // Training's shoves may be harder than the test's, and go on during the gait; the
     // validation's are the test's.
-    const { trials: count, trialScale, trialPushes } = this.settings.evolution;
+    const { trials: count, trialScale, trialPushes, trialPairs } = this.settings.evolution;
     const validation = index === 'validation';
     const scale = validation ? 1 : trialScale;
     const pushes = validation ? 0 : trialPushes;
-    return Array.from({ length: count - 1 }, (_, i) => {
+    const starts: StartPerturbation[] = [];
+    for (let i = 0; i < count - 1; i++) {
+      if (trialPairs && !validation && i % 2 === 1) {
+        starts.push(mirrored(starts[i - 1]));
+        continue;
+      }
       const start = perturbedStart(this.map, rng.fork(i), scale);
       // A stream of their own: the start stays what it is without them.
-      return pushes > 0 ? { ...start, gaitPushes: gaitPushes(rng.fork(`gait pushes ${i}`), pushes, this.episodeSteps, scale) } : start;
-    });
+      starts.push(pushes > 0 ? { ...start, gaitPushes: gaitPushes(rng.fork(`gait pushes ${i}`), pushes, this.episodeSteps, scale) } : start);
+    }
+    return starts;
   }
 
   /**
@@ -318,6 +324,16 @@ export class Episode {
     this.final = { terms, fitness: score(terms, settings.fitness), steps: this.stepsTaken };
     return this.final;
   }
+}
+
+/** The same start with every push reversed: the other half of a mirrored pair of trials. */
+function mirrored(start: StartPerturbation): StartPerturbation {
+  const reversed = (v: readonly [number, number, number]) => [-v[0], -v[1], -v[2]] as const;
+  return {
+    ...start,
+    ...(start.push ? { push: reversed(start.push) } : {}),
+    ...(start.gaitPushes ? { gaitPushes: start.gaitPushes.map((p) => ({ step: p.step, velocity: reversed(p.velocity) })) } : {}),
+  };
 }
 
 function perturb(sim: Sim, map: SensorMap, { jointOffsets, push, assist }: StartPerturbation): void {

@@ -1,6 +1,7 @@
 import { afterAll, describe, expect, it } from 'vitest';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
+import { cloneSettings } from '../../src/core/settings.ts';
 import { conditionsAt, evaluationSettingsAt } from '../../src/evaluate/evolution.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
@@ -132,6 +133,32 @@ describe('pushes during the disturbed training trials', () => {
       expect(starts[0].gaitPushes).not.toEqual(starts[1].gaitPushes);
     }
     expect(runner.trialStartsOf(0)).not.toEqual(runner.trialStartsOf(7));
+    expect(runner.trialStartsOf('validation')).toEqual(plain.trialStartsOf('validation'));
+  });
+
+  it('with trial pairs, reverses every second training start and its pushes; the others and the validation unchanged', async () => {
+    const { spec, sim } = await monopedSim();
+    const unpaired = pushed(2);
+    unpaired.evolution.trials = 5;
+    const paired = cloneSettings(unpaired);
+    paired.evolution.trialPairs = true;
+    const plain = new EpisodeRunner(sim, spec, unpaired);
+    const runner = new EpisodeRunner(sim, spec, paired);
+    const reversed = (v: readonly number[]) => v.map((x) => -x);
+    for (const series of [0, 7]) {
+      const starts = runner.trialStartsOf(series);
+      const drawn = plain.trialStartsOf(series);
+      expect(starts).toHaveLength(4);
+      expect(starts[0]).toEqual(drawn[0]);
+      expect(starts[2]).toEqual(drawn[2]);
+      for (const i of [1, 3]) {
+        const [first, second] = [starts[i - 1], starts[i]];
+        expect(second.jointOffsets).toEqual(first.jointOffsets);
+        expect(second.push).toEqual(reversed(first.push!));
+        expect(second.gaitPushes!.map((p) => p.step)).toEqual(first.gaitPushes!.map((p) => p.step));
+        expect(second.gaitPushes!.map((p) => p.velocity)).toEqual(first.gaitPushes!.map((p) => reversed(p.velocity)));
+      }
+    }
     expect(runner.trialStartsOf('validation')).toEqual(plain.trialStartsOf('validation'));
   });
 
