@@ -4,7 +4,8 @@
  * the whole disturbance, the push alone, the joint offsets alone, and the push's forward (x)
  * and sideways (y) parts alone; and, for the falls under the whole disturbance, which way the
  * head went (the larger of its sideways and forward or backward way over the episode's last
- * second):
+ * second); and the sideways push's share split by its side (+y: toward the character's left):
+ * a gait that stands it one way and falls to it the other has a lopsided balance:
  *   npx tsx scripts/disturbances.ts runs/*.json [--starts 40]
  */
 import { defaultCriteria, penaltyFree, reaches, robustnessStart } from '../src/sim/assess.ts';
@@ -33,9 +34,11 @@ await eachRun(args, (file, runner, genome) => {
   let sideways = 0;
   let backward = 0;
   let forward = 0;
+  const sides = { left: { ok: 0, of: 0 }, right: { ok: 0, of: 0 } };
   for (const [name, part] of parts) {
     let ok = 0;
     for (const start of series) {
+      const side = start.push![1] > 0 ? sides.left : sides.right;
       const xs: number[] = [];
       const ys: number[] = [];
       const { terms } = runner.run(genome, (sim) => {
@@ -43,7 +46,12 @@ await eachRun(args, (file, runner, genome) => {
         ys.push(sim.views.xpos[head + 1]);
       }, part(start));
       const penalty = !penaltyFree(terms);
-      if (!penalty && reaches(terms, criteria)) ok++;
+      const succeeds = !penalty && reaches(terms, criteria);
+      if (name === 'push y') {
+        side.of++;
+        if (succeeds) side.ok++;
+      }
+      if (succeeds) ok++;
       else if (name === 'whole' && penalty) {
         // The fall: the head's way over the episode's last second (it ends 0.5 s after a fall).
         const from = Math.max(0, xs.length - 1 - Math.round(1 / runner.sim.timestep));
@@ -56,5 +64,7 @@ await eachRun(args, (file, runner, genome) => {
     }
     shares.push(`${name} ${((100 * ok) / starts).toFixed(0)} %`);
   }
-  console.log(`${file}: succeeds from ${shares.join(', ')} of ${starts} starts; falls ${sideways} sideways, ${backward} backward, ${forward} forward`);
+  const side = ({ ok, of }: { ok: number; of: number }) => `${ok} of ${of}`;
+  const bySide = `the sideways push alone to the left ${side(sides.left)}, to the right ${side(sides.right)}`;
+  console.log(`${file}: succeeds from ${shares.join(', ')} of ${starts} starts (${bySide}); falls ${sideways} sideways, ${backward} backward, ${forward} forward`);
 });
