@@ -57,7 +57,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // robust from 46 % of disturbed starts on average (24 % before), and seed 4 meets every
   // criterion in 8 minutes; 1 seed of 5, not 4 (EXPERIMENTS.md, "Session 8"). A gain of 5 on
   // the tilt inputs (38 % on average) or the feet 0.10 m apart (54 %) did no better beyond the
-  // seeds' spread, 1 of 5 each ("Session 9").
+  // seeds' spread, 1 of 5 each ("Session 9"). Most of its gaits stand a sideways push at the
+  // start one way and fall to it the other; harder training shoves (trial-scale 1.5, 38 %) and
+  // mirrored pairs of trials (trial-pairs, 40 %) made 0 of 5 each ("Session 27").
   biped: {
     reflexes: true,
     'step-size': 0.2,
