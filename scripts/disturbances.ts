@@ -38,7 +38,6 @@ await eachRun(args, (file, runner, genome) => {
   for (const [name, part] of parts) {
     let ok = 0;
     for (const start of series) {
-      const side = start.push![1] > 0 ? sides.left : sides.right;
       const xs: number[] = [];
       const ys: number[] = [];
       const { terms } = runner.run(genome, (sim) => {
@@ -48,6 +47,7 @@ await eachRun(args, (file, runner, genome) => {
       const penalty = !penaltyFree(terms);
       const succeeds = !penalty && reaches(terms, criteria);
       if (name === 'push y') {
+        const side = start.push![1] > 0 ? sides.left : sides.right;
         side.of++;
         if (succeeds) side.ok++;
       }
@@ -64,7 +64,7 @@ await eachRun(args, (file, runner, genome) => {
     }
     shares.push(`${name} ${((100 * ok) / starts).toFixed(0)} %`);
   }
-  const side = ({ ok, of }: { ok: number; of: number }) => `${ok} of ${of}`;
-  const bySide = `the sideways push alone to the left ${side(sides.left)}, to the right ${side(sides.right)}`;
+  const count = ({ ok, of }: { ok: number; of: number }) => `${ok} of ${of}`;
+  const bySide = `the sideways push alone to the left ${count(sides.left)}, to the right ${count(sides.right)}`;
   console.log(`${file}: succeeds from ${shares.join(', ')} of ${starts} starts (${bySide}); falls ${sideways} sideways, ${backward} backward, ${forward} forward`);
 });
