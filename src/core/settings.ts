@@ -95,6 +95,14 @@ export interface EvolutionSettings {
    */
   trialPairs: boolean;
   /**
+   * The CPG of each disturbed training trial starts ahead by a random time in [0, this) seconds
+   * (0 = off), run on the standing body's sensors before the first physics step: the gait
+   * begins at another phase of its rhythm, with either foot. The biped's robustness is decided
+   * by how its gait begins, always the same way without it (session 27). The nominal trial, the
+   * validation and the assessment start the CPG as always.
+   */
+  trialCpgLead: number;
+  /**
    * At the end of a run, score the leader of every series of disturbed starts anew on this
    * many held-out starts (neither training's nor the assessment's) and keep the best of them
    * (0 = off: the run ends with the leader of its last series).
@@ -149,6 +157,7 @@ export const DEFAULT_SETTINGS: Settings = {
     trialScore: 'mean',
     trialPushes: 0,
     trialPairs: false,
+    trialCpgLead: 0,
     validationTrials: 0,
     starts: 1,
     startsGenerations: 50,
@@ -234,6 +243,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'trial-score': { kind: 'choice', section: 'evolution', key: 'trialScore', choices: TRIAL_SCORES, since: 2, help: "an evaluation's fitness from its trials: 'mean' of their scores, or the 'worst'" },
   'trial-pushes': { kind: 'number', section: 'evolution', key: 'trialPushes', min: 0, max: 10, integer: true, since: 3, help: "pushes at random moments during each disturbed training trial, each the size of the start's push (0 = none)" },
   'trial-pairs': { kind: 'flag', section: 'evolution', key: 'trialPairs', since: 6, help: 'the disturbed training trials in mirrored pairs: every second one is the one before with its pushes reversed' },
+  'trial-cpg-lead': { kind: 'number', section: 'evolution', key: 'trialCpgLead', min: 0, max: 10, since: 7, help: "each disturbed training trial's CPG starts ahead by a random time below this (s), so the gait begins at another phase (0 = off)" },
   starts: { kind: 'number', section: 'evolution', key: 'starts', min: 1, max: 20, integer: true, since: 5, help: 'independent initial populations, each evolved for starts-generations; the best goes on (1 = one start)' },
   'starts-generations': { kind: 'number', section: 'evolution', key: 'startsGenerations', min: 1, max: 100000, integer: true, since: 5, help: 'generations each start is evolved for before the best one is kept' },
   validation: { kind: 'number', section: 'evolution', key: 'validationTrials', min: 0, max: 100, integer: true, since: 2, help: 'at the end, the leader of every series scored on this many held-out disturbed starts, the best kept (0 = off)' },

@@ -56,6 +56,11 @@ export interface StartPerturbation {
    * weight, for the whole episode — as one holds a child learning to walk.
    */
   assist?: number;
+  /**
+   * Seconds the CPG runs ahead before the first physics step, on the standing body's sensors
+   * (training only): the gait begins at another phase of its rhythm.
+   */
+  cpgLead?: number;
 }
 
 /** A push during an episode: `velocity` (m/s, world frame) added to the root's just before physics step `step` (0-based). */
@@ -110,10 +115,11 @@ export class EpisodeRunner {
     const rng = index === 'validation' ? trials.fork('validation') : index === 0 ? base : base.fork(`series ${index}`);
     // Training's shoves may be harder than the test's, and go on during the gait; the
     // validation's are the test's.
-    const { trials: count, trialScale, trialPushes, trialPairs } = this.settings.evolution;
+    const { trials: count, trialScale, trialPushes, trialPairs, trialCpgLead } = this.settings.evolution;
     const validation = index === 'validation';
     const scale = validation ? 1 : trialScale;
     const pushes = validation ? 0 : trialPushes;
+    const lead = validation ? 0 : trialCpgLead;
     const starts: StartPerturbation[] = [];
     for (let i = 0; i < count - 1; i++) {
       if (trialPairs && !validation && i % 2 === 1) {
@@ -121,8 +127,10 @@ export class EpisodeRunner {
         continue;
       }
       const start = perturbedStart(this.map, rng.fork(i), scale);
-      // A stream of their own: the start stays what it is without them.
-      starts.push(pushes > 0 ? { ...start, gaitPushes: gaitPushes(rng.fork(`gait pushes ${i}`), pushes, this.episodeSteps, scale) } : start);
+      // Streams of their own: the start stays what it is without them.
+      if (pushes > 0) start.gaitPushes = gaitPushes(rng.fork(`gait pushes ${i}`), pushes, this.episodeSteps, scale);
+      if (lead > 0) start.cpgLead = lead * rng.fork(`cpg lead ${i}`).next();
+      starts.push(start);
     }
     return starts;
   }
@@ -233,6 +241,7 @@ export class Episode {
     readInputs(sim, map, this.inputs, this.footForces);
     this.fitness.begin(xpos[head], xpos[head + 1], xpos[head + 2], this.footForces);
     this.headStart.set(xpos.subarray(head, head + 3));
+    if (perturbation?.cpgLead) this.leadCpg(perturbation.cpgLead);
     if (this.maxSteps <= 0) this.done = true;
   }
 
@@ -290,6 +299,15 @@ export class Episode {
     this.stepsTaken = step + 1;
     if (sample.fallen && this.fallStep < 0) this.fallStep = step;
     if (unstable || (this.fallStep >= 0 && step - this.fallStep >= this.graceSteps) || this.stepsTaken >= this.maxSteps) this.done = true;
+  }
+
+  /** Runs the CPG `seconds` ahead on the sensors of the body as it stands; the body does not move. */
+  private leadCpg(seconds: number): void {
+    if (!Number.isFinite(seconds) || seconds < 0) throw new Error(`a CPG lead must be a time ≥ 0 s, got ${seconds}`);
+    const { sim, map, settings } = this.runner;
+    if (this.gated) writeStance(map, this.footForces, settings.fitness.contactThreshold, this.network.stance);
+    const steps = Math.round(seconds / sim.timestep);
+    for (let i = 0; i < steps; i++) this.network.step(this.inputs, sim.timestep);
   }
 
   /** Applies the push due now and finds the next. */

@@ -3,7 +3,9 @@ import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
 import { cloneSettings } from '../../src/core/settings.ts';
 import { conditionsAt, evaluationSettingsAt } from '../../src/evaluate/evolution.ts';
+import { Network } from '../../src/core/network.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
+import { writeStance } from '../../src/sim/sensors.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { evolvedAlike } from '../fixtures/evolved-alike.ts';
@@ -193,4 +195,54 @@ describe('pushes during the disturbed training trials', () => {
     const unpushed = new EpisodeRunner(sim, spec, pushed(0));
     expect(unpushed.evaluate(a.best.genome, 0, 4).fitness).not.toBe(a.best.fitness);
   }, 240_000);
+});
+
+describe('a CPG lead in the disturbed training trials', () => {
+  function led(lead: number) {
+    const s = curriculum();
+    s.evolution.trials = 4;
+    s.evolution.trialCpgLead = lead;
+    return s;
+  }
+
+  it('gives each training trial a lead below the setting, the start otherwise unchanged; the validation none', async () => {
+    const { spec, sim } = await monopedSim();
+    const plain = new EpisodeRunner(sim, spec, led(0));
+    const runner = new EpisodeRunner(sim, spec, led(0.8));
+    for (const series of [0, 7]) {
+      const starts = runner.trialStartsOf(series);
+      starts.forEach((start, i) => {
+        const { cpgLead, ...rest } = start;
+        expect(rest).toEqual(plain.trialStartsOf(series)[i]);
+        expect(cpgLead).toBeGreaterThanOrEqual(0);
+        expect(cpgLead).toBeLessThan(0.8);
+      });
+      expect(new Set(starts.map((s) => s.cpgLead)).size).toBe(3);
+      expect(plain.trialStartsOf(series).every((s) => s.cpgLead === undefined)).toBe(true);
+    }
+    expect(runner.trialStartsOf('validation')).toEqual(plain.trialStartsOf('validation'));
+  });
+
+  it('runs the CPG ahead on the standing body before the first step; a lead of 0 changes nothing', async () => {
+    const file = shippedRun('monoped');
+    const { spec, sim } = await monopedSim();
+    const runner = new EpisodeRunner(sim, spec, file.settings);
+    const genome = file.best.genome;
+    const dt = sim.timestep;
+    const standing = runner.start(genome);
+    const inputs = Float64Array.from(standing.inputs);
+    const forces = Float64Array.from(standing.footForces);
+    const lead = 0.25;
+    const episode = runner.start(genome, { cpgLead: lead });
+    // The body is where the nominal start leaves it: only the CPG has moved on.
+    expect(Array.from(episode.inputs)).toEqual(Array.from(inputs));
+    episode.step();
+    const network = new Network(runner.shape, genome);
+    writeStance(runner.map, forces, file.settings.fitness.contactThreshold, network.stance);
+    for (let i = 0; i <= Math.round(lead / dt); i++) network.step(inputs, dt);
+    expect(Array.from(episode.network.outputs)).toEqual(Array.from(network.outputs));
+    expect(runner.run(genome, undefined, { cpgLead: 0 })).toEqual(runner.run(genome));
+    expect(runner.run(genome, undefined, { cpgLead: lead }).fitness).not.toBe(runner.run(genome).fitness);
+    expect(() => runner.start(genome, { cpgLead: -1 })).toThrow(/CPG lead must be a time/);
+  });
 });
