@@ -5,7 +5,9 @@
  * and sideways (y) parts alone; and, for the falls under the whole disturbance, which way the
  * head went (the larger of its sideways and forward or backward way over the episode's last
  * second); and the sideways push's share split by its side (+y: toward the character's left):
- * a gait that stands it one way and falls to it the other has a lopsided balance:
+ * a gait that stands it one way and falls to it the other has a lopsided balance; and, with
+ * nothing else disturbed, how often it succeeds when its CPG starts ahead by 0, 0.05, …, 0.95 s
+ * (what `--trial-cpg-lead 1` trains on): a gait that can begin only one way fails most of them:
  *   npx tsx scripts/disturbances.ts runs/*.json [--starts 40]
  */
 import { defaultCriteria, penaltyFree, reaches, robustnessStart } from '../src/sim/assess.ts';
@@ -64,7 +66,12 @@ await eachRun(args, (file, runner, genome) => {
     }
     shares.push(`${name} ${((100 * ok) / starts).toFixed(0)} %`);
   }
+  const leads = Array.from({ length: 20 }, (_, k) => k * 0.05);
+  const led = leads.filter((cpgLead) => {
+    const { terms } = runner.run(genome, undefined, { cpgLead });
+    return penaltyFree(terms) && reaches(terms, criteria);
+  }).length;
   const count = ({ ok, of }: { ok: number; of: number }) => `${ok} of ${of}`;
   const bySide = `the sideways push alone to the left ${count(sides.left)}, to the right ${count(sides.right)}`;
-  console.log(`${file}: succeeds from ${shares.join(', ')} of ${starts} starts (${bySide}); falls ${sideways} sideways, ${backward} backward, ${forward} forward`);
+  console.log(`${file}: succeeds from ${shares.join(', ')} of ${starts} starts (${bySide}); falls ${sideways} sideways, ${backward} backward, ${forward} forward; from a CPG lead ${led} of ${leads.length}`);
 });
