@@ -59,7 +59,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // the tilt inputs (38 % on average) or the feet 0.10 m apart (54 %) did no better beyond the
   // seeds' spread, 1 of 5 each ("Session 9"). Most of its gaits stand a sideways push at the
   // start one way and fall to it the other; harder training shoves (trial-scale 1.5, 38 %) and
-  // mirrored pairs of trials (trial-pairs, 40 %) made 0 of 5 each ("Session 27").
+  // mirrored pairs of trials (trial-pairs, 40 %) made 0 of 5 each ("Session 27"). Trials begun
+  // at other phases (trial-cpg-lead 1: 1 of 5, 30 %; with pairs 0 of 5, 33 %) showed the weak
+  // side moving with the stride's phase at the push ("Session 28").
   biped: {
     reflexes: true,
     'step-size': 0.2,
