@@ -241,7 +241,7 @@ export class Episode {
     readInputs(sim, map, this.inputs, this.footForces);
     this.fitness.begin(xpos[head], xpos[head + 1], xpos[head + 2], this.footForces);
     this.headStart.set(xpos.subarray(head, head + 3));
-    if (perturbation?.cpgLead) this.leadCpg(perturbation.cpgLead);
+    if (perturbation?.cpgLead !== undefined) this.leadCpg(perturbation.cpgLead);
     if (this.maxSteps <= 0) this.done = true;
   }
 

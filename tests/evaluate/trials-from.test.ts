@@ -243,6 +243,6 @@ describe('a CPG lead in the disturbed training trials', () => {
     expect(Array.from(episode.network.outputs)).toEqual(Array.from(network.outputs));
     expect(runner.run(genome, undefined, { cpgLead: 0 })).toEqual(runner.run(genome));
     expect(runner.run(genome, undefined, { cpgLead: lead }).fitness).not.toBe(runner.run(genome).fitness);
-    expect(() => runner.start(genome, { cpgLead: -1 })).toThrow(/CPG lead must be a time/);
+    for (const cpgLead of [-1, NaN]) expect(() => runner.start(genome, { cpgLead })).toThrow(/CPG lead must be a time/);
   });
 });
