@@ -10,13 +10,12 @@
  * (what `--trial-cpg-lead 1` trains on): a gait that can begin only one way fails most of them:
  *   npx tsx scripts/disturbances.ts runs/*.json [--starts 40]
  */
-import { defaultCriteria, penaltyFree, reaches, robustnessStart } from '../src/sim/assess.ts';
+import { defaultCriteria, penaltyFree } from '../src/sim/assess.ts';
 import type { StartPerturbation } from '../src/sim/episode.ts';
-import { eachRun } from './each-run.ts';
+import { eachRun, robustnessSeries, succeeds, takeStarts } from './each-run.ts';
 
 const args = process.argv.slice(2);
-const at = args.indexOf('--starts');
-const starts = at >= 0 ? Number(args.splice(at, 2)[1]) : 40;
+const starts = takeStarts(args);
 
 type Part = (p: StartPerturbation) => StartPerturbation;
 const parts: [string, Part][] = [
@@ -30,7 +29,7 @@ const parts: [string, Part][] = [
 await eachRun(args, (file, runner, genome) => {
   const criteria = defaultCriteria(runner.spec.id, runner.settings.fitness.command);
   // The robustness measure's own series, so the 'whole' column is its figure (penalties aside).
-  const series = Array.from({ length: starts }, (_, i) => robustnessStart(runner, 1, i));
+  const series = robustnessSeries(runner, starts);
   const head = 3 * runner.map.headBody;
   const shares: string[] = [];
   let sideways = 0;
@@ -47,13 +46,13 @@ await eachRun(args, (file, runner, genome) => {
         ys.push(sim.views.xpos[head + 1]);
       }, part(start));
       const penalty = !penaltyFree(terms);
-      const succeeds = !penalty && reaches(terms, criteria);
+      const success = succeeds(terms, criteria);
       if (name === 'push y') {
         const side = start.push![1] > 0 ? sides.left : sides.right;
         side.of++;
-        if (succeeds) side.ok++;
+        if (success) side.ok++;
       }
-      if (succeeds) ok++;
+      if (success) ok++;
       else if (name === 'whole' && penalty) {
         // The fall: the head's way over the episode's last second (it ends 0.5 s after a fall).
         const from = Math.max(0, xs.length - 1 - Math.round(1 / runner.sim.timestep));
@@ -67,10 +66,7 @@ await eachRun(args, (file, runner, genome) => {
     shares.push(`${name} ${((100 * ok) / starts).toFixed(0)} %`);
   }
   const leads = Array.from({ length: 20 }, (_, k) => k * 0.05);
-  const led = leads.filter((cpgLead) => {
-    const { terms } = runner.run(genome, undefined, { cpgLead });
-    return penaltyFree(terms) && reaches(terms, criteria);
-  }).length;
+  const led = leads.filter((cpgLead) => succeeds(runner.run(genome, undefined, { cpgLead }).terms, criteria)).length;
   const count = ({ ok, of }: { ok: number; of: number }) => `${ok} of ${of}`;
   const bySide = `the sideways push alone to the left ${count(sides.left)}, to the right ${count(sides.right)}`;
   console.log(`${file}: succeeds from ${shares.join(', ')} of ${starts} starts (${bySide}); falls ${sideways} sideways, ${backward} backward, ${forward} forward; from a CPG lead ${led} of ${leads.length}`);

@@ -2,7 +2,9 @@
 import { getCharacter } from '../src/characters/registry.ts';
 import { createCharacterSim } from '../src/characters/model-xml-node.ts';
 import { readGenomeSource } from '../src/cli/replay.ts';
-import { EpisodeRunner } from '../src/sim/episode.ts';
+import type { FitnessTerms } from '../src/core/fitness.ts';
+import { penaltyFree, reaches, robustnessStart, type GaitCriteria } from '../src/sim/assess.ts';
+import { EpisodeRunner, type StartPerturbation } from '../src/sim/episode.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
 
 export async function eachRun(sources: readonly string[], use: (source: string, runner: EpisodeRunner, genome: Float32Array) => void): Promise<void> {
@@ -22,4 +24,20 @@ export async function eachRun(sources: readonly string[], use: (source: string, 
       sim.dispose();
     }
   }
+}
+
+/** Takes `--starts N` out of `args`: how many of the robustness series' starts a script runs (40 without it). */
+export function takeStarts(args: string[]): number {
+  const at = args.indexOf('--starts');
+  return at >= 0 ? Number(args.splice(at, 2)[1]) : 40;
+}
+
+/** The robustness series' first `starts` starts (the robustness measure's own, seed 1). */
+export function robustnessSeries(runner: EpisodeRunner, starts: number): StartPerturbation[] {
+  return Array.from({ length: starts }, (_, i) => robustnessStart(runner, 1, i));
+}
+
+/** A disturbed episode's success in the scripts: the criteria's distance (on course when turning), never a penalty. */
+export function succeeds(terms: FitnessTerms, criteria: GaitCriteria): boolean {
+  return penaltyFree(terms) && reaches(terms, criteria);
 }

@@ -7,12 +7,11 @@
  *   started ahead by 0, 0.1, …, 0.7 s (a gait's phase at the push):
  *   npx tsx scripts/sideways.ts runs/*.json [--starts 40]
  */
-import { defaultCriteria, penaltyFree, reaches, robustnessStart } from '../src/sim/assess.ts';
-import { eachRun } from './each-run.ts';
+import { defaultCriteria } from '../src/sim/assess.ts';
+import { eachRun, robustnessSeries, succeeds, takeStarts } from './each-run.ts';
 
 const args = process.argv.slice(2);
-const at = args.indexOf('--starts');
-const starts = at >= 0 ? Number(args.splice(at, 2)[1]) : 40;
+const starts = takeStarts(args);
 const LEADS = [0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7];
 
 await eachRun(args, (file, runner, genome) => {
@@ -35,13 +34,13 @@ await eachRun(args, (file, runner, genome) => {
     }
     previous = y;
   });
-  const series = Array.from({ length: starts }, (_, i) => robustnessStart(runner, 1, i));
+  const series = robustnessSeries(runner, starts);
   const byLead = LEADS.map((cpgLead) => {
     const sides = { left: 0, right: 0 };
     for (const start of series) {
       const push = [0, start.push![1], 0] as const;
       const { terms } = runner.run(genome, undefined, { push, cpgLead });
-      if (penaltyFree(terms) && reaches(terms, criteria)) sides[push[1] > 0 ? 'left' : 'right']++;
+      if (succeeds(terms, criteria)) sides[push[1] > 0 ? 'left' : 'right']++;
     }
     return `${cpgLead.toFixed(1)} s ${sides.left}|${sides.right}`;
   });
