@@ -7,7 +7,8 @@ import { penaltyFree, reaches, robustnessStart, type GaitCriteria } from '../src
 import { EpisodeRunner, type StartPerturbation } from '../src/sim/episode.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
 
-export async function eachRun(sources: readonly string[], use: (source: string, runner: EpisodeRunner, genome: Float32Array) => void): Promise<void> {
+/** `use` gets each source's runner and genome, and the fingerprint of the model the run was made on where the file records one. */
+export async function eachRun(sources: readonly string[], use: (source: string, runner: EpisodeRunner, genome: Float32Array, model?: string) => void): Promise<void> {
   const mj = await loadMujoco();
   for (const source of sources) {
     const read = readGenomeSource(source);
@@ -15,11 +16,11 @@ export async function eachRun(sources: readonly string[], use: (source: string, 
       console.log(`${source}: ${read.error}`);
       continue;
     }
-    const { settings, genome } = read.value;
+    const { settings, genome, model } = read.value;
     const spec = getCharacter(settings.character);
     const sim = createCharacterSim(mj, spec);
     try {
-      use(source, new EpisodeRunner(sim, spec, settings), genome);
+      use(source, new EpisodeRunner(sim, spec, settings), genome, model);
     } finally {
       sim.dispose();
     }
