@@ -7,8 +7,8 @@
  *   to 8 s): 0 for a mirror-symmetric gait, about 1 for no resemblance;
  * - the posture offset: the mean over hip, knee and ankle of |left's mean angle − right's|, in
  *   the network's units (±1 spans a joint's range);
- * - the lateral centre of mass: its mean position from the feet's midpoint towards the left
- *   foot, in half the feet's spacing (+1: over the left foot), from 1 s to 9 s;
+ * - the lateral centre of mass: its mean position from the feet's midpoint along the pelvis's
+ *   left axis, in half the feet's spacing along it (+1: over the left foot), from 1 s to 9 s;
  * - robustness: the share of the 40 disturbed starts of the robustness series it still walks 3 m from.
  * Then Spearman's ρ of each measure against robustness over the gaits that walk: 3 m without a
  * penalty in the nominal episode, made on the model as it is now (by the run file's fingerprint):
@@ -64,12 +64,15 @@ await eachRun(process.argv.slice(2), (file, runner, genome, model) => {
     angles.push(Float64Array.from(inputs.subarray(0, spec.joints.length)));
     const x = s.data.xpos as Float64Array;
     const com = s.data.subtree_com as Float64Array; // of the world body: the whole character
-    const dx = x[3 * footL] - x[3 * footR];
-    const dy = x[3 * footL + 1] - x[3 * footR + 1];
-    const spacing = Math.hypot(dx, dy);
+    // The pelvis's (the root body's) left axis, level: with 1-DOF hips the legs move in planes square to it.
+    const xmat = s.data.xmat as Float64Array;
+    const norm = Math.hypot(xmat[9 + 1], xmat[9 + 4]);
+    const ax = xmat[9 + 1] / norm;
+    const ay = xmat[9 + 4] / norm;
+    const half = ((x[3 * footL] - x[3 * footR]) * ax + (x[3 * footL + 1] - x[3 * footR + 1]) * ay) / 2;
     const mx = (x[3 * footL] + x[3 * footR]) / 2;
     const my = (x[3 * footL + 1] + x[3 * footR + 1]) / 2;
-    lateral.push(((com[0] - mx) * dx + (com[1] - my) * dy) / spacing / (spacing / 2));
+    lateral.push(((com[0] - mx) * ax + (com[1] - my) * ay) / half);
   });
   const steps = (seconds: number): number => Math.round(seconds / dt);
   if (angles.length < steps(9.5) || terms.distance < 3 || !penaltyFree(terms)) return console.log(`${file}: skipped, does not walk 3 m without a penalty`);

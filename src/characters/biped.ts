@@ -25,6 +25,12 @@ export const biped: CharacterSpec = {
     { name: 'foot_r', touchSensor: 'touch_foot_r', leg: ['hip_r', 'knee_r', 'ankle_r'] },
   ],
   actuators: ['hip_l', 'knee_l', 'ankle_l', 'hip_r', 'knee_r', 'ankle_r'],
+  // The two legs' joints turn about the same axis with the same signs (biped.xml), so an angle mirrors onto the other leg's unchanged.
+  mirrorPairs: [
+    ['hip_l', 'hip_r'],
+    ['knee_l', 'knee_r'],
+    ['ankle_l', 'ankle_r'],
+  ],
   floorContactSensors: [
     'floor_pelvis',
     'floor_head',

@@ -48,6 +48,11 @@ export interface CharacterSpec {
   /** Actuator names, in network output order. */
   actuators: string[];
   /**
+   * Left–right pairs of actuators, for a mirror-symmetric controller (core/mirror.ts); absent
+   * for a character without a left and a right. Each actuator's joint input is `q_<actuator>`.
+   */
+  mirrorPairs?: ReadonlyArray<readonly [string, string]>;
+  /**
    * `contact` sensors (data="found") between a non-foot body and the floor: any reading > 0
    * is the penalty state "a body other than a foot touches the floor".
    */

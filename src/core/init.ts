@@ -20,6 +20,8 @@ export interface InitOptions {
   /** Attempts per genome before giving up. */
   maxAttempts?: number;
   dt?: number;
+  /** Ties the genes of a drawn genome in place (a mirror-symmetric controller, mirror.ts) before it is tested. */
+  tie?: (genome: Float32Array) => void;
 }
 
 const uniform = (rng: Uniform, lo: number, hi: number) => lo + (hi - lo) * rng.next();
@@ -29,7 +31,7 @@ const uniform = (rng: Uniform, lo: number, hi: number) => lo + (hi - lo) * rng.n
  * small random reflex weights. Throws when no oscillating CPG is found in `maxAttempts`.
  */
 export function centerCrossingGenome(shape: NetworkShape, rng: Uniform, options: InitOptions): Float32Array {
-  const { targetPeriod, inputWeightScale = 0.5, maxAttempts = 200, dt = 0.005 } = options;
+  const { targetPeriod, inputWeightScale = 0.5, maxAttempts = 200, dt = 0.005, tie } = options;
   const layout = geneLayout(shape);
   const n = shape.neurons;
   const wMax = 10;
@@ -39,11 +41,13 @@ export function centerCrossingGenome(shape: NetworkShape, rng: Uniform, options:
     for (let i = 0; i < n; i++) {
       for (let j = 0; j < n; j++) g[layout.weights.offset + i * n + j] = i === j ? uniform(rng, 4, wMax) : uniform(rng, -wMax, wMax);
     }
+    tie?.(g); // before the biases, which then come out tied as well
     const theta = centerCrossingBiases(g.subarray(layout.weights.offset, layout.weights.offset + n * n), n);
     g.set(theta, layout.biases.offset);
     g.fill(0, layout.logTau.offset, layout.logTau.offset + n); // τ = 1 s while measuring
     for (let k = 0; k < layout.inputWeights.length; k++) g[layout.inputWeights.offset + k] = uniform(rng, -inputWeightScale, inputWeightScale);
     for (let k = 0; k < layout.outputWeights.length; k++) g[layout.outputWeights.offset + k] = uniform(rng, -2, 2);
+    tie?.(g);
     if (n === 0) return fround(g);
 
     const unitTau = measureOscillation(shape, g, { dt: 0.02, seconds: 120 });

@@ -37,6 +37,12 @@ export interface ControllerSettings {
    * pitch and roll): at 1 a tilt of 5° reads 0.09, which a weight within its bounds barely feels.
    */
   tiltGain: number;
+  /**
+   * A left–right mirror-symmetric controller (core/mirror.ts): evolution and the initial
+   * genomes tie each right-leg gene to its left-leg image. A training setting: the genome it
+   * gives is an ordinary one and replays as any other.
+   */
+  mirror: boolean;
 }
 
 export interface EvolutionSettings {
@@ -135,7 +141,7 @@ export interface Settings {
 export const DEFAULT_SETTINGS: Settings = {
   character: 'monoped',
   seed: 1,
-  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true, reflexes: false, reflexGate: false, tiltGain: 1 },
+  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true, reflexes: false, reflexGate: false, tiltGain: 1, mirror: false },
   episode: { seconds: 10, fallGrace: 0.5 },
   fitness: { ...DEFAULT_FITNESS },
   evolution: {
@@ -209,6 +215,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   eligibility: { kind: 'flag', section: 'controller', key: 'eligibility', episode: true, help: 'skip genomes whose CPG does not oscillate' },
   reflexes: { kind: 'flag', section: 'controller', key: 'reflexes', episode: true, since: 2, help: 'direct sensor → motor weights beside the CPG (beyond the paper)' },
   'reflex-gate': { kind: 'flag', section: 'controller', key: 'reflexGate', episode: true, since: 4, help: "with reflexes: separate reflex weights for a leg on the ground and in the air, switched by its foot's contact" },
+  mirror: { kind: 'flag', section: 'controller', key: 'mirror', since: 8, help: "a left-right mirror-symmetric controller: each right-leg weight tied to its left-leg image (characters with a left and a right)" },
   'tilt-gain': { kind: 'number', section: 'controller', key: 'tiltGain', min: 1, max: 20, episode: true, since: 3, help: "gain on the head-tilt inputs, the gravity direction's x and y in the head frame (1 = sin of the tilt)" },
   seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },
   'fall-grace': { kind: 'number', section: 'episode', key: 'fallGrace', min: 0, max: 10, episode: true, help: 'time an episode goes on after a fall (s)' },

@@ -7,10 +7,11 @@ import type { CharacterSpec } from '../core/character.ts';
 import type { FitnessTerms } from '../core/fitness.ts';
 import { ask, initState, makeEsConfig, randomPopulation, rescoreParents, stop, tell, type EsConfig, type EsState, type StopReason } from '../core/es/index.ts';
 import { centerCrossingGenome } from '../core/init.ts';
+import { geneMirror, isFree, mirrorGenome, type GeneMirror } from '../core/mirror.ts';
 import { geneBounds, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
-import { controllerShape } from '../sim/sensors.ts';
+import { controllerShape, ioMirror } from '../sim/sensors.ts';
 import type { Conditions, Evaluation, Evaluator } from './types.ts';
 
 export interface GenerationRecord {
@@ -105,7 +106,10 @@ export interface EvolveOptions {
 /** The strategy's configuration for these settings. */
 export function esConfigFor(settings: Settings, spec: CharacterSpec, shape: NetworkShape): EsConfig {
   const e = settings.evolution;
-  const { lower, upper, scales } = geneBounds(shape);
+  const { lower, upper, scales: groupScales } = geneBounds(shape);
+  const mirror = mirrorFor(settings, spec, shape);
+  // A tied gene is rewritten from its free image after every mutation: it is not mutated itself.
+  const scales = mirror ? groupScales.map((s, g) => (isFree(mirror, g) ? s : 0)) : groupScales;
   return makeEsConfig({
     numDims: lower.length,
     populationSize: e.populationSize || spec.defaultPopulation,
@@ -163,14 +167,25 @@ function streamOf(name: 'init' | 'es', start: number): string {
   return start === 0 ? name : `${name}/${start}`;
 }
 
-/** The initial population of start `start`: oscillating center-crossing CPGs, or uniform random genes. */
-export function initialPopulation(settings: Settings, shape: NetworkShape, config: EsConfig, start = 0): Float32Array[] {
+/** The gene mirror of a mirror-symmetric controller (settings.controller.mirror), else undefined. */
+export function mirrorFor(settings: Settings, spec: CharacterSpec, shape: NetworkShape): GeneMirror | undefined {
+  if (!settings.controller.mirror) return undefined;
+  // Tied, W01 = W10: a symmetric pair of CTRNN neurons settles, it cannot oscillate (Cohen–Grossberg).
+  if (shape.neurons === 2) throw new Error('a mirrored controller needs 0, 3 or 4 CPG neurons: two mirrored neurons cannot oscillate');
+  return geneMirror(shape, ioMirror(spec));
+}
+
+/** The initial population of start `start`: oscillating center-crossing CPGs, or uniform random genes; tied for a mirrored controller. */
+export function initialPopulation(settings: Settings, shape: NetworkShape, config: EsConfig, start = 0, mirror?: GeneMirror): Float32Array[] {
   const rng = createRng(settings.seed).fork(streamOf('init', start));
+  const tie = mirror && ((g: Float32Array) => void mirrorGenome(mirror, g));
   if (settings.controller.init === 'random') {
     const { lower, upper } = geneBounds(shape);
-    return randomPopulation(config.populationSize, config.numDims, lower, upper, rng);
+    const population = randomPopulation(config.populationSize, config.numDims, lower, upper, rng);
+    if (tie) population.forEach(tie);
+    return population;
   }
-  return Array.from({ length: config.populationSize }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod }));
+  return Array.from({ length: config.populationSize }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod, tie }));
 }
 
 /**
@@ -179,6 +194,8 @@ export function initialPopulation(settings: Settings, shape: NetworkShape, confi
  */
 export class EvolutionRun {
   readonly shape: NetworkShape;
+  /** The ties of a mirror-symmetric controller; undefined without one. */
+  readonly mirror: GeneMirror | undefined;
   readonly config: EsConfig;
   state!: EsState;
   /** The leader: the best of the current series (of all time, without series). */
@@ -203,6 +220,7 @@ export class EvolutionRun {
     if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
     this.shape = controllerShape(spec, settings.controller);
     this.config = esConfigFor(settings, spec, this.shape);
+    this.mirror = mirrorFor(settings, spec, this.shape);
   }
 
   /**
@@ -245,7 +263,7 @@ export class EvolutionRun {
    */
   static async begin(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, start: number, stats?: EvolutionRun['stats']): Promise<EvolutionRun> {
     const run = new EvolutionRun(settings, spec, evaluator, start, stats);
-    const population = initialPopulation(settings, run.shape, run.config, start);
+    const population = initialPopulation(settings, run.shape, run.config, start, run.mirror);
     const results = await run.evaluate(population, 0);
     run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork(streamOf('es', start)));
     run.best = bestOf(population, results) ?? { genome: population[0], fitness: NaN, terms: results[0].terms };
@@ -306,6 +324,7 @@ export class EvolutionRun {
       this.best = bestOf(parents, rescored) ?? this.best;
     }
     const asked = ask(this.config, this.state);
+    if (this.mirror) for (const child of asked.offspring) mirrorGenome(this.mirror, child);
     const results = await this.evaluate(asked.offspring, g);
     const told = tell(this.config, asked.state, asked.offspring, asked.parentIndex, results.map((r) => r.fitness));
     this.state = told.state;

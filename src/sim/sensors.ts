@@ -4,6 +4,7 @@
  * velocity in its own frame, and the gravity direction in the head frame.
  */
 import type { CharacterSpec } from '../core/character.ts';
+import type { IoMirror } from '../core/mirror.ts';
 import type { CpgSize, NetworkShape } from '../core/network.ts';
 import type { ControllerSettings } from '../core/settings.ts';
 import type { Sim } from './sim.ts';
@@ -122,6 +123,44 @@ export function inputNames(spec: CharacterSpec): string[] {
     'head vx', 'head vy', 'head vz',
     'gravity x', 'gravity y', 'gravity z',
   ];
+}
+
+/**
+ * How a character's inputs and outputs mirror left onto right (core/mirror.ts), from its
+ * `mirrorPairs`; throws for a character without them, or whose pairs leave a joint or a foot
+ * without its image.
+ */
+export function ioMirror(spec: CharacterSpec): IoMirror {
+  if (!spec.mirrorPairs?.length) throw new Error(`the ${spec.id} has no left and right to mirror`);
+  const image = new Map<string, string>();
+  for (const [a, b] of spec.mirrorPairs) {
+    image.set(a, b);
+    image.set(b, a);
+  }
+  const outputPartner = spec.actuators.map((name) => {
+    const k = spec.actuators.indexOf(image.get(name) ?? '');
+    if (k < 0) throw new Error(`${spec.id}: actuator '${name}' has no mirror image`);
+    return k;
+  });
+  const names = inputNames(spec);
+  const inputPartner = names.map((name, k) => {
+    if (k < spec.joints.length) {
+      const actuator = spec.joints[k].sensor.replace(/^q_/, '');
+      const j = spec.joints.findIndex((joint) => joint.sensor === `q_${image.get(actuator)}`);
+      if (j < 0) throw new Error(`${spec.id}: the joint input '${name}' has no mirror image`);
+      return j;
+    }
+    const f = k - spec.joints.length;
+    if (f < spec.feet.length) {
+      const leg = spec.feet[f].leg.map((a) => image.get(a));
+      const other = spec.feet.findIndex((foot) => foot.leg.length === leg.length && foot.leg.every((a, i) => a === leg[i]));
+      if (other < 0) throw new Error(`${spec.id}: the foot '${spec.feet[f].name}' has no mirror image`);
+      return spec.joints.length + other;
+    }
+    return k; // the head's velocity and the gravity direction are their own images
+  });
+  const inputSign = names.map((name) => (name === 'head vy' || name === 'gravity y' ? -1 : 1));
+  return { inputPartner, inputSign, outputPartner };
 }
 
 /** The foot of each actuator's leg (−1: none); throws when a leg names an unknown actuator or one twice. */
