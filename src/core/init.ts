@@ -22,6 +22,8 @@ export interface InitOptions {
   dt?: number;
   /** Ties the genes of a drawn genome in place (a mirror-symmetric controller, mirror.ts) before it is tested. */
   tie?: (genome: Float32Array) => void;
+  /** A further test an oscillating genome must pass (a mirrored CPG's legs alternate). */
+  accept?: (genome: Float32Array) => boolean;
 }
 
 const uniform = (rng: Uniform, lo: number, hi: number) => lo + (hi - lo) * rng.next();
@@ -31,7 +33,7 @@ const uniform = (rng: Uniform, lo: number, hi: number) => lo + (hi - lo) * rng.n
  * small random reflex weights. Throws when no oscillating CPG is found in `maxAttempts`.
  */
 export function centerCrossingGenome(shape: NetworkShape, rng: Uniform, options: InitOptions): Float32Array {
-  const { targetPeriod, inputWeightScale = 0.5, maxAttempts = 200, dt = 0.005, tie } = options;
+  const { targetPeriod, inputWeightScale = 0.5, maxAttempts = 200, dt = 0.005, tie, accept } = options;
   const layout = geneLayout(shape);
   const n = shape.neurons;
   const wMax = 10;
@@ -57,7 +59,8 @@ export function centerCrossingGenome(shape: NetworkShape, rng: Uniform, options:
     if (tau < GENE_LIMITS.tau.min || tau > GENE_LIMITS.tau.max) continue;
     g.fill(dm.log(tau), layout.logTau.offset, layout.logTau.offset + n);
     const scaled = fround(g);
-    if (measureOscillation(shape, scaled, { dt, seconds: Math.max(10, 8 * targetPeriod) }).oscillates) return scaled;
+    const seconds = Math.max(10, 8 * targetPeriod);
+    if (measureOscillation(shape, scaled, { dt, seconds }).oscillates && (accept?.(scaled) ?? true)) return scaled;
   }
   throw new Error(`no oscillating ${n}-neuron CPG found in ${maxAttempts} attempts (target period ${targetPeriod} s)`);
 }

@@ -11,7 +11,7 @@
  * their partners' times the signs acts on a mirrored body as it does on the body: its gaits
  * can still be asymmetric (the legs may run half a cycle apart, or not), its weights cannot.
  */
-import { geneLayout, type NetworkShape } from './network.ts';
+import { geneLayout, Network, type NetworkShape } from './network.ts';
 
 /** How the network's inputs and outputs map onto their mirror images. */
 export interface IoMirror {
@@ -88,4 +88,32 @@ export function mirrorGenome(mirror: GeneMirror, genome: Float32Array): Float32A
     else if (p === g && mirror.sign[g] < 0) genome[g] = 0;
   }
   return genome;
+}
+
+/**
+ * Whether a tied CPG's mirrored neurons 0 and 1 run against each other on their own (zero
+ * inputs; Pearson's r of their outputs below 0 over the second half of `seconds`): the legs then
+ * alternate. A mirrored CPG may as well settle with the pair in step, and then both legs move
+ * alike and the biped cannot walk.
+ */
+export function alternates(shape: NetworkShape, genome: ArrayLike<number>, { dt = 0.005, seconds = 10 } = {}): boolean {
+  if (shape.neurons < 2) return true;
+  const network = new Network(shape, genome);
+  const zero = new Float64Array(shape.inputs);
+  const steps = Math.round(seconds / dt);
+  let n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  for (let t = 0; t < steps; t++) {
+    network.step(zero, dt);
+    if (t < steps / 2) continue;
+    const [a, b] = network.neuronOutputs;
+    n++;
+    sa += a;
+    sb += b;
+    saa += a * a;
+    sbb += b * b;
+    sab += a * b;
+  }
+  const cov = sab / n - (sa / n) * (sb / n);
+  const spread = Math.sqrt((saa / n - (sa / n) ** 2) * (sbb / n - (sb / n) ** 2));
+  return spread > 0 && cov / spread < 0;
 }

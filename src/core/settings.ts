@@ -215,7 +215,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   eligibility: { kind: 'flag', section: 'controller', key: 'eligibility', episode: true, help: 'skip genomes whose CPG does not oscillate' },
   reflexes: { kind: 'flag', section: 'controller', key: 'reflexes', episode: true, since: 2, help: 'direct sensor → motor weights beside the CPG (beyond the paper)' },
   'reflex-gate': { kind: 'flag', section: 'controller', key: 'reflexGate', episode: true, since: 4, help: "with reflexes: separate reflex weights for a leg on the ground and in the air, switched by its foot's contact" },
-  mirror: { kind: 'flag', section: 'controller', key: 'mirror', since: 8, help: "a left-right mirror-symmetric controller: each right-leg weight tied to its left-leg image (characters with a left and a right)" },
+  mirror: { kind: 'flag', section: 'controller', key: 'mirror', since: 8, help: "a left-right mirror-symmetric controller: each right-leg weight tied to its left-leg image (the biped; 0 or 4 CPG neurons)" },
   'tilt-gain': { kind: 'number', section: 'controller', key: 'tiltGain', min: 1, max: 20, episode: true, since: 3, help: "gain on the head-tilt inputs, the gravity direction's x and y in the head frame (1 = sin of the tilt)" },
   seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },
   'fall-grace': { kind: 'number', section: 'episode', key: 'fallGrace', min: 0, max: 10, episode: true, help: 'time an episode goes on after a fall (s)' },

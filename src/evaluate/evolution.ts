@@ -7,7 +7,7 @@ import type { CharacterSpec } from '../core/character.ts';
 import type { FitnessTerms } from '../core/fitness.ts';
 import { ask, initState, makeEsConfig, randomPopulation, rescoreParents, stop, tell, type EsConfig, type EsState, type StopReason } from '../core/es/index.ts';
 import { centerCrossingGenome } from '../core/init.ts';
-import { geneMirror, isFree, mirrorGenome, type GeneMirror } from '../core/mirror.ts';
+import { alternates, geneMirror, isFree, mirrorGenome, type GeneMirror } from '../core/mirror.ts';
 import { geneBounds, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
@@ -171,7 +171,11 @@ function streamOf(name: 'init' | 'es', start: number): string {
 export function mirrorFor(settings: Settings, spec: CharacterSpec, shape: NetworkShape): GeneMirror | undefined {
   if (!settings.controller.mirror) return undefined;
   // Tied, W01 = W10: a symmetric pair of CTRNN neurons settles, it cannot oscillate (Cohen–Grossberg).
-  if (shape.neurons === 2) throw new Error('a mirrored controller needs 0, 3 or 4 CPG neurons: two mirrored neurons cannot oscillate');
+  // Three, a pair and a neuron of its own, oscillate with the pair in step: none of 40 tied
+  // initial CPGs alternated (session 29), so the legs would move alike. Four: 13 of 40.
+  if (shape.neurons === 2 || shape.neurons === 3) {
+    throw new Error(`a mirrored controller needs 0 or 4 CPG neurons: ${shape.neurons === 2 ? 'two mirrored neurons cannot oscillate' : 'three mirrored neurons oscillate with both legs in step'}`);
+  }
   return geneMirror(shape, ioMirror(spec));
 }
 
@@ -185,7 +189,8 @@ export function initialPopulation(settings: Settings, shape: NetworkShape, confi
     if (tie) population.forEach(tie);
     return population;
   }
-  return Array.from({ length: config.populationSize }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod, tie }));
+  const accept = mirror && ((g: Float32Array) => alternates(shape, g, { seconds: Math.max(10, 8 * settings.controller.cpgPeriod) }));
+  return Array.from({ length: config.populationSize }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod, tie, accept }));
 }
 
 /**

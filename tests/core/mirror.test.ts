@@ -1,7 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { getCharacter } from '../../src/characters/registry.ts';
-import { geneMirror, isFree, mirrorGenome, neuronPartner, type GeneMirror, type IoMirror } from '../../src/core/mirror.ts';
+import { alternates, geneMirror, isFree, mirrorGenome, neuronPartner, type GeneMirror, type IoMirror } from '../../src/core/mirror.ts';
 import { geneLayout, Network, type CpgSize, type NetworkShape } from '../../src/core/network.ts';
+import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
 import { esConfigFor, initialPopulation, mirrorFor } from '../../src/evaluate/evolution.ts';
 import { characterShape, inputNames, ioMirror } from '../../src/sim/sensors.ts';
@@ -42,12 +43,12 @@ describe('a mirror-symmetric controller', () => {
     expect(Array.from(neuronPartner(4))).toEqual([1, 0, 3, 2]);
   });
 
-  it('is refused, with the reason, for a character without a left and a right, and for a CPG of 2', () => {
+  it('is refused, with the reason, for a character without a left and a right, and for a CPG of 2 or 3', () => {
     expect(() => ioMirror(getCharacter('monoped'))).toThrow('the monoped has no left and right to mirror');
     const s = testSettings('biped');
     s.controller.mirror = true;
-    s.controller.neurons = 2;
     expect(() => mirrorFor(s, biped, characterShape(biped, 2))).toThrow('two mirrored neurons cannot oscillate');
+    expect(() => mirrorFor(s, biped, characterShape(biped, 3))).toThrow('three mirrored neurons oscillate with both legs in step');
   });
 
   it.each(SHAPES)('ties every gene to its image (%i neurons, reflexes %s, gate %s): idempotent, half of them free', (neurons, reflexes, gate) => {
@@ -83,15 +84,22 @@ describe('a mirror-symmetric controller', () => {
     }
   });
 
-  it('evolves tied genomes only, from a tied initial population, alike with workers', async () => {
+  it('evolves tied genomes only, from a tied initial population whose legs alternate, alike with workers', async () => {
     const s = testSettings('biped', { seed: 4, population: 6, generations: 2, seconds: 0.5 });
     s.controller.mirror = true;
+    s.controller.neurons = 4;
     const shape = characterShape(biped, s.controller.neurons, s.controller.reflexes, s.controller.reflexGate);
     const mirror = mirrorFor(s, biped, shape)!;
     const config = esConfigFor(s, biped, shape);
     for (let i = 0; i < config.numDims; i++) expect(config.geneScales![i] > 0).toBe(isFree(mirror, i));
     const tied = (g: ArrayLike<number>) => Array.from(g).every((x, i) => g[mirror.partner[i]] === mirror.sign[i] * x);
-    expect(initialPopulation(s, shape, config, 0, mirror).every(tied)).toBe(true);
+    const initial = initialPopulation(s, shape, config, 0, mirror);
+    expect(initial.every(tied)).toBe(true);
+    expect(initial.every((g) => alternates(shape, g))).toBe(true);
+    // Drawn without that test, some tied CPGs oscillate with the pair in step.
+    const rng = createRng(1);
+    const drawn = Array.from({ length: 20 }, () => centerCrossingGenome(shape, rng, { targetPeriod: 0.8, tie: (g) => void mirrorGenome(mirror, g) }));
+    expect(drawn.filter((g) => alternates(shape, g)).length).toBeLessThan(20);
     const run = await evolvedAlike(s);
     expect(run.state.population.every(tied)).toBe(true);
     expect(tied(run.best.genome)).toBe(true);
