@@ -1,7 +1,7 @@
 /**
  * What a biped's walk looks like against how robust it is (session 29). For each run's best,
  * from its nominal episode:
- * - the stride period (the median time between two touchdowns of one foot);
+ * - the stride period: the fitness's step period, the mean time between two counted steps of one foot;
  * - the mirror residual: how far the right leg is from repeating the left leg's motion, shifted
  *   by the best lag in 0.1–1.5 s (joint angles as the network sees them, means removed, from 2 s
  *   to 8 s): 0 for a mirror-symmetric gait, about 1 for no resemblance;
