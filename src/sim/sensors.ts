@@ -127,11 +127,12 @@ export function inputNames(spec: CharacterSpec): string[] {
 
 /**
  * How a character's inputs and outputs mirror left onto right (core/mirror.ts), from its
- * `mirrorPairs`; throws for a character without them, or whose pairs leave a joint or a foot
- * without its image.
+ * `mirrorPairs`; throws for a character without them (the monoped; the quadruped has none
+ * yet: its hip roll joints' signs are to be checked first), or whose pairs leave a joint or a
+ * foot without its image.
  */
 export function ioMirror(spec: CharacterSpec): IoMirror {
-  if (!spec.mirrorPairs?.length) throw new Error(`the ${spec.id} has no left and right to mirror`);
+  if (!spec.mirrorPairs?.length) throw new Error(`a mirrored controller is defined for the biped only; the ${spec.id} has no left–right pairs of actuators`);
   const image = new Map<string, string>();
   for (const [a, b] of spec.mirrorPairs) {
     image.set(a, b);

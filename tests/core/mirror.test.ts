@@ -44,7 +44,8 @@ describe('a mirror-symmetric controller', () => {
   });
 
   it('is refused, with the reason, for a character without a left and a right, and for a CPG of 2 or 3', () => {
-    expect(() => ioMirror(getCharacter('monoped'))).toThrow('the monoped has no left and right to mirror');
+    expect(() => ioMirror(getCharacter('monoped'))).toThrow('a mirrored controller is defined for the biped only; the monoped has no left–right pairs of actuators');
+    expect(() => ioMirror(getCharacter('quadruped'))).toThrow('the quadruped has no left–right pairs');
     const s = testSettings('biped');
     s.controller.mirror = true;
     expect(() => mirrorFor(s, biped, characterShape(biped, 2))).toThrow('two mirrored neurons cannot oscillate');
