@@ -63,8 +63,8 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // at other phases (trial-cpg-lead 1: 1 of 5, 30 %; with pairs 0 of 5, 33 %) showed the weak
   // side moving with the stride's phase at the push ("Session 28"). Every gait so far limps, and
   // during the walk its weak side is its own; a mirror-symmetric controller (neurons 4, mirror)
-  // evolved symmetric gaits that met every criterion in seeds 2-4 of the four run, over the 10
-  // minutes on a slow host ("Session 29"); not yet the preset: the table's biped rows were made with this one.
+  // evolved symmetric gaits that met every criterion in 4 of 5 seeds, but in 15-23 minutes on a
+  // slow host ("Session 29"); not yet the preset: the table's biped rows were made with this one.
   biped: {
     reflexes: true,
     'step-size': 0.2,
