@@ -16,6 +16,7 @@
  */
 import { sampleRankCorrelation } from 'simple-statistics';
 import { defaultCriteria, penaltyFree, robustness } from '../src/sim/assess.ts';
+import { inputOffsets } from '../src/sim/sensors.ts';
 import { eachRun } from './each-run.ts';
 
 const MEASURES = ['period', 'mirror', 'posture', 'lateral'] as const;
@@ -56,12 +57,13 @@ await eachRun(process.argv.slice(2), (file, runner, genome, model) => {
   // A run file without a fingerprint may be older than the model (the hips were 0.2 m apart until session 8).
   if (model !== spec.modelFingerprint) return console.log(`${file}: skipped, made on ${model === undefined ? 'a model it does not record' : `another model (${model})`}`);
   const dt = sim.timestep;
-  const legJoints = spec.joints.length / 2; // the left leg's joints, then the right's (biped.ts)
+  const { angles: first, contacts: end } = inputOffsets(spec);
+  const legJoints = (end - first) / 2; // the left leg's joints, then the right's (biped.ts)
   const [footL, footR] = spec.feet.map((f) => sim.id('body', f.name));
   const angles: Float64Array[] = [];
   const lateral: number[] = [];
   const { terms } = runner.run(genome, (s, _network, inputs) => {
-    angles.push(Float64Array.from(inputs.subarray(0, spec.joints.length)));
+    angles.push(Float64Array.from(inputs.subarray(first, end)));
     const x = s.data.xpos as Float64Array;
     const com = s.data.subtree_com as Float64Array; // of the world body: the whole character
     // The pelvis's (the root body's) left axis, level: with 1-DOF hips the legs move in planes square to it.

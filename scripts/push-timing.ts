@@ -10,6 +10,7 @@
  */
 import { defaultCriteria } from '../src/sim/assess.ts';
 import { PERTURBATION } from '../src/sim/perturb.ts';
+import { inputOffsets } from '../src/sim/sensors.ts';
 import { eachRun, succeeds } from './each-run.ts';
 
 const args = process.argv.slice(2);
@@ -26,7 +27,7 @@ await eachRun(args, (file, runner, genome) => {
   }
   const criteria = defaultCriteria(runner.spec.id, runner.settings.fitness.command);
   const dt = runner.sim.timestep;
-  const contact = runner.spec.joints.length; // the feet's inputs follow the joint angles
+  const contact = inputOffsets(runner.spec).contacts;
   const feet: Array<[boolean, boolean]> = [];
   runner.run(genome, (_sim, _network, inputs) => feet.push([inputs[contact] > threshold, inputs[contact + 1] > threshold]));
   const sides = { left: { stood: 0, of: 0 }, right: { stood: 0, of: 0 } };

@@ -4,14 +4,29 @@
  * and the symmetry losses of learnt locomotion (Yu, Turk and Liu 2018). The network is the
  * usual one; only the genes are tied: each gene has a partner, its mirror image, and a sign.
  *
- * The mirror swaps the paired actuators, the paired inputs (a left joint's angle for the
- * right's, one foot's contact for the other's) and the CPG's neurons in pairs (0 ↔ 1, 2 ↔ 3; an
- * odd last neuron is its own image), and negates the inputs that point sideways (the head's
- * sideways velocity and the gravity direction's sideways part). A network whose genes equal
- * their partners' times the signs acts on a mirrored body as it does on the body: its gaits
- * can still be asymmetric (the legs may run half a cycle apart, or not), its weights cannot.
+ * The mirror swaps the paired actuators and the paired inputs (a left joint's angle for the
+ * right's, one foot's contact for the other's), and negates the inputs that point sideways (the
+ * head's sideways velocity and the gravity direction's sideways part). What it does to the CPG
+ * is the kind:
+ * - 'swap' pairs its neurons (0 ↔ 1, 2 ↔ 3; an odd last neuron is its own image). It needs 4:
+ *   a tied pair cannot oscillate against itself, and with three the pair runs in step
+ *   (evolution.ts's `mirrorFor`). The legs may run half a cycle apart, or not.
+ * - 'antiphase' keeps every neuron and turns the CPG's state over its centre, z → −z with
+ *   z = y + θ, for any size. A CTRNN whose biases cross the centre exactly (θ = −½ W·1,
+ *   Mathayomchan and Beer 2002) is odd in z, so this is a symmetry of the CPG itself, and a
+ *   symmetric limit cycle has z(t + T/2) = −z(t): the mirror image is the same CPG half a cycle
+ *   later. So each right motor reads the CPG with its left image's weights negated (σ(−z) =
+ *   1 − σ(z)), the CPG reads each right sensor with the left's weight negated, and the biases
+ *   are derived: θ from W, a right motor's from its left image's (`mirrorGenome`). The legs
+ *   then run half a cycle apart by construction, with the default 3 neurons.
+ *
+ * A network so tied acts on a mirrored body as it does on the body (the CPG's state mirrored
+ * too); its gaits can still limp, its weights cannot.
  */
-import { geneLayout, Network, type NetworkShape } from './network.ts';
+import { centerCrossingBiases, GENE_LIMITS, geneLayout, Network, type NetworkShape } from './network.ts';
+
+export type MirrorKind = 'swap' | 'antiphase';
+export const MIRROR_KINDS: readonly MirrorKind[] = ['swap', 'antiphase'];
 
 /** How the network's inputs and outputs map onto their mirror images. */
 export interface IoMirror {
@@ -23,8 +38,16 @@ export interface IoMirror {
   outputPartner: ArrayLike<number>;
 }
 
-/** Each gene's mirror image and sign; a gene is free when it is its image's lower index (or its own image with sign +1). */
+/**
+ * Each gene's mirror image and sign; a gene is free when it is its image's lower index (or its
+ * own image with sign +1). With 'antiphase' (and a CPG), the CPG's biases and the right motors'
+ * biases are derived rather than copied (`mirrorGenome`).
+ */
 export interface GeneMirror {
+  kind: MirrorKind;
+  shape: NetworkShape;
+  /** The output each output mirrors onto. */
+  outputPartner: Int32Array;
   partner: Int32Array;
   sign: Float64Array;
 }
@@ -35,7 +58,7 @@ export function neuronPartner(n: number): Int32Array {
 }
 
 /** The mirror of every gene of a network of `shape` (its layout is network.ts's). */
-export function geneMirror(shape: NetworkShape, io: IoMirror): GeneMirror {
+export function geneMirror(shape: NetworkShape, io: IoMirror, kind: MirrorKind = 'swap'): GeneMirror {
   const { inputs, outputs, neurons: n } = shape;
   const layout = geneLayout(shape);
   if (io.inputPartner.length !== inputs || io.inputSign.length !== inputs || io.outputPartner.length !== outputs) {
@@ -56,19 +79,27 @@ export function geneMirror(shape: NetworkShape, io: IoMirror): GeneMirror {
     }
   };
   const one = [0];
-  tie(layout.weights.offset, n, n, m, m);
-  tie(layout.biases.offset, n, 1, m, one);
-  tie(layout.logTau.offset, n, 1, m, one);
-  if (n > 0) tie(layout.inputWeights.offset, n, inputs, m, mi, io.inputSign);
-  else tie(layout.inputWeights.offset, outputs, inputs, mo, mi, io.inputSign);
-  tie(layout.outputWeights.offset, outputs, n, mo, m);
+  if (kind === 'antiphase' && n > 0) {
+    const same = Int32Array.from({ length: Math.max(n, inputs, outputs) }, (_, i) => i);
+    // The biases are their own images with sign −1, so not free: mirrorGenome derives them.
+    tie(layout.biases.offset, n, 1, same, one, [-1]);
+    tie(layout.inputWeights.offset, n, inputs, same, mi, Array.from(io.inputSign, (s) => -s));
+    tie(layout.outputWeights.offset, outputs, n, mo, same, new Array<number>(n).fill(-1));
+  } else {
+    tie(layout.weights.offset, n, n, m, m);
+    tie(layout.biases.offset, n, 1, m, one);
+    tie(layout.logTau.offset, n, 1, m, one);
+    if (n > 0) tie(layout.inputWeights.offset, n, inputs, m, mi, io.inputSign);
+    else tie(layout.inputWeights.offset, outputs, inputs, mo, mi, io.inputSign);
+    tie(layout.outputWeights.offset, outputs, n, mo, m);
+  }
   tie(layout.outputBiases.offset, outputs, 1, mo, one);
   if (layout.reflexWeights.length) tie(layout.reflexWeights.offset, outputs, inputs, mo, mi, io.inputSign);
   if (layout.swingReflexWeights.length) tie(layout.swingReflexWeights.offset, outputs, inputs, mo, mi, io.inputSign);
   for (let g = 0; g < layout.size; g++) {
     if (partner[partner[g]] !== g || sign[partner[g]] !== sign[g]) throw new Error(`the mirror is not an involution at gene ${g}`);
   }
-  return { partner, sign };
+  return { kind, shape, outputPartner: Int32Array.from(mo), partner, sign };
 }
 
 /** Whether gene `g` is free (evolved) rather than tied to a free one (or to zero). */
@@ -80,27 +111,90 @@ export function isFree(mirror: GeneMirror, g: number): boolean {
 /**
  * Ties `genome` in place: each gene that is not free becomes its free partner times the sign
  * (exact in float32: the sign is ±1), and a gene that is its own image with sign −1 becomes 0.
+ * With 'antiphase', then the derived biases (`centerAntiphase`).
  */
 export function mirrorGenome(mirror: GeneMirror, genome: Float32Array): Float32Array {
+  const antiphase = mirror.kind === 'antiphase' && mirror.shape.neurons > 0;
+  if (antiphase) limitOutputSums(mirror, genome);
   for (let g = 0; g < genome.length; g++) {
     const p = mirror.partner[g];
     if (p > g) genome[p] = mirror.sign[g] * genome[g];
     else if (p === g && mirror.sign[g] < 0) genome[g] = 0;
   }
+  if (antiphase) centerAntiphase(mirror, genome);
   return genome;
 }
 
 /**
- * Whether a tied CPG's mirrored neurons 0 and 1 run against each other on their own (zero
- * inputs; Pearson's r of their outputs below 0 over the second half of `seconds`): the legs then
- * alternate. A mirrored CPG may as well settle with the pair in step, and then both legs move
- * alike and the biped cannot walk.
+ * A motor's drive is V·σ(z) + b. Its image's, in the mirrored state, is −V·σ(−z) + b' =
+ * V·σ(z) − Σ_i V_i + b', the same when b' = b + Σ_i V_i. Both biases stay within their bounds (±4) only while |Σ_i V_i| ≤ 8, so a
+ * free motor row whose sum is beyond it is first moved back to it, evenly over the weights that
+ * can still move (a projection onto the tied genomes within bounds; it changes nothing once
+ * there, so tying twice is tying once).
  */
-export function alternates(shape: NetworkShape, genome: ArrayLike<number>, { dt = 0.005, seconds = 10 } = {}): boolean {
-  if (shape.neurons < 2) return true;
+function limitOutputSums(mirror: GeneMirror, genome: Float32Array): void {
+  const { neurons: n } = mirror.shape;
+  const layout = geneLayout(mirror.shape);
+  const limit = 2 * GENE_LIMITS.outputBias.bound - 1e-4; // the margin keeps float32 rounding inside
+  const bound = GENE_LIMITS.outputWeight.bound;
+  mirror.outputPartner.forEach((image, m) => {
+    if (image < m) return;
+    const row = layout.outputWeights.offset + m * n;
+    for (let pass = 0; pass < n; pass++) {
+      let sum = 0;
+      for (let i = 0; i < n; i++) sum += genome[row + i];
+      if (Math.abs(sum) <= limit) return;
+      const dir = Math.sign(sum);
+      let movable = 0;
+      for (let i = 0; i < n; i++) if (dir * genome[row + i] > -bound) movable++;
+      const shift = (sum - dir * limit) / movable;
+      for (let i = 0; i < n; i++) if (dir * genome[row + i] > -bound) genome[row + i] = Math.min(bound, Math.max(-bound, genome[row + i] - shift));
+    }
+  });
+}
+
+/** The derived genes of an antiphase mirror: θ = −½ W·1 (exactly center-crossing), and each right motor's bias from its left image's. */
+function centerAntiphase(mirror: GeneMirror, genome: Float32Array): void {
+  const { neurons: n } = mirror.shape;
+  const layout = geneLayout(mirror.shape);
+  genome.set(centerCrossingBiases(genome.subarray(layout.weights.offset, layout.weights.offset + n * n), n), layout.biases.offset);
+  const hi = GENE_LIMITS.outputBias.bound;
+  mirror.outputPartner.forEach((image, m) => {
+    if (image < m) return;
+    let sum = 0;
+    for (let i = 0; i < n; i++) sum += genome[layout.outputWeights.offset + m * n + i];
+    const b = layout.outputBiases.offset;
+    // Within [−4, 4] and [−4 − Σ, 4 − Σ], so that its image's bias is within its bounds too.
+    genome[b + m] = Math.min(hi, hi - sum, Math.max(-hi, -hi - sum, genome[b + m]));
+    genome[b + image] = genome[b + m] + sum;
+  });
+}
+
+/**
+ * Whether a tied CPG drives the legs half a cycle apart on its own (zero inputs, over the second
+ * half of `seconds`). A swap mirror: its neurons 0 and 1 run against each other (Pearson's r of
+ * their outputs below 0); a tied CPG may as well settle with the pair in step, and then both legs
+ * move alike and the biped cannot walk. An antiphase mirror: its cycle is symmetric, each
+ * neuron's mean output ½ (within 0.05; a cycle off the centre, or a neuron that saturates, is
+ * not, and its image is another cycle).
+ */
+export function alternates(mirror: GeneMirror, genome: ArrayLike<number>, { dt = 0.005, seconds = 10 } = {}): boolean {
+  const { shape } = mirror;
+  if (shape.neurons < (mirror.kind === 'swap' ? 2 : 1)) return true;
   const network = new Network(shape, genome);
   const zero = new Float64Array(shape.inputs);
   const steps = Math.round(seconds / dt);
+  if (mirror.kind === 'antiphase') {
+    const mean = new Float64Array(shape.neurons);
+    let count = 0;
+    for (let t = 0; t < steps; t++) {
+      network.step(zero, dt);
+      if (t < steps / 2) continue;
+      count++;
+      for (let i = 0; i < mean.length; i++) mean[i] += network.neuronOutputs[i];
+    }
+    return mean.every((s) => Math.abs(s / count - 0.5) < 0.05);
+  }
   let n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
   for (let t = 0; t < steps; t++) {
     network.step(zero, dt);

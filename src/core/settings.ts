@@ -3,12 +3,15 @@
  * share: each numeric setting has a range and a description, and `validateSettings` refuses a
  * value outside it with a message that names the setting and its allowed range.
  */
+import { MIRROR_KINDS, type MirrorKind } from './mirror.ts';
 import { CPG_SIZES, type CpgSize } from './network.ts';
 import { COMMANDS, DEFAULT_FITNESS, OBJECTIVES, type Command, type FitnessSettings, type StepRule } from './fitness.ts';
 
 export type InitMode = 'center-crossing' | 'random';
 export type StepSizeRule = 'bounded' | 'paper';
 export type TrialScore = 'mean' | 'worst';
+export type MirrorSetting = 'none' | MirrorKind;
+export const MIRROR_SETTINGS: readonly MirrorSetting[] = ['none', ...MIRROR_KINDS];
 export const TRIAL_SCORES: readonly TrialScore[] = ['mean', 'worst'];
 
 export interface EpisodeSettings {
@@ -38,11 +41,11 @@ export interface ControllerSettings {
    */
   tiltGain: number;
   /**
-   * A left–right mirror-symmetric controller (core/mirror.ts): evolution and the initial
-   * genomes tie each right-leg gene to its left-leg image. A training setting: the genome it
-   * gives is an ordinary one and replays as any other.
+   * A left–right mirror-symmetric controller (core/mirror.ts), 'swap' or 'antiphase': evolution
+   * and the initial genomes tie each right-leg gene to its left-leg image. A training setting:
+   * the genome it gives is an ordinary one and replays as any other.
    */
-  mirror: boolean;
+  mirror: MirrorSetting;
 }
 
 export interface EvolutionSettings {
@@ -141,7 +144,7 @@ export interface Settings {
 export const DEFAULT_SETTINGS: Settings = {
   character: 'monoped',
   seed: 1,
-  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true, reflexes: false, reflexGate: false, tiltGain: 1, mirror: false },
+  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true, reflexes: false, reflexGate: false, tiltGain: 1, mirror: 'none' },
   episode: { seconds: 10, fallGrace: 0.5 },
   fitness: { ...DEFAULT_FITNESS },
   evolution: {
@@ -215,7 +218,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   eligibility: { kind: 'flag', section: 'controller', key: 'eligibility', episode: true, help: 'skip genomes whose CPG does not oscillate' },
   reflexes: { kind: 'flag', section: 'controller', key: 'reflexes', episode: true, since: 2, help: 'direct sensor → motor weights beside the CPG (beyond the paper)' },
   'reflex-gate': { kind: 'flag', section: 'controller', key: 'reflexGate', episode: true, since: 4, help: "with reflexes: separate reflex weights for a leg on the ground and in the air, switched by its foot's contact" },
-  mirror: { kind: 'flag', section: 'controller', key: 'mirror', since: 8, help: "a left-right mirror-symmetric controller: each right-leg weight tied to its left-leg image (the biped; 0 or 4 CPG neurons)" },
+  mirror: { kind: 'choice', section: 'controller', key: 'mirror', choices: MIRROR_SETTINGS, since: 8, help: "a left-right mirror-symmetric controller (the biped): each right-leg weight tied to its left-leg image; 'swap' pairs the CPG's neurons (4 of them, or none), 'antiphase' runs the right leg on the same CPG half a cycle later (any size)" },
   'tilt-gain': { kind: 'number', section: 'controller', key: 'tiltGain', min: 1, max: 20, episode: true, since: 3, help: "gain on the head-tilt inputs, the gravity direction's x and y in the head frame (1 = sin of the tilt)" },
   seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },
   'fall-grace': { kind: 'number', section: 'episode', key: 'fallGrace', min: 0, max: 10, episode: true, help: 'time an episode goes on after a fall (s)' },
@@ -335,7 +338,9 @@ export function validateSettings(input: unknown, knownCharacters?: readonly stri
     if (typeof raw[section] !== 'object' || raw[section] === null) return { ok: false, error: `settings.${section} must be an object` };
   }
   for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
-    const value = sectionOf(raw as unknown as Settings, spec.section)[spec.key];
+    let value = sectionOf(raw as unknown as Settings, spec.section)[spec.key];
+    // Version 8 saved the mirror as a flag, when the swap was the only one.
+    if (name === 'mirror' && typeof value === 'boolean') value = value ? 'swap' : 'none';
     if (value === undefined && spec.since !== undefined) continue; // older file: the default stays
     if (value === undefined) return { ok: false, error: `setting ${name} is missing` };
     const checked = checkSetting(name, value);

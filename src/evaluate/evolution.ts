@@ -104,10 +104,9 @@ export interface EvolveOptions {
 }
 
 /** The strategy's configuration for these settings. */
-export function esConfigFor(settings: Settings, spec: CharacterSpec, shape: NetworkShape): EsConfig {
+export function esConfigFor(settings: Settings, spec: CharacterSpec, shape: NetworkShape, mirror = mirrorFor(settings, spec, shape)): EsConfig {
   const e = settings.evolution;
   const { lower, upper, scales: groupScales } = geneBounds(shape);
-  const mirror = mirrorFor(settings, spec, shape);
   // A tied gene is rewritten from its free image after every mutation: it is not mutated itself.
   const scales = mirror ? groupScales.map((s, g) => (isFree(mirror, g) ? s : 0)) : groupScales;
   return makeEsConfig({
@@ -169,14 +168,16 @@ function streamOf(name: 'init' | 'es', start: number): string {
 
 /** The gene mirror of a mirror-symmetric controller (settings.controller.mirror), else undefined. */
 export function mirrorFor(settings: Settings, spec: CharacterSpec, shape: NetworkShape): GeneMirror | undefined {
-  if (!settings.controller.mirror) return undefined;
-  // Tied, W01 = W10: a symmetric pair of CTRNN neurons settles, it cannot oscillate (Cohen–Grossberg).
+  const kind = settings.controller.mirror;
+  if (kind === 'none') return undefined;
+  // Swapped, W01 = W10: a symmetric pair of CTRNN neurons settles, it cannot oscillate (Cohen–Grossberg).
   // Three, a pair and a neuron of its own, oscillate with the pair in step: none of 40 tied
   // initial CPGs alternated (session 29), so the legs would move alike. Four: 13 of 40.
-  if (shape.neurons === 2 || shape.neurons === 3) {
-    throw new Error(`a mirrored controller needs 0 or 4 CPG neurons: ${shape.neurons === 2 ? 'two mirrored neurons cannot oscillate' : 'three mirrored neurons oscillate with both legs in step'}`);
+  if (kind === 'swap' && (shape.neurons === 2 || shape.neurons === 3)) {
+    const why = shape.neurons === 2 ? 'two mirrored neurons cannot oscillate' : 'three mirrored neurons oscillate with both legs in step';
+    throw new Error(`the swap mirror needs 0 or 4 CPG neurons (${why}); the antiphase mirror takes any`);
   }
-  return geneMirror(shape, ioMirror(spec));
+  return geneMirror(shape, ioMirror(spec), kind);
 }
 
 /** The initial population of start `start`: oscillating center-crossing CPGs, or uniform random genes; tied for a mirrored controller. */
@@ -189,7 +190,7 @@ export function initialPopulation(settings: Settings, shape: NetworkShape, confi
     if (tie) population.forEach(tie);
     return population;
   }
-  const accept = mirror && ((g: Float32Array) => alternates(shape, g, { seconds: Math.max(10, 8 * settings.controller.cpgPeriod) }));
+  const accept = mirror && ((g: Float32Array) => alternates(mirror, g, { seconds: Math.max(10, 8 * settings.controller.cpgPeriod) }));
   return Array.from({ length: config.populationSize }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod, tie, accept }));
 }
 
@@ -224,8 +225,8 @@ export class EvolutionRun {
   ) {
     if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
     this.shape = controllerShape(spec, settings.controller);
-    this.config = esConfigFor(settings, spec, this.shape);
     this.mirror = mirrorFor(settings, spec, this.shape);
+    this.config = esConfigFor(settings, spec, this.shape, this.mirror);
   }
 
   /**

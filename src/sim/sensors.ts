@@ -125,6 +125,13 @@ export function inputNames(spec: CharacterSpec): string[] {
   ];
 }
 
+/** Where each group of a character's inputs begins (`inputNames`' order): its joint angles from 0, then the feet's contacts, the head's velocity, the gravity direction. */
+export function inputOffsets(spec: CharacterSpec): { angles: 0; contacts: number; headVelocity: number; gravity: number } {
+  const contacts = spec.joints.length;
+  const headVelocity = contacts + spec.feet.length;
+  return { angles: 0, contacts, headVelocity, gravity: headVelocity + 3 };
+}
+
 /**
  * How a character's inputs and outputs mirror left onto right (core/mirror.ts), from its
  * `mirrorPairs`; throws for a character without them (the monoped; the quadruped has none
@@ -144,19 +151,20 @@ export function ioMirror(spec: CharacterSpec): IoMirror {
     return k;
   });
   const names = inputNames(spec);
+  const { contacts } = inputOffsets(spec);
   const inputPartner = names.map((name, k) => {
-    if (k < spec.joints.length) {
+    if (k < contacts) {
       const actuator = spec.joints[k].sensor.replace(/^q_/, '');
       const j = spec.joints.findIndex((joint) => joint.sensor === `q_${image.get(actuator)}`);
       if (j < 0) throw new Error(`${spec.id}: the joint input '${name}' has no mirror image`);
       return j;
     }
-    const f = k - spec.joints.length;
+    const f = k - contacts;
     if (f < spec.feet.length) {
       const leg = spec.feet[f].leg.map((a) => image.get(a));
       const other = spec.feet.findIndex((foot) => foot.leg.length === leg.length && foot.leg.every((a, i) => a === leg[i]));
       if (other < 0) throw new Error(`${spec.id}: the foot '${spec.feet[f].name}' has no mirror image`);
-      return spec.joints.length + other;
+      return contacts + other;
     }
     return k; // the head's velocity and the gravity direction are their own images
   });

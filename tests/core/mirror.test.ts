@@ -1,7 +1,8 @@
 import { describe, expect, it } from 'vitest';
 import { getCharacter } from '../../src/characters/registry.ts';
-import { alternates, geneMirror, isFree, mirrorGenome, neuronPartner, type GeneMirror, type IoMirror } from '../../src/core/mirror.ts';
-import { geneLayout, Network, type CpgSize, type NetworkShape } from '../../src/core/network.ts';
+import { alternates, geneMirror, isFree, mirrorGenome, neuronPartner, type GeneMirror, type IoMirror, type MirrorKind } from '../../src/core/mirror.ts';
+import { geneBounds, geneLayout, Network, type CpgSize, type NetworkShape } from '../../src/core/network.ts';
+import { validateSettings } from '../../src/core/settings.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
 import { esConfigFor, initialPopulation, mirrorFor } from '../../src/evaluate/evolution.ts';
@@ -43,16 +44,26 @@ describe('a mirror-symmetric controller', () => {
     expect(Array.from(neuronPartner(4))).toEqual([1, 0, 3, 2]);
   });
 
-  it('is refused, with the reason, for a character without a left and a right, and for a CPG of 2 or 3', () => {
+  it('is refused, with the reason, for a character without a left and a right, and the swap for a CPG of 2 or 3', () => {
     expect(() => ioMirror(getCharacter('monoped'))).toThrow('a mirrored controller is defined for the biped only; the monoped has no left–right pairs of actuators');
     expect(() => ioMirror(getCharacter('quadruped'))).toThrow('the quadruped has no left–right pairs');
     const s = testSettings('biped');
-    s.controller.mirror = true;
+    s.controller.mirror = 'swap';
     expect(() => mirrorFor(s, biped, characterShape(biped, 2))).toThrow('two mirrored neurons cannot oscillate');
-    expect(() => mirrorFor(s, biped, characterShape(biped, 3))).toThrow('three mirrored neurons oscillate with both legs in step');
+    expect(() => mirrorFor(s, biped, characterShape(biped, 3))).toThrow('the swap mirror needs 0 or 4 CPG neurons (three mirrored neurons oscillate with both legs in step); the antiphase mirror takes any');
+    s.controller.mirror = 'antiphase';
+    for (const n of [0, 2, 3, 4] as const) expect(mirrorFor(s, biped, characterShape(biped, n))?.kind).toBe('antiphase');
   });
 
-  it.each(SHAPES)('ties every gene to its image (%i neurons, reflexes %s, gate %s): idempotent, half of them free', (neurons, reflexes, gate) => {
+  it('reads the flag of version 8 as the swap, and refuses a kind it does not know', () => {
+    const s = testSettings('biped');
+    const saved = (mirror: unknown) => validateSettings({ ...s, controller: { ...s.controller, mirror } });
+    expect(saved(true)).toMatchObject({ ok: true, value: { controller: { mirror: 'swap' } } });
+    expect(saved(false)).toMatchObject({ ok: true, value: { controller: { mirror: 'none' } } });
+    expect(saved('sideways')).toEqual({ ok: false, error: 'mirror must be one of none, swap, antiphase; got "sideways"' });
+  });
+
+  it.each(SHAPES)('swap: ties every gene to its image (%i neurons, reflexes %s, gate %s): idempotent, half of them free', (neurons, reflexes, gate) => {
     const shape = characterShape(biped, neurons, reflexes, gate);
     const mirror = geneMirror(shape, io);
     const size = geneLayout(shape).size;
@@ -64,6 +75,78 @@ describe('a mirror-symmetric controller', () => {
     // Pairs give one free gene each; a gene that is its own image is free unless it must be 0.
     expect(free).toBeGreaterThanOrEqual((size - selfImages) / 2);
     expect(free).toBeLessThanOrEqual((size + selfImages) / 2);
+  });
+
+  it.each(SHAPES)('antiphase: ties idempotently within the genes\' bounds, its biases derived (%i neurons, reflexes %s, gate %s)', (neurons, reflexes, gate) => {
+    const shape = characterShape(biped, neurons, reflexes, gate);
+    const mirror = geneMirror(shape, io, 'antiphase');
+    const layout = geneLayout(shape);
+    const { lower, upper } = geneBounds(shape);
+    for (const seed of [7, 8, 9]) {
+      // Free genes anywhere within their bounds: the output weights' sums then often lie beyond what two biases of ±4 can carry.
+      const rng = createRng(seed);
+      const g = mirrorGenome(mirror, Float32Array.from(lower, (lo, i) => rng.uniform(lo, upper[i])));
+      expect(mirrorGenome(mirror, Float32Array.from(g))).toEqual(g);
+      expect(Array.from(g).every((x, i) => x >= lower[i] && x <= upper[i])).toBe(true);
+      for (let i = 0; i < neurons; i++) {
+        let sum = 0;
+        for (let j = 0; j < neurons; j++) sum += g[layout.weights.offset + i * neurons + j];
+        expect(g[layout.biases.offset + i]).toBeCloseTo(-sum / 2, 5);
+        expect(isFree(mirror, layout.biases.offset + i)).toBe(false);
+      }
+    }
+  });
+
+  it('antiphase: the CPG drive and the motors, at the mirrored state (z → −z) and inputs, are the mirrored ones (3 neurons, gated reflexes)', () => {
+    const shape: NetworkShape = characterShape(biped, 3, true, true);
+    const mirror = geneMirror(shape, io, 'antiphase');
+    const { weights: W, biases: T, inputWeights: U, outputWeights: V, outputBiases: B, reflexWeights: R } = geneLayout(shape);
+    const { inputs: nIn, outputs: nOut } = shape;
+    const n = 3;
+    const rng = createRng(5);
+    const g = tiedGenome(mirror, geneLayout(shape).size, 13);
+    const sigma = (x: number) => 1 / (1 + Math.exp(-x));
+    // The CPG of network.ts in z = y + θ: τ dz/dt = −z + θ + W σ(z) + U x; a stance motor's drive V σ(z) + R x + b.
+    const dz = (z: number[], x: ArrayLike<number>) =>
+      z.map((zi, i) => -zi + g[T.offset + i] + z.reduce((a, zj, j) => a + g[W.offset + i * n + j] * sigma(zj), 0) + Array.from(x).reduce((a, xk, k) => a + g[U.offset + i * nIn + k] * xk, 0));
+    const drive = (z: number[], x: ArrayLike<number>) =>
+      Array.from({ length: nOut }, (_, m) => g[B.offset + m] + z.reduce((a, zi, i) => a + g[V.offset + m * n + i] * sigma(zi), 0) + Array.from(x).reduce((a, xk, k) => a + g[R.offset + m * nIn + k] * xk, 0));
+    for (let t = 0; t < 20; t++) {
+      const z = Array.from({ length: n }, () => rng.uniform(-6, 6));
+      const x = Float64Array.from({ length: nIn }, () => rng.uniform(-1, 1));
+      const [a, b] = [dz(z, x), dz(z.map((v) => -v), mirroredInputs(io, x))];
+      for (let i = 0; i < n; i++) expect(b[i]).toBeCloseTo(-a[i], 5); // float32 genes: θ and the biases are rounded
+      const [p, q] = [drive(z, x), drive(z.map((v) => -v), mirroredInputs(io, x))];
+      for (let m = 0; m < nOut; m++) expect(q[io.outputPartner[m]]).toBeCloseTo(p[m], 5);
+    }
+  });
+
+  it('antiphase: a tied CPG on its own drives each right motor as its left image half a cycle later', () => {
+    const shape = characterShape(biped, 3, true);
+    const mirror = geneMirror(shape, io, 'antiphase');
+    const rng = createRng(2);
+    const genomes = Array.from({ length: 5 }, () => centerCrossingGenome(shape, rng, { targetPeriod: 0.8, tie: (g) => void mirrorGenome(mirror, g), accept: (g) => alternates(mirror, g) }));
+    const dt = 0.005;
+    const half = Math.round(0.4 / dt);
+    for (const g of genomes) {
+      const network = new Network(shape, g);
+      const zero = new Float64Array(shape.inputs);
+      const left: number[] = [];
+      const right: number[] = [];
+      for (let t = 0; t < 2000; t++) {
+        const out = network.step(zero, dt);
+        left.push(out[0]); // hip_l
+        right.push(out[io.outputPartner[0]]);
+      }
+      // The least misfit over lags near half the initial period (its τ scaled it to 0.8 s): the right repeats the left.
+      let best = Infinity;
+      for (let lag = half - 20; lag <= half + 20; lag++) {
+        let misfit = 0;
+        for (let t = 1000; t < 1800; t++) misfit = Math.max(misfit, Math.abs(right[t + lag] - left[t]));
+        best = Math.min(best, misfit);
+      }
+      expect(best).toBeLessThan(0.02);
+    }
   });
 
   it.each([0, 3] as const)('acts on the mirrored body as on the body (%i neurons; the CPG silent)', (neurons) => {
@@ -85,26 +168,26 @@ describe('a mirror-symmetric controller', () => {
     }
   });
 
-  it('evolves tied genomes only, from a tied initial population whose legs alternate, alike with workers', async () => {
+  it.each([['swap', 4], ['antiphase', 3]] as Array<[MirrorKind, CpgSize]>)('%s (%i neurons): evolves tied genomes only, from a tied initial population whose legs alternate, alike with workers', async (kind, neurons) => {
     const s = testSettings('biped', { seed: 4, population: 6, generations: 2, seconds: 0.5 });
-    s.controller.mirror = true;
-    s.controller.neurons = 4;
+    s.controller.mirror = kind;
+    s.controller.neurons = neurons;
     const shape = characterShape(biped, s.controller.neurons, s.controller.reflexes, s.controller.reflexGate);
     const mirror = mirrorFor(s, biped, shape)!;
     const config = esConfigFor(s, biped, shape);
     for (let i = 0; i < config.numDims; i++) expect(config.geneScales![i] > 0).toBe(isFree(mirror, i));
-    const tied = (g: ArrayLike<number>) => Array.from(g).every((x, i) => g[mirror.partner[i]] === mirror.sign[i] * x);
+    const tied = (g: ArrayLike<number>) => mirrorGenome(mirror, Float32Array.from(g)).every((x, i) => Object.is(x, g[i]));
     const initial = initialPopulation(s, shape, config, 0, mirror);
     expect(initial.every(tied)).toBe(true);
-    expect(initial.every((g) => alternates(shape, g))).toBe(true);
-    // Drawn without that test, some tied CPGs oscillate with the pair in step.
+    expect(initial.every((g) => alternates(mirror, g))).toBe(true);
+    // Drawn without that test, some tied CPGs oscillate with the pair in step, or off the centre.
     const rng = createRng(1);
     const drawn = Array.from({ length: 20 }, () => centerCrossingGenome(shape, rng, { targetPeriod: 0.8, tie: (g) => void mirrorGenome(mirror, g) }));
-    expect(drawn.filter((g) => alternates(shape, g)).length).toBeLessThan(20);
+    expect(drawn.filter((g) => alternates(mirror, g)).length).toBeLessThan(20);
     const run = await evolvedAlike(s);
     expect(run.state.population.every(tied)).toBe(true);
     expect(tied(run.best.genome)).toBe(true);
-    s.controller.mirror = false;
+    s.controller.mirror = 'none';
     expect(mirrorFor(s, biped, shape)).toBeUndefined();
   }, 120_000);
 });
