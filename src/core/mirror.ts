@@ -127,10 +127,10 @@ export function mirrorGenome(mirror: GeneMirror, genome: Float32Array): Float32A
 
 /**
  * A motor's drive is V·σ(z) + b. Its image's, in the mirrored state, is −V·σ(−z) + b' =
- * V·σ(z) − Σ_i V_i + b', the same when b' = b + Σ_i V_i. Both biases stay within their bounds (±4) only while |Σ_i V_i| ≤ 8, so a
- * free motor row whose sum is beyond it is first moved back to it, evenly over the weights that
- * can still move (a projection onto the tied genomes within bounds; it changes nothing once
- * there, so tying twice is tying once).
+ * V·σ(z) − Σ_i V_i + b', the same when b' = b + Σ_i V_i. Both biases stay within their bounds
+ * (±4) only while |Σ_i V_i| ≤ 8, so a free motor row whose sum is beyond it is first moved back
+ * to it, evenly over the weights that can still move (a projection onto the tied genomes within
+ * bounds; it changes nothing once there, so tying twice is tying once).
  */
 function limitOutputSums(mirror: GeneMirror, genome: Float32Array): void {
   const { neurons: n } = mirror.shape;
