@@ -64,8 +64,8 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // side moving with the stride's phase at the push ("Session 28"). Every gait so far limps, and
   // during the walk its weak side is its own; a mirror-symmetric controller (neurons 4, mirror
   // swap) evolved symmetric gaits that met every criterion in 4 of 5 seeds, but in 15-23 minutes
-  // on a slow host ("Session 29"); its robust runs are 45-48 M physics steps, 637.5 s at 74 k
-  // steps/s ("Session 30"). At 150 generations its walls fit (212-420 s) and 3 of 5 seeds met
+  // on a slow host ("Session 29"); its robust runs are 45-48 M physics steps, 611.6-727.4 s at
+  // 63-74 k steps/s ("Session 30"). At 150 generations its walls fit (212-420 s) and 3 of 5 seeds met
   // every criterion; the antiphase mirror with the default 3 neurons, 1 of 4 ("Session 30"). So
   // not yet the preset: the table's biped rows were made with this one.
   biped: {
