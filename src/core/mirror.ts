@@ -23,7 +23,7 @@
  * A network so tied acts on a mirrored body as it does on the body (the CPG's state mirrored
  * too); its gaits can still limp, its weights cannot.
  */
-import { centerCrossingBiases, GENE_LIMITS, geneLayout, Network, type NetworkShape } from './network.ts';
+import { centerCrossingBiases, GENE_LIMITS, geneLayout, Network, type GeneLayout, type NetworkShape } from './network.ts';
 
 export type MirrorKind = 'swap' | 'antiphase';
 export const MIRROR_KINDS: readonly MirrorKind[] = ['swap', 'antiphase'];
@@ -114,15 +114,23 @@ export function isFree(mirror: GeneMirror, g: number): boolean {
  * With 'antiphase', then the derived biases (`centerAntiphase`).
  */
 export function mirrorGenome(mirror: GeneMirror, genome: Float32Array): Float32Array {
-  const antiphase = mirror.kind === 'antiphase' && mirror.shape.neurons > 0;
-  if (antiphase) limitOutputSums(mirror, genome);
+  const layout = mirror.kind === 'antiphase' && mirror.shape.neurons > 0 ? geneLayout(mirror.shape) : undefined;
+  if (layout) limitOutputSums(mirror, layout, genome);
   for (let g = 0; g < genome.length; g++) {
     const p = mirror.partner[g];
     if (p > g) genome[p] = mirror.sign[g] * genome[g];
     else if (p === g && mirror.sign[g] < 0) genome[g] = 0;
   }
-  if (antiphase) centerAntiphase(mirror, genome);
+  if (layout) centerAntiphase(mirror, layout, genome);
   return genome;
+}
+
+/** Σ_i V_mi: output m's weights from the CPG. */
+function outputWeightSum(layout: GeneLayout, n: number, genome: Float32Array, m: number): number {
+  const row = layout.outputWeights.offset + m * n;
+  let sum = 0;
+  for (let i = 0; i < n; i++) sum += genome[row + i];
+  return sum;
 }
 
 /**
@@ -132,17 +140,15 @@ export function mirrorGenome(mirror: GeneMirror, genome: Float32Array): Float32A
  * to it, evenly over the weights that can still move (a projection onto the tied genomes within
  * bounds; it changes nothing once there, so tying twice is tying once).
  */
-function limitOutputSums(mirror: GeneMirror, genome: Float32Array): void {
+function limitOutputSums(mirror: GeneMirror, layout: GeneLayout, genome: Float32Array): void {
   const { neurons: n } = mirror.shape;
-  const layout = geneLayout(mirror.shape);
   const limit = 2 * GENE_LIMITS.outputBias.bound - 1e-4; // the margin keeps float32 rounding inside
   const bound = GENE_LIMITS.outputWeight.bound;
   mirror.outputPartner.forEach((image, m) => {
     if (image < m) return;
     const row = layout.outputWeights.offset + m * n;
     for (let pass = 0; pass < n; pass++) {
-      let sum = 0;
-      for (let i = 0; i < n; i++) sum += genome[row + i];
+      const sum = outputWeightSum(layout, n, genome, m);
       if (Math.abs(sum) <= limit) return;
       const dir = Math.sign(sum);
       let movable = 0;
@@ -154,15 +160,13 @@ function limitOutputSums(mirror: GeneMirror, genome: Float32Array): void {
 }
 
 /** The derived genes of an antiphase mirror: θ = −½ W·1 (exactly center-crossing), and each right motor's bias from its left image's. */
-function centerAntiphase(mirror: GeneMirror, genome: Float32Array): void {
+function centerAntiphase(mirror: GeneMirror, layout: GeneLayout, genome: Float32Array): void {
   const { neurons: n } = mirror.shape;
-  const layout = geneLayout(mirror.shape);
   genome.set(centerCrossingBiases(genome.subarray(layout.weights.offset, layout.weights.offset + n * n), n), layout.biases.offset);
   const hi = GENE_LIMITS.outputBias.bound;
   mirror.outputPartner.forEach((image, m) => {
     if (image < m) return;
-    let sum = 0;
-    for (let i = 0; i < n; i++) sum += genome[layout.outputWeights.offset + m * n + i];
+    const sum = outputWeightSum(layout, n, genome, m);
     const b = layout.outputBiases.offset;
     // Within [−4, 4] and [−4 − Σ, 4 − Σ], so that its image's bias is within its bounds too.
     genome[b + m] = Math.min(hi, hi - sum, Math.max(-hi, -hi - sum, genome[b + m]));
@@ -184,29 +188,22 @@ export function alternates(mirror: GeneMirror, genome: ArrayLike<number>, { dt =
   const network = new Network(shape, genome);
   const zero = new Float64Array(shape.inputs);
   const steps = Math.round(seconds / dt);
-  if (mirror.kind === 'antiphase') {
-    const mean = new Float64Array(shape.neurons);
-    let count = 0;
-    for (let t = 0; t < steps; t++) {
-      network.step(zero, dt);
-      if (t < steps / 2) continue;
-      count++;
-      for (let i = 0; i < mean.length; i++) mean[i] += network.neuronOutputs[i];
-    }
-    return mean.every((s) => Math.abs(s / count - 0.5) < 0.05);
-  }
-  let n = 0, sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
+  // Over the second half: each neuron's summed output, and neurons 0 and 1's squares and product.
+  const sum = new Float64Array(shape.neurons);
+  let n = 0, saa = 0, sbb = 0, sab = 0;
   for (let t = 0; t < steps; t++) {
     network.step(zero, dt);
     if (t < steps / 2) continue;
-    const [a, b] = network.neuronOutputs;
+    const out = network.neuronOutputs;
     n++;
-    sa += a;
-    sb += b;
+    for (let i = 0; i < sum.length; i++) sum[i] += out[i];
+    const [a, b] = out;
     saa += a * a;
     sbb += b * b;
     sab += a * b;
   }
+  if (mirror.kind === 'antiphase') return sum.every((s) => Math.abs(s / n - 0.5) < 0.05);
+  const [sa, sb] = sum;
   const cov = sab / n - (sa / n) * (sb / n);
   const spread = Math.sqrt((saa / n - (sa / n) ** 2) * (sbb / n - (sb / n) ** 2));
   return spread > 0 && cov / spread < 0;

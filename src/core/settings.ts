@@ -196,6 +196,8 @@ interface ChoiceSpec {
   section: Section | null;
   key: string;
   choices: readonly (string | number)[];
+  /** A saved value of an older version, in today's terms (a saved file is read through it). */
+  upgrade?: (saved: unknown) => unknown;
   episode?: boolean;
   help: string;
 }
@@ -218,7 +220,8 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   eligibility: { kind: 'flag', section: 'controller', key: 'eligibility', episode: true, help: 'skip genomes whose CPG does not oscillate' },
   reflexes: { kind: 'flag', section: 'controller', key: 'reflexes', episode: true, since: 2, help: 'direct sensor → motor weights beside the CPG (beyond the paper)' },
   'reflex-gate': { kind: 'flag', section: 'controller', key: 'reflexGate', episode: true, since: 4, help: "with reflexes: separate reflex weights for a leg on the ground and in the air, switched by its foot's contact" },
-  mirror: { kind: 'choice', section: 'controller', key: 'mirror', choices: MIRROR_SETTINGS, since: 8, help: "a left-right mirror-symmetric controller (the biped): each right-leg weight tied to its left-leg image; 'swap' pairs the CPG's neurons (4 of them, or none), 'antiphase' runs the right leg on the same CPG half a cycle later (any size)" },
+  // Version 8 saved the mirror as a flag, when the swap was the only one.
+  mirror: { kind: 'choice', section: 'controller', key: 'mirror', choices: MIRROR_SETTINGS, since: 8, upgrade: (v) => (typeof v === 'boolean' ? (v ? 'swap' : 'none') : v), help: "a left-right mirror-symmetric controller (the biped): each right-leg weight tied to its left-leg image; 'swap' pairs the CPG's neurons (4 of them, or none), 'antiphase' runs the right leg on the same CPG half a cycle later (any size)" },
   'tilt-gain': { kind: 'number', section: 'controller', key: 'tiltGain', min: 1, max: 20, episode: true, since: 3, help: "gain on the head-tilt inputs, the gravity direction's x and y in the head frame (1 = sin of the tilt)" },
   seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },
   'fall-grace': { kind: 'number', section: 'episode', key: 'fallGrace', min: 0, max: 10, episode: true, help: 'time an episode goes on after a fall (s)' },
@@ -338,9 +341,8 @@ export function validateSettings(input: unknown, knownCharacters?: readonly stri
     if (typeof raw[section] !== 'object' || raw[section] === null) return { ok: false, error: `settings.${section} must be an object` };
   }
   for (const [name, spec] of Object.entries(SETTINGS_SCHEMA)) {
-    let value = sectionOf(raw as unknown as Settings, spec.section)[spec.key];
-    // Version 8 saved the mirror as a flag, when the swap was the only one.
-    if (name === 'mirror' && typeof value === 'boolean') value = value ? 'swap' : 'none';
+    const saved = sectionOf(raw as unknown as Settings, spec.section)[spec.key];
+    const value = spec.kind === 'choice' && spec.upgrade ? spec.upgrade(saved) : saved;
     if (value === undefined && spec.since !== undefined) continue; // older file: the default stays
     if (value === undefined) return { ok: false, error: `setting ${name} is missing` };
     const checked = checkSetting(name, value);
