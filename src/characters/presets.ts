@@ -4,7 +4,7 @@
  * before any explicit value. Each value was chosen by the runs recorded in EXPERIMENTS.md.
  */
 import { COMMANDS, type Command } from '../core/fitness.ts';
-import { withSetting, type Result, type Settings } from '../core/settings.ts';
+import { DEFAULT_SETTINGS, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
 import { characterIds } from './registry.ts';
 import type { CharacterId } from './types.ts';
 
@@ -102,8 +102,19 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {};
 
+/**
+ * Every name some preset sets, at its default value: each preset states them all, so that
+ * applying one over another (the page switching character or command) leaves nothing of the
+ * first behind — the monoped's 0.5 s CPG period, say, in the biped's run.
+ */
+const DEFAULTS: Preset = Object.fromEntries(
+  [...new Set([COMMON, ...Object.values(BY_CHARACTER), ...Object.values(BY_COMMAND).flatMap((c) => Object.values(c ?? {}))].flatMap((p) => Object.keys(p)))].map(
+    (name) => [name, getSetting(DEFAULT_SETTINGS, name) as number | string | boolean],
+  ),
+);
+
 export const PRESETS: Readonly<Record<CharacterId, Readonly<Record<Command, Preset>>>> = Object.fromEntries(
-  characterIds.map((id) => [id, Object.fromEntries(COMMANDS.map((command) => [command, { ...COMMON, ...BY_CHARACTER[id], ...BY_COMMAND[id]?.[command] }]))]),
+  characterIds.map((id) => [id, Object.fromEntries(COMMANDS.map((command) => [command, { ...DEFAULTS, ...COMMON, ...BY_CHARACTER[id], ...BY_COMMAND[id]?.[command] }]))]),
 ) as Record<CharacterId, Record<Command, Preset>>;
 
 /** `settings` with the preset of its character and command applied (only the names `applies` accepts, if given). */

@@ -24,6 +24,28 @@ describe('presets', () => {
     }
   }
 
+  it("leaves nothing of one preset behind when another is applied over it (the page's switch of character or command)", () => {
+    const fresh = (id: string, command: (typeof COMMANDS)[number]) => {
+      const base = cloneSettings(DEFAULT_SETTINGS);
+      base.character = id;
+      base.fitness.command = command;
+      return base;
+    };
+    const applied = (s: ReturnType<typeof fresh>) => {
+      const r = applyPreset(s);
+      if (!r.ok) throw new Error(r.error);
+      return r.value;
+    };
+    for (const a of characterIds)
+      for (const b of characterIds)
+        for (const command of COMMANDS) {
+          const over = applied(fresh(a, 'forward'));
+          over.character = b;
+          over.fitness.command = command;
+          expect(applied(over), `${a} → ${b} × ${command}`).toEqual(applied(fresh(b, command)));
+        }
+  });
+
   it('applies only the names asked for', () => {
     const base = cloneSettings(DEFAULT_SETTINGS);
     const r = applyPreset(base, (name) => name === 'eta');
