@@ -108,11 +108,9 @@ const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, P
  * applying one over another (the page switching character or command) leaves nothing of the
  * first behind — the monoped's 0.5 s CPG period, say, in the biped's run.
  */
-const DEFAULTS: Preset = Object.fromEntries(
-  [...new Set([COMMON, ...Object.values(BY_CHARACTER), ...Object.values(BY_COMMAND).flatMap((c) => Object.values(c ?? {}))].flatMap((p) => Object.keys(p)))].map(
-    (name) => [name, getSetting(DEFAULT_SETTINGS, name) as number | string | boolean],
-  ),
-);
+const EVERY_PRESET: readonly Preset[] = [COMMON, ...Object.values(BY_CHARACTER), ...Object.values(BY_COMMAND).flatMap((byCommand) => Object.values(byCommand ?? {}))];
+const PRESET_NAMES = new Set(EVERY_PRESET.flatMap((preset) => Object.keys(preset)));
+const DEFAULTS: Preset = Object.fromEntries([...PRESET_NAMES].map((name) => [name, getSetting(DEFAULT_SETTINGS, name) as Preset[string]]));
 
 export const PRESETS: Readonly<Record<CharacterId, Readonly<Record<Command, Preset>>>> = Object.fromEntries(
   characterIds.map((id) => [id, Object.fromEntries(COMMANDS.map((command) => [command, { ...DEFAULTS, ...COMMON, ...BY_CHARACTER[id], ...BY_COMMAND[id]?.[command] }]))]),
