@@ -8,6 +8,12 @@
  *   Z(t) = d p / (1 + η e)                             (4)
  *   Z    = min(s, s_max) · Σ Z(t)                      (5), step factor off for "stand still"
  *
+ * Beyond the paper, a character with left–right pairs of joints may be scored on the symmetry
+ * of its posture (`symmetry`, 0 = off): Z / (1 + w · P), where P is the mean over the pairs of
+ * |the left joint's mean angle − the right one's| over the episode, in the network's units
+ * (±1 spans a joint's range). A biped that limps holds its legs 0.4–0.5 apart there; the
+ * robust gaits so far, below 0.01 (EXPERIMENTS.md, "Session 31").
+ *
  * Departures that the measured pitfalls forced, each with the paper's version as an option:
  * steps are debounced contact changes of alternating feet (raw contact flickers tens of times
  * a second), and a fall — or any non-foot body on the floor — scales the score by `fallFactor`
@@ -44,6 +50,8 @@ export interface FitnessSettings {
   /** Score multiplier for an episode that fell or put a non-foot body on the floor (1 = the paper: no extra cost). */
   fallFactor: number;
   objective: Objective;
+  /** w: the score is divided by 1 + w · the posture offset P between mirrored joints (0 = the paper). */
+  symmetry: number;
 }
 
 export const DEFAULT_FITNESS: FitnessSettings = {
@@ -58,6 +66,7 @@ export const DEFAULT_FITNESS: FitnessSettings = {
   contactThreshold: 0.05,
   fallFactor: 0.5,
   objective: 'paper',
+  symmetry: 0,
 };
 
 /** Target head position at time t for a start at (x0, y0, z0), walking along +x. */
@@ -117,9 +126,11 @@ export interface FitnessTerms {
   stepPeriod: number;
   /** The genome's CPG did not oscillate and it was never simulated. */
   ineligible: boolean;
+  /** P: the mean over the mirrored pairs of joints of |left's mean angle − right's|, in the network's units (0 without pairs). */
+  postureOffset: number;
 }
 
-export type ScoreWeights = Pick<FitnessSettings, 'command' | 'maxSteps' | 'fallFactor'> & Partial<Pick<FitnessSettings, 'objective'>>;
+export type ScoreWeights = Pick<FitnessSettings, 'command' | 'maxSteps' | 'fallFactor'> & Partial<Pick<FitnessSettings, 'objective' | 'symmetry'>>;
 
 /** Equation (5), from the terms alone, so s_max and the fall cost can change without re-simulating. */
 export function score(terms: FitnessTerms, w: ScoreWeights): number {
@@ -127,7 +138,8 @@ export function score(terms: FitnessTerms, w: ScoreWeights): number {
   if (w.objective === 'distance') return Number.isFinite(terms.distance) ? terms.distance : 0;
   const stepFactor = w.command === 'still' ? 1 : Math.min(terms.steps, w.maxSteps);
   const fall = terms.fell || terms.floorContact ? w.fallFactor : 1;
-  const z = stepFactor * terms.sumZ * fall;
+  const symmetric = w.symmetry ? 1 / (1 + w.symmetry * terms.postureOffset) : 1;
+  const z = stepFactor * terms.sumZ * fall * symmetric;
   return Number.isFinite(z) ? z : 0;
 }
 
@@ -135,7 +147,7 @@ export function score(terms: FitnessTerms, w: ScoreWeights): number {
 export function emptyTerms(overrides: Partial<FitnessTerms> = {}): FitnessTerms {
   return {
     sumZ: 0, sumD: 0, sumE: 0, penaltyTime: 0, steps: 0, distance: 0, headingError: 0, finalError: 0,
-    fell: false, unstable: '', floorContact: false, duration: 0, physicsSteps: 0, stepPeriod: NaN, ineligible: false,
+    fell: false, unstable: '', floorContact: false, duration: 0, physicsSteps: 0, stepPeriod: NaN, ineligible: false, postureOffset: 0,
     ...overrides,
   };
 }
@@ -156,7 +168,8 @@ export interface StepSample {
 
 /**
  * Accumulates the terms over an episode. `begin` once with the start head position, then
- * `addStep` after every physics step, with the feet's contact forces as fractions of weight.
+ * `addStep` after every physics step, with the feet's contact forces as fractions of weight
+ * and, for the posture offset, the joint angles (indices into them in `mirroredJoints`).
  */
 export class FitnessAccumulator {
   private readonly target = new Float64Array(3);
@@ -177,11 +190,17 @@ export class FitnessAccumulator {
   private swept = 0;
   private sweptRaw = 0;
   private terms: FitnessTerms = emptyTerms();
+  /** Per mirrored pair, Σ over steps of (left angle − right angle). */
+  private readonly postureSums: Float64Array;
 
   constructor(
     private readonly settings: FitnessSettings,
     feet: number,
+    /** Left, right, left, right, …: the joint angles of each mirrored pair, as indices into `addStep`'s `angles`. */
+    private readonly mirroredJoints: ArrayLike<number> = [],
   ) {
+    if (mirroredJoints.length % 2 !== 0) throw new Error(`mirrored joints come in pairs; got ${mirroredJoints.length} indices`);
+    this.postureSums = new Float64Array(mirroredJoints.length / 2);
     this.feetCount = feet;
     this.footRaw = new Uint8Array(feet);
     this.footStable = new Uint8Array(feet);
@@ -200,6 +219,7 @@ export class FitnessAccumulator {
     this.periodCount = 0;
     this.swept = 0;
     this.sweptRaw = 0;
+    this.postureSums.fill(0);
     let on = 0;
     for (let f = 0; f < this.feetCount; f++) {
       const c = footForces[f] > this.settings.contactThreshold ? 1 : 0;
@@ -213,7 +233,7 @@ export class FitnessAccumulator {
   }
 
   /** Adds one step of length dt that ended at the state in `s`; `inPenalty` zeroes p(t). */
-  addStep(dt: number, s: StepSample, footForces: ArrayLike<number>, inPenalty: boolean): void {
+  addStep(dt: number, s: StepSample, footForces: ArrayLike<number>, inPenalty: boolean, angles?: ArrayLike<number>): void {
     const st = this.settings;
     const terms = this.terms;
     this.t += dt;
@@ -248,6 +268,8 @@ export class FitnessAccumulator {
     terms.duration = this.t;
     terms.physicsSteps++;
     this.countSteps(footForces);
+    const pairs = this.mirroredJoints;
+    if (angles) for (let p = 0; p < this.postureSums.length; p++) this.postureSums[p] += angles[pairs[2 * p]] - angles[pairs[2 * p + 1]];
   }
 
   /** Closes the episode with the final head position and returns its terms. */
@@ -274,6 +296,10 @@ export class FitnessAccumulator {
       terms.headingError = st.command === 'still' || dm.hypot3(mx, my, 0) < 1e-6 ? 0 : angleDegrees(dm.atan2(my, mx), 0);
     }
     terms.stepPeriod = this.periodCount > 0 ? this.periodSum / this.periodCount : NaN;
+    let offset = 0;
+    const n = this.postureSums.length;
+    if (terms.physicsSteps > 0) for (let p = 0; p < n; p++) offset += Math.abs(this.postureSums[p]) / terms.physicsSteps / n;
+    terms.postureOffset = offset;
     return { ...terms };
   }
 

@@ -12,10 +12,12 @@ import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, checkSetting,
 
 /**
  * 2 added the episode settings whose schema entry has `since: 2`; 3 those with `since: 3` and
- * the model's fingerprint; 4 those with `since: 4` (the reflex gate). Older links still read,
- * a setting they lack taking its default.
+ * the model's fingerprint; 4 those with `since: 4` (the reflex gate); 9 those with `since: 9`
+ * (the symmetry weight). The format follows the settings' versions, and 5–8 added no episode
+ * setting, so no link has them. Older links still read, a setting they lack taking its default.
  */
-export const GENOME_URL_VERSION = 4;
+export const GENOME_URL_VERSION = 9;
+const URL_VERSIONS: readonly number[] = [1, 2, 3, 4, 9];
 /** Far above any of our genomes (a few hundred genes), far below what would hang a decoder. */
 export const MAX_FRAGMENT_LENGTH = 32_768;
 const MAX_GENES = 4096;
@@ -90,7 +92,7 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   const stored = new DataView(bytes.buffer, bytes.byteOffset + body.length, 4).getUint32(0, true);
   const r = new ByteReader(body);
   const version = r.u8();
-  if (version < 1 || version > GENOME_URL_VERSION) return { ok: false, error: `the genome link has format version ${version}; this evogait reads versions 1 to ${GENOME_URL_VERSION}` };
+  if (!URL_VERSIONS.includes(version)) return { ok: false, error: `the genome link has format version ${version}; this evogait reads versions ${URL_VERSIONS.join(', ')}` };
   if (crc32(body) !== stored) return { ok: false, error: 'the genome link is damaged: its checksum does not match (truncated or altered?)' };
 
   const nameLength = r.u8();

@@ -236,6 +236,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'contact-threshold': { kind: 'number', section: 'fitness', key: 'contactThreshold', min: 0, max: 1, episode: true, help: 'foot contact force as a fraction of body weight' },
   'fall-factor': { kind: 'number', section: 'fitness', key: 'fallFactor', min: 0, max: 1, episode: true, help: 'score multiplier after a fall or a body on the floor (1 = paper)' },
   objective: { kind: 'choice', section: 'fitness', key: 'objective', choices: OBJECTIVES, since: 2, help: "what is scored: 'paper' = equation (5), 'distance' = distance along the target only" },
+  symmetry: { kind: 'number', section: 'fitness', key: 'symmetry', min: 0, max: 100, episode: true, since: 9, help: "weight w of the legs' posture offset P: the score is divided by 1 + w·P, P the mean |left − right| of the mirrored joints' mean angles, in ±1 per range (0 = the paper; the biped)" },
   population: { kind: 'number', section: 'evolution', key: 'populationSize', min: 0, max: 10000, integer: true, help: 'population size μ (0 = the character default)' },
   'tournament-size': { kind: 'number', section: 'evolution', key: 'tournamentSize', min: 1, max: 100, integer: true, help: 'tournament size' },
   'children-per-parent': { kind: 'number', section: 'evolution', key: 'childrenPerParent', min: 1, max: 20, integer: true, help: 'children per parent' },

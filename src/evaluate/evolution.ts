@@ -11,7 +11,7 @@ import { alternates, geneMirror, isFree, mirrorGenome, type GeneMirror } from '.
 import { geneBounds, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
-import { controllerShape, ioMirror } from '../sim/sensors.ts';
+import { controllerShape, ioMirror, mirroredJointInputs } from '../sim/sensors.ts';
 import type { Conditions, Evaluation, Evaluator } from './types.ts';
 
 export interface GenerationRecord {
@@ -226,6 +226,7 @@ export class EvolutionRun {
     if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
     this.shape = controllerShape(spec, settings.controller);
     this.mirror = mirrorFor(settings, spec, this.shape);
+    mirroredJointInputs(spec, settings.fitness.symmetry); // refused here, not in every worker
     this.config = esConfigFor(settings, spec, this.shape, this.mirror);
   }
 

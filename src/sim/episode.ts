@@ -13,7 +13,7 @@ import { Network, measureOscillation, type NetworkShape } from '../core/network.
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
 import { gaitPushes, perturbedStart } from './perturb.ts';
-import { controllerShape, floorContact, GRAVITY, mapSensors, readInputs, writeControls, writeStance, type SensorMap } from './sensors.ts';
+import { controllerShape, floorContact, GRAVITY, mapSensors, mirroredJointInputs, readInputs, writeControls, writeStance, type SensorMap } from './sensors.ts';
 import type { Sim } from './sim.ts';
 
 const TRIAL_SEED = 0x7e57;
@@ -84,6 +84,8 @@ export type StepObserver = (sim: Sim, network: Network, inputs: Float64Array) =>
 export class EpisodeRunner {
   readonly map: SensorMap;
   readonly shape: NetworkShape;
+  /** The inputs of each mirrored pair of joint angles, for the fitness's posture offset. */
+  readonly mirroredJoints: Int32Array;
   /** Physics steps an episode lasts unless it ends early. */
   readonly episodeSteps: number;
   /** The disturbed starts of trials 2, 3, … (series 0): fixed, so every genome meets the same ones. */
@@ -98,6 +100,7 @@ export class EpisodeRunner {
   ) {
     this.map = mapSensors(sim, spec, settings.controller.tiltGain);
     this.shape = controllerShape(spec, settings.controller);
+    this.mirroredJoints = mirroredJointInputs(spec, settings.fitness.symmetry);
     this.episodeSteps = Math.round(settings.episode.seconds / sim.timestep);
     this.trialStarts = this.trialStartsOf(0);
     this.series = { index: 0, starts: this.trialStarts };
@@ -237,7 +240,7 @@ export class Episode {
     if (perturbation) perturb(sim, map, perturbation);
     const { xpos } = sim.views;
     const head = 3 * map.headBody;
-    this.fitness = new FitnessAccumulator(settings.fitness, this.footForces.length);
+    this.fitness = new FitnessAccumulator(settings.fitness, this.footForces.length, runner.mirroredJoints);
     readInputs(sim, map, this.inputs, this.footForces);
     this.fitness.begin(xpos[head], xpos[head + 1], xpos[head + 2], this.footForces);
     this.headStart.set(xpos.subarray(head, head + 3));
@@ -294,7 +297,7 @@ export class Episode {
     sample.fallen = sample.hz < spec.fallHeight;
     sample.floorContact = floorContact(sim, map);
     const penalty = sample.fallen || sample.floorContact || unstable !== '';
-    this.fitness.addStep(dt, sample, footForces, penalty);
+    this.fitness.addStep(dt, sample, footForces, penalty, inputs);
 
     this.stepsTaken = step + 1;
     if (sample.fallen && this.fallStep < 0) this.fallStep = step;

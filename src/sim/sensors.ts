@@ -172,6 +172,22 @@ export function ioMirror(spec: CharacterSpec): IoMirror {
   return { inputPartner, inputSign, outputPartner };
 }
 
+/**
+ * The joint-angle inputs of each left–right pair (`mirrorPairs`), left then right, for the
+ * fitness's posture offset; empty for a character without pairs. `symmetry` > 0 (the weight
+ * of that offset) with none is refused: the weight would do nothing.
+ */
+export function mirroredJointInputs(spec: CharacterSpec, symmetry = 0): Int32Array {
+  const pairs = spec.mirrorPairs ?? [];
+  if (symmetry > 0 && pairs.length === 0) throw new Error(`the symmetry weight scores left–right pairs of joints; the ${spec.id} has none (set symmetry to 0)`);
+  const input = (actuator: string): number => {
+    const j = spec.joints.findIndex((joint) => joint.sensor === `q_${actuator}`);
+    if (j < 0) throw new Error(`${spec.id}: the mirrored actuator '${actuator}' has no joint input 'q_${actuator}'`);
+    return j;
+  };
+  return Int32Array.from(pairs.flatMap(([left, right]) => [input(left), input(right)]));
+}
+
 /** The foot of each actuator's leg (−1: none); throws when a leg names an unknown actuator or one twice. */
 export function actuatorFeet(spec: CharacterSpec): Int32Array {
   const feet = new Int32Array(spec.actuators.length).fill(-1);

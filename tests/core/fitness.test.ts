@@ -94,6 +94,39 @@ describe('equation (3): penalty states', () => {
   });
 });
 
+describe('the posture offset (beyond the paper)', () => {
+  /** Two mirrored pairs of angles, inputs (0, 2) and (1, 3): left minus right means 0.3 in the first, −0.1 in the second, with swings that cancel. */
+  function limp(symmetry: number) {
+    const s = { ...DEFAULT_FITNESS, symmetry };
+    const acc = new FitnessAccumulator(s, 2, [0, 2, 1, 3]);
+    acc.begin(0, 0, 1, [1, 1]);
+    for (let i = 1; i <= 400; i++) {
+      const swing = Math.sin((2 * Math.PI * i) / 100);
+      acc.addStep(dt, { hx: 0.005 * i, hy: 0, hz: 1, sumSqAcc: 0, fallen: false, floorContact: false }, walkingFeet(0.8)(i * dt), false, [0.3 + swing, -0.1 - swing, swing, -swing]);
+    }
+    return { terms: acc.finish(2, 0, 1), settings: s };
+  }
+
+  it('is the mean over the pairs of |left mean − right mean|', () => {
+    expect(limp(0).terms.postureOffset).toBeCloseTo((0.3 + 0.1) / 2, 10);
+    const { terms } = episode({}, 1, (t) => [0.5 * t, 0, 1], () => [1, 1]);
+    expect(terms.postureOffset).toBe(0); // no pairs
+  });
+
+  it('divides the score by 1 + w · P, and not at all with w = 0 (the paper)', () => {
+    const plain = limp(0);
+    const weighted = limp(2);
+    expect(weighted.terms).toEqual(plain.terms);
+    expect(score(plain.terms, plain.settings)).toBeGreaterThan(0);
+    expect(score(weighted.terms, weighted.settings)).toBeCloseTo(score(plain.terms, plain.settings) / (1 + 2 * 0.2), 10);
+    expect(score({ ...plain.terms, postureOffset: 0 }, weighted.settings)).toBe(score(plain.terms, plain.settings));
+  });
+
+  it('refuses an odd list of mirrored joints', () => {
+    expect(() => new FitnessAccumulator(DEFAULT_FITNESS, 2, [0, 2, 1])).toThrow(/pairs/);
+  });
+});
+
 describe('steps and equation (5)', () => {
   it('counts alternating, debounced touchdowns and their period', () => {
     const { terms } = episode({}, 10, (t) => [0.5 * t, 0, 1], walkingFeet(1));

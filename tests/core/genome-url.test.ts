@@ -71,6 +71,22 @@ describe('genome URL', () => {
     expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
   });
 
+  it('carries the symmetry weight (format 9), and still reads a link of format 4', () => {
+    const weighted = { ...cloneSettings(settings), fitness: { ...settings.fitness, symmetry: 2.5 } };
+    const r = decodeGenomeFragment(encodeGenomeFragment(weighted, genome, MODEL), known);
+    if (!r.ok) throw new Error(r.error);
+    expect(r.value.settings.fitness.symmetry).toBe(2.5);
+    expect(Array.from(r.value.genome)).toEqual(Array.from(genome));
+    // Written by the format-4 encoder (before the weight): biped with gated reflexes, η 0.037, model 00c0ffee, genes 0.5, −1.25, 3.
+    const v4 = 'genome=BAViaXBlZO7_wAACAQEBAAAAAAAA8D8AAAAAAAAkQAAAAAAAAOA_AAAAAAAAAOA_MzMzMzMz0z-LbOf7qfGiPwAAAAAAADRAAAAAAAAAAEAAmpmZmZmZuT-amZmZmZmpPwAAAAAAAOA_AwAAAAA_AACgvwAAQEBhWPhU';
+    const old = decodeGenomeFragment(v4, known);
+    if (!old.ok) throw new Error(old.error);
+    expect(old.value.model).toBe('00c0ffee');
+    expect(old.value.settings.controller).toMatchObject({ reflexes: true, reflexGate: true });
+    expect(old.value.settings.fitness).toMatchObject({ eta: 0.037, symmetry: 0 });
+    expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
+  });
+
   it('carries the fingerprint of the model (format 3), and refuses to write a malformed one', () => {
     const r = decodeGenomeFragment(encodeGenomeFragment(settings, genome, '00c0ffee'), known);
     expect(r.ok && r.value.model).toBe('00c0ffee');
@@ -89,7 +105,8 @@ describe('genome URL', () => {
       ['genome=' + body.slice(0, body.length - 7), /truncated|checksum/],
       ['genome=' + body.slice(0, 3), /truncated/],
       ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
-      ['genome=' + 'BQ' + body.slice(2), /format version 5/],
+      ['genome=' + 'BQ' + body.slice(2), /format version 5; this evogait reads versions 1, 2, 3, 4, 9/],
+      ['genome=' + 'Cg' + body.slice(2), /format version 10/],
       ['genome=<script>alert(1)</script>', /characters that base64url does not use/],
       ['x'.repeat(MAX_FRAGMENT_LENGTH + 1), /too long/],
     ];

@@ -64,6 +64,35 @@ describe('EpisodeRunner', () => {
     expect(Number.isFinite(a.fitness)).toBe(true);
   });
 
+  it("measures the legs' posture offset from the joint angles the network sees, and scores it only when weighted", async () => {
+    const r = await runner();
+    const g = oscillating();
+    const sums = [0, 0, 0];
+    let steps = 0;
+    const { terms, fitness } = r.run(g, (_sim, _network, inputs) => {
+      for (let j = 0; j < 3; j++) sums[j] += inputs[j] - inputs[j + 3]; // hip, knee, ankle: left, then right
+      steps++;
+    });
+    expect(terms.physicsSteps).toBe(steps);
+    expect(terms.postureOffset).toBeGreaterThan(0);
+    expect(terms.postureOffset).toBeCloseTo(sums.reduce((a, s) => a + Math.abs(s) / steps / 3, 0), 12);
+    const settings = testSettings('biped', { seconds: 3 });
+    settings.fitness.symmetry = 4;
+    const weighted = await runner(settings);
+    const w = weighted.run(g);
+    expect(w.terms).toEqual(terms);
+    expect(w.fitness).toBeCloseTo(fitness / (1 + 4 * terms.postureOffset), 12);
+  });
+
+  it('refuses a symmetry weight for a character without left–right pairs', async () => {
+    const monoped = getCharacter('monoped');
+    const sim = createCharacterSim(await loadMujoco(), monoped);
+    sims.push(sim);
+    const settings = testSettings('monoped');
+    settings.fitness.symmetry = 1;
+    expect(() => new EpisodeRunner(sim, monoped, settings)).toThrow(/the monoped has none/);
+  });
+
   it('multiplies the head-tilt inputs, and only them, by the tilt gain', async () => {
     const r = await runner();
     const { sim } = r;
