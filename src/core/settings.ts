@@ -73,6 +73,11 @@ export interface EvolutionSettings {
    */
   trialsFrom: number;
   /**
+   * The fitness's symmetry weight (fitness.symmetry) counts from this generation on (0 = from
+   * the start): a gait is found first, then made symmetric.
+   */
+  symmetryFrom: number;
+  /**
    * Draw the disturbed starts afresh every this many generations (0 = never) and score the
    * parents on them anew, so that a gait cannot fit a few fixed pushes. Every generation doubles
    * the evaluations; every k adds 1/k. The stall test restarts with every fresh series.
@@ -161,6 +166,7 @@ export const DEFAULT_SETTINGS: Settings = {
     stallWindow: 20,
     trials: 1,
     trialsFrom: 0,
+    symmetryFrom: 0,
     trialsResample: 0,
     trialScale: 1,
     trialScore: 'mean',
@@ -252,6 +258,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'assist-generations': { kind: 'number', section: 'evolution', key: 'assistGenerations', min: 1, max: 10000, integer: true, since: 2, help: 'generation at which the assist has faded to none' },
   trials: { kind: 'number', section: 'evolution', key: 'trials', min: 1, max: 10, integer: true, since: 2, help: 'episodes per evaluation, from the nominal and disturbed starts (fitness = their mean)' },
   'trials-from': { kind: 'number', section: 'evolution', key: 'trialsFrom', min: 0, max: 1000000, integer: true, since: 2, help: 'generation from which the disturbed trials count (0 = from the start)' },
+  'symmetry-from': { kind: 'number', section: 'evolution', key: 'symmetryFrom', min: 0, max: 1000000, integer: true, since: 9, help: 'generation from which the symmetry weight counts (0 = from the start)' },
   'trials-resample': { kind: 'number', section: 'evolution', key: 'trialsResample', min: 0, max: 10000, integer: true, since: 2, help: 'fresh disturbed starts every N generations (0 = never), the parents scored anew on them' },
   'trial-scale': { kind: 'number', section: 'evolution', key: 'trialScale', min: 0.25, max: 4, since: 2, help: "the disturbed trials' joint offsets and push as a multiple of the assessment's (1 = the same)" },
   'trial-score': { kind: 'choice', section: 'evolution', key: 'trialScore', choices: TRIAL_SCORES, since: 2, help: "an evaluation's fitness from its trials: 'mean' of their scores, or the 'worst'" },

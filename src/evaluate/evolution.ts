@@ -134,11 +134,14 @@ export function assistAt(settings: Settings, g: number): number {
 
 /**
  * The settings generation `g` is evaluated under: the disturbed trials only from `trialsFrom`
- * on (before, the nominal episode alone).
+ * on (before, the nominal episode alone), the symmetry weight only from `symmetryFrom` on.
  */
 export function evaluationSettingsAt(settings: Settings, g: number): Settings {
   const e = settings.evolution;
-  return e.trials > 1 && g < e.trialsFrom ? { ...settings, evolution: { ...e, trials: 1 } } : settings;
+  let at = settings;
+  if (e.trials > 1 && g < e.trialsFrom) at = { ...at, evolution: { ...e, trials: 1 } };
+  if (settings.fitness.symmetry > 0 && g < e.symmetryFrom) at = { ...at, fitness: { ...at.fitness, symmetry: 0 } };
+  return at;
 }
 
 /**
@@ -152,10 +155,11 @@ export function conditionsAt(settings: Settings, g: number): Conditions {
   return { assist: assistAt(settings, g), trialSeries: resample ? 1 + Math.floor(g / every) : 0 };
 }
 
-/** Whether generations `a` and `b` are evaluated alike: the same trials, assist and series of starts. */
+/** Whether generations `a` and `b` are evaluated alike: the same trials, symmetry weight, assist and series of starts. */
 function evaluatedAlike(settings: Settings, a: number, b: number): boolean {
   const [x, y] = [conditionsAt(settings, a), conditionsAt(settings, b)];
-  return x.assist === y.assist && x.trialSeries === y.trialSeries && evaluationSettingsAt(settings, a).evolution.trials === evaluationSettingsAt(settings, b).evolution.trials;
+  const [sa, sb] = [evaluationSettingsAt(settings, a), evaluationSettingsAt(settings, b)];
+  return x.assist === y.assist && x.trialSeries === y.trialSeries && sa.evolution.trials === sb.evolution.trials && sa.fitness.symmetry === sb.fitness.symmetry;
 }
 
 /**
@@ -321,8 +325,8 @@ export class EvolutionRun {
     const g = this.state.generation + 1;
     this.dropPick();
     if (!evaluatedAlike(this.settings, g, g - 1)) {
-      // The test changed (the assist faded, the disturbed trials began, or a fresh series of
-      // them was drawn): the parents' scores were earned under other conditions than their
+      // The test changed (the assist faded, the disturbed trials or the symmetry weight began,
+      // or a fresh series of trials was drawn): the parents' scores were earned under other conditions than their
       // children meet.
       this.keepLeader(g - 1);
       const parents = this.state.population;

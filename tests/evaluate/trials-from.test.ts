@@ -39,6 +39,24 @@ describe('disturbed trials from a later generation', () => {
     expect(evaluationSettingsAt(s, 0)).toBe(s);
   });
 
+  it('scores symmetry from symmetryFrom on, the parents rescored then, alike with workers', async () => {
+    const s = testSettings('biped', { seed: 2, population: 6, generations: 3, seconds: 1 });
+    s.fitness.symmetry = 2;
+    s.evolution.symmetryFrom = 2;
+    expect([0, 1, 2, 3].map((g) => evaluationSettingsAt(s, g).fitness.symmetry)).toEqual([0, 0, 2, 2]);
+    expect(evaluationSettingsAt(s, 0).evolution).toBe(s.evolution);
+    expect(evaluationSettingsAt(s, 2)).toBe(s);
+    const a = await evolvedAlike(s);
+    // 6 initial + 3 × 6 offspring + one rescoring of the 6 parents, at generation 2.
+    expect(a.stats.evaluations).toBe(6 + 3 * 6 + 6);
+    const spec = getCharacter('biped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const best = new EpisodeRunner(sim, spec, s).evaluate(a.best.genome);
+    expect(best.fitness).toBe(a.best.fitness);
+    expect(best.terms.postureOffset).toBeGreaterThan(0);
+  }, 240_000);
+
   it('rescores the parents once the trials begin; the best is scored over every trial, alike with workers', async () => {
     const a = await evolvedAlike(curriculum());
     // 6 initial + 3 × 6 offspring + one rescoring of the 6 parents, at generation 2.
