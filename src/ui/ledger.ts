@@ -44,12 +44,16 @@ export class TermsLedger implements Evaluator {
   }
 
   /**
-   * Evaluates under the session's settings, with the run's trial count of this generation
-   * (`evaluationSettingsAt`: the disturbed trials may not have begun) and its conditions.
+   * Evaluates under the session's settings, with the run's trial count and symmetry weight of
+   * this generation (`evaluationSettingsAt`: the disturbed trials or the weight may not have
+   * begun; the page has no control for the weight) and its conditions.
    */
   async evaluate(runSettings: Settings, individuals: readonly Individual[], conditions?: Conditions): Promise<Evaluation[]> {
     const started = performance.now();
-    const settings = runSettings.evolution.trials === this.settings.evolution.trials ? this.settings : { ...this.settings, evolution: { ...this.settings.evolution, trials: runSettings.evolution.trials } };
+    const { trials } = runSettings.evolution;
+    const { symmetry } = runSettings.fitness;
+    const own = this.settings;
+    const settings = trials === own.evolution.trials && symmetry === own.fitness.symmetry ? own : { ...own, fitness: { ...own.fitness, symmetry }, evolution: { ...own.evolution, trials } };
     const results = await this.inner.evaluate(settings, individuals, conditions);
     let failed = 0;
     let failure = '';

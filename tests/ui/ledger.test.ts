@@ -1,6 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { emptyTerms } from '../../src/core/fitness.ts';
 import { cloneSettings, DEFAULT_SETTINGS, type Settings } from '../../src/core/settings.ts';
+import { evaluationSettingsAt } from '../../src/evaluate/evolution.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from '../../src/evaluate/types.ts';
 import { TermsLedger } from '../../src/ui/ledger.ts';
 
@@ -28,6 +29,19 @@ describe('TermsLedger', () => {
     expect(inner.calls[0].settings.fitness.eta).toBe(0.5);
     expect(inner.calls[0].conditions).toEqual({ assist: 0.25, trialSeries: 4 });
     await ledger.evaluate(session, [{ id: 0, genome: new Float32Array(3) }]);
+    expect(inner.calls[1].settings).toBe(session);
+  });
+
+  it("takes the run's symmetry weight of the generation: before symmetry-from it is off", async () => {
+    const session = cloneSettings(DEFAULT_SETTINGS);
+    session.character = 'biped';
+    session.fitness.symmetry = 2;
+    session.evolution.symmetryFrom = 5;
+    const inner = new Recorder();
+    const ledger = new TermsLedger(inner, session);
+    await ledger.evaluate(evaluationSettingsAt(session, 4), [{ id: 0, genome: new Float32Array(3) }]);
+    expect(inner.calls[0].settings.fitness.symmetry).toBe(0);
+    await ledger.evaluate(evaluationSettingsAt(session, 5), [{ id: 0, genome: new Float32Array(3) }]);
     expect(inner.calls[1].settings).toBe(session);
   });
 });
