@@ -5,10 +5,8 @@
  * page shows its run generation by generation, and competing starts would run as one step of
  * minutes with the chart still; the page starts once, and `?starts=K` asks for more.
  */
-import { applyPreset as applyFullPreset, PRESETS } from '../characters/presets.ts';
+import { applyPreset as applyFullPreset } from '../characters/presets.ts';
 import type { Result, Settings } from '../core/settings.ts';
-
-export { PRESETS };
 
 /** Settings the page leaves at their own value when it applies a preset. */
 const NOT_IN_THE_PAGE = new Set(['starts']);
