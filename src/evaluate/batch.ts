@@ -29,7 +29,7 @@ export class BatchRunner {
     const steps = new Float64Array(n);
     const terms = [];
     for (let i = 0; i < n; i++) {
-      const result = runner.evaluate(request.genes.subarray(i * len, (i + 1) * len), request.assist ?? 0, request.trialSeries ?? 0);
+      const result = runner.evaluate(request.genes.subarray(i * len, (i + 1) * len), request.assist ?? 0, request.trialSeries ?? 0, request.nominal?.[i] ?? undefined);
       fitness[i] = result.fitness;
       steps[i] = result.steps;
       terms.push(result.terms);

@@ -2,6 +2,7 @@
 import type { Settings } from '../core/settings.ts';
 import type { Mujoco } from '../../wasm/mujoco.ts';
 import { BatchRunner, type CharacterSource } from './batch.ts';
+import { NominalCache } from './nominal-cache.ts';
 import { packBatch } from './protocol.ts';
 import { collect } from './results.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
@@ -9,15 +10,20 @@ import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 export class InlineEvaluator implements Evaluator {
   readonly workers = 0;
   private readonly runner: BatchRunner;
+  private readonly nominals: NominalCache;
 
-  constructor(mj: Mujoco, characters: CharacterSource) {
+  /** `nominalCapacity`: nominal episodes remembered (nominal-cache.ts); 0 runs every one. */
+  constructor(mj: Mujoco, characters: CharacterSource, { nominalCapacity }: { nominalCapacity?: number } = {}) {
     this.runner = new BatchRunner(mj, characters);
+    this.nominals = new NominalCache(nominalCapacity);
   }
 
   async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (individuals.length === 0) return [];
-    const result = await this.runner.run(packBatch(settings, individuals, conditions));
-    return collect(individuals, [result], new Map());
+    const result = await this.runner.run(packBatch(settings, this.nominals.hint(settings, individuals, conditions), conditions));
+    const evaluations = collect(individuals, [result], new Map());
+    this.nominals.record(settings, individuals, conditions, evaluations);
+    return evaluations;
   }
 
   async close(): Promise<void> {

@@ -8,6 +8,7 @@ import os from 'node:os';
 import { fileURLToPath } from 'node:url';
 import workerpool from 'workerpool';
 import type { Settings } from '../core/settings.ts';
+import { NominalCache } from './nominal-cache.ts';
 import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
 import { collect } from './results.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
@@ -35,6 +36,7 @@ export class NodeWorkerPool implements Evaluator {
   private readonly pool: workerpool.Pool;
   private readonly options: Required<NodePoolOptions>;
   private closed = false;
+  private readonly nominals = new NominalCache();
 
   constructor(options: NodePoolOptions = {}) {
     this.workers = Math.max(1, options.workers ?? os.availableParallelism());
@@ -49,7 +51,8 @@ export class NodeWorkerPool implements Evaluator {
 
   async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (this.closed) throw new Error('the worker pool was closed');
-    const batches = splitBatches(individuals, this.workers * this.options.batchesPerWorker);
+    const hinted = this.nominals.hint(settings, individuals, conditions);
+    const batches = splitBatches(hinted, this.workers * this.options.batchesPerWorker);
     const failures = new Map<number, string>();
     const results = await Promise.all(
       batches.map(async (batch) => {
@@ -59,7 +62,9 @@ export class NodeWorkerPool implements Evaluator {
       }),
     );
     const ok = results.filter((r): r is BatchResult => r !== undefined);
-    return collect(individuals, ok, failures);
+    const evaluations = collect(individuals, ok, failures);
+    this.nominals.record(settings, individuals, conditions, evaluations);
+    return evaluations;
   }
 
   /** Memory of one worker (whichever is free first), after a full garbage collection. */

@@ -15,6 +15,8 @@ export interface BatchRequest {
   assist: number;
   /** Series of the trials' disturbed starts (0 = the fixed one). */
   trialSeries: TrialSeries;
+  /** Per individual, the terms of its nominal episode where they are known (`Individual.nominal`); absent when none are. */
+  nominal?: (FitnessTerms | null)[];
 }
 
 export interface BatchResult {
@@ -35,7 +37,8 @@ export function packBatch(settings: Settings, individuals: readonly Individual[]
     ids[i] = ind.id;
     genes.set(ind.genome, i * len);
   });
-  return { settings, ids, genes, assist, trialSeries };
+  const known = individuals.some((ind) => ind.nominal);
+  return { settings, ids, genes, assist, trialSeries, ...(known ? { nominal: individuals.map((ind) => ind.nominal ?? null) } : {}) };
 }
 
 /** Splits `items` into at most `count` nearly equal batches. */

@@ -14,6 +14,11 @@ export interface Individual {
   /** Caller's key; results carry it back. */
   id: number;
   genome: Float32Array;
+  /**
+   * The terms of its nominal episode under the same settings and assist, from an earlier
+   * evaluation (nominal-cache.ts): that episode is not simulated again.
+   */
+  nominal?: FitnessTerms;
 }
 
 export interface Evaluation {

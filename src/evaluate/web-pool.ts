@@ -9,6 +9,7 @@ import workerpool from 'workerpool';
 import workerUrl from './web-worker.ts?worker&url';
 import type { Settings } from '../core/settings.ts';
 import type { LoadFailureEvent } from './web-worker.ts';
+import { NominalCache } from './nominal-cache.ts';
 import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
 import { collect } from './results.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
@@ -44,6 +45,7 @@ export class WebWorkerPool implements Evaluator {
   private readonly pool: workerpool.Pool;
   private readonly options: Required<WebPoolOptions>;
   private closed = false;
+  private readonly nominals = new NominalCache();
 
   constructor(options: WebPoolOptions) {
     this.workers = Math.max(1, Math.floor(options.workers ?? defaultWorkerCount()));
@@ -60,7 +62,8 @@ export class WebWorkerPool implements Evaluator {
     if (this.closed) throw new Error('the worker pool was closed');
     const { batchesPerWorker, minBatchSize } = this.options;
     const count = Math.max(this.workers, Math.min(this.workers * batchesPerWorker, Math.ceil(individuals.length / minBatchSize)));
-    const batches = splitBatches(individuals, count);
+    const hinted = this.nominals.hint(settings, individuals, conditions);
+    const batches = splitBatches(hinted, count);
     const failures = new Map<number, string>();
     let done = 0;
     this.options.onProgress(0, individuals.length);
@@ -74,7 +77,9 @@ export class WebWorkerPool implements Evaluator {
       }),
     );
     const ok = results.filter((r): r is BatchResult => r !== undefined);
-    return collect(individuals, ok, failures);
+    const evaluations = collect(individuals, ok, failures);
+    this.nominals.record(settings, individuals, conditions, evaluations);
+    return evaluations;
   }
 
   /** Live workers (a crashed one is replaced before the next batch). */

@@ -141,10 +141,11 @@ export class EpisodeRunner {
   /**
    * The fitness of a genome: the mean (or, with trial-score 'worst', the least) over its trials
    * (one, the nominal episode, by default) from the disturbed starts of series `trialSeries`;
-   * the terms are those of the nominal episode.
+   * the terms are those of the nominal episode. `nominal`: that episode's terms, known from an
+   * earlier run of it under these settings and this assist; it is then not simulated again.
    */
-  evaluate(genome: ArrayLike<number>, assist = 0, trialSeries: TrialSeries = 0): EpisodeResult {
-    const nominal = this.run(genome, undefined, assist ? { assist } : undefined);
+  evaluate(genome: ArrayLike<number>, assist = 0, trialSeries: TrialSeries = 0, nominalTerms?: FitnessTerms): EpisodeResult {
+    const nominal = nominalTerms ? { terms: nominalTerms, fitness: score(nominalTerms, this.settings.fitness), steps: 0 } : this.run(genome, undefined, assist ? { assist } : undefined);
     if (this.trialStarts.length === 0 || nominal.terms.ineligible) return nominal;
     if (this.series.index !== trialSeries) this.series = { index: trialSeries, starts: this.trialStartsOf(trialSeries) };
     const worst = this.settings.evolution.trialScore === 'worst';

@@ -7,18 +7,11 @@
 import type { EsState } from '../core/es/index.ts';
 import { score, type FitnessTerms, type ScoreWeights } from '../core/fitness.ts';
 import type { Settings } from '../core/settings.ts';
+import { genomeKey } from '../evaluate/nominal-cache.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from '../evaluate/types.ts';
 
 /** Settings whose change `score` can apply from the terms alone. */
 export const RESCORABLE: ReadonlySet<string> = new Set(['max-steps', 'fall-factor']);
-
-/** A genome's exact bits as a string: the same genes, the same key, whichever array holds them. */
-export function genomeKey(genome: Float32Array): string {
-  const words = new Uint16Array(genome.buffer, genome.byteOffset, genome.length * 2);
-  let key = '';
-  for (let i = 0; i < words.length; i += 4096) key += String.fromCharCode(...words.subarray(i, i + 4096));
-  return key;
-}
 
 export interface BatchReport {
   evaluations: number;
