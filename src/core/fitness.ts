@@ -12,7 +12,9 @@
  * of its posture (`symmetry`, 0 = off): Z / (1 + w · P), where P is the mean over the pairs of
  * |the left joint's mean angle − the right one's| over the episode, in the network's units
  * (±1 spans a joint's range). A biped that limps holds its legs 0.4–0.5 apart there; the
- * robust gaits so far, below 0.01 (EXPERIMENTS.md, "Session 31").
+ * robust gaits so far, below 0.01 (EXPERIMENTS.md, "Session 31"). Weighted from the start, it
+ * made a limping seed step on the spot; from generation 80, that seed went on limping; and the
+ * symmetric gaits it gave were no more robust ("Session 32").
  *
  * Departures that the measured pitfalls forced, each with the paper's version as an option:
  * steps are debounced contact changes of alternating feet (raw contact flickers tens of times
