@@ -67,7 +67,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // on a slow host ("Session 29"); its robust runs are 45-48 M physics steps, 611.6-727.4 s at
   // 63-74 k steps/s ("Session 30"). At 150 generations its walls fit (212-420 s) and 3 of 5 seeds met
   // every criterion; the antiphase mirror with the default 3 neurons, 1 of 4 ("Session 30"). Two
-  // trials (239-552 s) or μ 50 (161-406 s) fit as well and made 3 of 5 each ("Session 31"). So
+  // trials (239-552 s) or μ 50 (161-406 s) fit as well and made 3 of 5 each ("Session 31"). A
+  // fitness weight on the legs' posture offset, or μ 75, did no better; with the nominal
+  // episodes no longer run twice, the 250-generation swap took 530-626 s ("Session 32"). So
   // not yet the preset: the table's biped rows were made with this one.
   biped: {
     reflexes: true,
