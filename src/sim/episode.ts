@@ -141,7 +141,7 @@ export class EpisodeRunner {
   /**
    * The fitness of a genome: the mean (or, with trial-score 'worst', the least) over its trials
    * (one, the nominal episode, by default) from the disturbed starts of series `trialSeries`;
-   * the terms are those of the nominal episode. `nominal`: that episode's terms, known from an
+   * the terms are those of the nominal episode. `nominalTerms`: that episode's terms, known from an
    * earlier run of it under these settings and this assist; it is then not simulated again.
    */
   evaluate(genome: ArrayLike<number>, assist = 0, trialSeries: TrialSeries = 0, nominalTerms?: FitnessTerms): EpisodeResult {
