@@ -19,6 +19,7 @@ import path from 'node:path';
 import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter } from '../src/characters/registry.ts';
 import { createCharacterSim, readModelXml } from '../src/characters/model-xml-node.ts';
+import { validateSettings } from '../src/core/settings.ts';
 import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
 import type { Sim } from '../src/sim/sim.ts';
@@ -98,10 +99,13 @@ for (const [i, plan] of plans.entries()) {
   const model = modelHash(plan.character);
   if (!opts.fresh && existsSync(file)) {
     const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord;
-    if (JSON.stringify(kept.settings) === JSON.stringify(settings) && kept.model === model) {
+    // A setting added since the run was made is absent from its record: read it as everywhere
+    // else, at its default, or no run made before a new setting would ever be kept again.
+    const keptSettings = validateSettings(kept.settings);
+    if (keptSettings.ok && JSON.stringify(keptSettings.value) === JSON.stringify(settings) && kept.model === model) {
       const runFile = runFilePath(file);
       keptPool ??= new NodeWorkerPool({ workers: opts.workers });
-      const mismatch = await keptRunMismatch(keptSim(plan.character), keptPool, kept, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
+      const mismatch = await keptRunMismatch(keptSim(plan.character), keptPool, { ...kept, settings }, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
       if (!mismatch) {
         records.push(kept);
         console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);

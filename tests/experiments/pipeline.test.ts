@@ -60,9 +60,14 @@ describe('npm run experiments --quick', () => {
     const fitness = record.final.fitness;
     record.settings.fitness.eta *= 2;
     writeFileSync(path, JSON.stringify(record));
-    // A kept run keeps the commit it was made at, and the table says so.
+    // A kept run keeps the commit it was made at, and the table says so. It was made before
+    // settings added since (its record lacks them): they are at their defaults, so it is kept.
     const keptPath = join(runs, 'monoped-default-seed1.json');
-    writeFileSync(keptPath, JSON.stringify({ ...JSON.parse(readFileSync(keptPath, 'utf8')), commit: 'feedbee' }));
+    const kept = JSON.parse(readFileSync(keptPath, 'utf8'));
+    delete kept.settings.controller.mirror;
+    delete kept.settings.evolution.trialPairs;
+    delete kept.settings.fitness.symmetry;
+    writeFileSync(keptPath, JSON.stringify({ ...kept, commit: 'feedbee' }));
 
     const second = experiments();
     expect(second).toContain('[1/2] monoped × default, seed 1: kept from');
