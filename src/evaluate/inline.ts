@@ -20,10 +20,7 @@ export class InlineEvaluator implements Evaluator {
 
   async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (individuals.length === 0) return [];
-    const result = await this.runner.run(packBatch(settings, this.nominals.hint(settings, individuals, conditions), conditions));
-    const evaluations = collect(individuals, [result], new Map());
-    this.nominals.record(settings, individuals, conditions, evaluations);
-    return evaluations;
+    return this.nominals.evaluate(settings, individuals, conditions, async (hinted) => collect(hinted, [await this.runner.run(packBatch(settings, hinted, conditions))], new Map()));
   }
 
   async close(): Promise<void> {

@@ -51,8 +51,11 @@ export class NodeWorkerPool implements Evaluator {
 
   async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (this.closed) throw new Error('the worker pool was closed');
-    const hinted = this.nominals.hint(settings, individuals, conditions);
-    const batches = splitBatches(hinted, this.workers * this.options.batchesPerWorker);
+    return this.nominals.evaluate(settings, individuals, conditions, (hinted) => this.evaluateInBatches(settings, hinted, conditions));
+  }
+
+  private async evaluateInBatches(settings: Settings, individuals: readonly Individual[], conditions: Conditions): Promise<Evaluation[]> {
+    const batches = splitBatches(individuals, this.workers * this.options.batchesPerWorker);
     const failures = new Map<number, string>();
     const results = await Promise.all(
       batches.map(async (batch) => {
@@ -62,9 +65,7 @@ export class NodeWorkerPool implements Evaluator {
       }),
     );
     const ok = results.filter((r): r is BatchResult => r !== undefined);
-    const evaluations = collect(individuals, ok, failures);
-    this.nominals.record(settings, individuals, conditions, evaluations);
-    return evaluations;
+    return collect(individuals, ok, failures);
   }
 
   /** Memory of one worker (whichever is free first), after a full garbage collection. */

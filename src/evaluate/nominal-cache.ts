@@ -45,31 +45,32 @@ export class NominalCache {
     return this.entries.size;
   }
 
-  /** `individuals`, each with the terms of its nominal episode where they are known (`Individual.nominal`). */
-  hint(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Individual[] {
+  /**
+   * Evaluates `individuals` through `evaluate`, each given the terms of its nominal episode
+   * where they are known (`Individual.nominal`), and keeps the nominal terms of every
+   * evaluation that did not fail.
+   */
+  async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions, evaluate: (hinted: Individual[]) => Promise<Evaluation[]>): Promise<Evaluation[]> {
     const episode = episodeKey(settings, conditions);
-    return individuals.map((ind) => {
-      const key = episode + '\0' + genomeKey(ind.genome);
-      const terms = this.entries.get(key);
+    const keys = individuals.map((ind) => episode + '\0' + genomeKey(ind.genome));
+    const hinted = individuals.map((ind, i) => {
+      const terms = this.entries.get(keys[i]);
       if (!terms) return ind;
-      this.entries.delete(key);
-      this.entries.set(key, terms);
+      this.keep(keys[i], terms);
       return { ...ind, nominal: terms };
     });
-  }
-
-  /** Keeps the nominal terms of every evaluation that did not fail. */
-  record(settings: Settings, individuals: readonly Individual[], conditions: Conditions, evaluations: readonly Evaluation[]): void {
-    const episode = episodeKey(settings, conditions);
-    evaluations.forEach((e, i) => {
-      if (e.failed) return;
-      const key = episode + '\0' + genomeKey(individuals[i].genome);
-      this.entries.delete(key);
-      this.entries.set(key, e.terms);
-    });
+    const evaluations = await evaluate(hinted);
+    evaluations.forEach((e, i) => e.failed || this.keep(keys[i], e.terms));
     for (const key of this.entries.keys()) {
       if (this.entries.size <= this.capacity) break;
       this.entries.delete(key);
     }
+    return evaluations;
+  }
+
+  /** Stores `terms` under `key` as the most recently used. */
+  private keep(key: string, terms: FitnessTerms): void {
+    this.entries.delete(key);
+    this.entries.set(key, terms);
   }
 }

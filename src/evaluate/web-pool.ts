@@ -60,10 +60,13 @@ export class WebWorkerPool implements Evaluator {
 
   async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (this.closed) throw new Error('the worker pool was closed');
+    return this.nominals.evaluate(settings, individuals, conditions, (hinted) => this.evaluateInBatches(settings, hinted, conditions));
+  }
+
+  private async evaluateInBatches(settings: Settings, individuals: readonly Individual[], conditions: Conditions): Promise<Evaluation[]> {
     const { batchesPerWorker, minBatchSize } = this.options;
     const count = Math.max(this.workers, Math.min(this.workers * batchesPerWorker, Math.ceil(individuals.length / minBatchSize)));
-    const hinted = this.nominals.hint(settings, individuals, conditions);
-    const batches = splitBatches(hinted, count);
+    const batches = splitBatches(individuals, count);
     const failures = new Map<number, string>();
     let done = 0;
     this.options.onProgress(0, individuals.length);
@@ -77,9 +80,7 @@ export class WebWorkerPool implements Evaluator {
       }),
     );
     const ok = results.filter((r): r is BatchResult => r !== undefined);
-    const evaluations = collect(individuals, ok, failures);
-    this.nominals.record(settings, individuals, conditions, evaluations);
-    return evaluations;
+    return collect(individuals, ok, failures);
   }
 
   /** Live workers (a crashed one is replaced before the next batch). */
