@@ -18,6 +18,8 @@ import { renderTable, type Table } from './table.ts';
 import type { MemoryReport } from './mem-worker.ts';
 import { measureCeiling, type CeilingRow } from './ceiling.ts';
 import { generationSettings, measureWorkers, type WorkerRow } from './workers.ts';
+import { measurePairs, type PairsMeasure } from './pairs.ts';
+import { loadMujoco } from '../wasm/mujoco.ts';
 
 const DEFAULT_OUT = new URL('./results.json', import.meta.url).pathname;
 
@@ -42,6 +44,13 @@ async function main(): Promise<void> {
   console.log(`mode: ${config.quick ? 'quick (a smoke run: figures mean little)' : 'full'}; ${config.reps} repetitions after a ${config.warmupSeconds} s warm-up; episodes of ${config.seconds} s; characters ${config.characters.join(', ')}\n`);
 
   const { node, native } = await measureNodeAndNative(config, log);
+  const mj = await loadMujoco();
+  const pairs = new Map<string, PairsMeasure>();
+  for (const { workload } of node) {
+    log(`${workload.character}: explicit contact pairs against the broad phase`);
+    const measured = measurePairs(mj, workload, config);
+    if (measured) pairs.set(workload.character, measured);
+  }
   const memory = new Map<string, MemoryReport>();
   for (const { workload } of node) {
     log(`${workload.character}: memory of one worker`);
@@ -61,7 +70,7 @@ async function main(): Promise<void> {
   m.loadAverageEnd = os.loadavg().map((x) => Math.round(x * 100) / 100);
 
   const targets = targetChecks(config, node, native, scaling);
-  const tables = [steppingTable(config, node, native), episodeTable(config, node, native), ...(config.scaling ? [scalingTable(config, scaling, ceiling)] : []), memoryTable(node, memory)];
+  const tables = [steppingTable(config, node, native), pairsTable(config, pairs), episodeTable(config, node, native), ...(config.scaling ? [scalingTable(config, scaling, ceiling)] : []), memoryTable(node, memory)];
   for (const t of tables) console.log(`${renderTable(t)}\n`);
   console.log(`load average at end ${m.loadAverageEnd.join(' ')} (${m.availableParallelism} cores): a load near or above the core count means other jobs shared the machine and the figures are noisy.`);
 
@@ -77,6 +86,7 @@ async function main(): Promise<void> {
         {
           ...measure,
           native: native.ok ? native.characters[measure.character] : null,
+          pairs: pairs.get(measure.character) ?? null,
           memory: memory.get(measure.character) ?? null,
           workers: scaling.get(measure.character) ?? [],
           ceiling: ceiling.get(measure.character) ?? [],
@@ -108,6 +118,19 @@ function steppingTable(config: BenchConfig, node: NodeCharacter[], native: Nativ
       native.ok ? `native: Python mujoco ${native.mujoco} (numpy ${native.numpy}, Python ${native.pythonVersion}) in ${native.venv}${native.installedNow ? ', installed by this run' : ''}` : `native comparison skipped: ${native.reason}`,
       'The native run of each repetition follows it at once; WASM/native is the median of the repetitions\' ratios.',
       'end |Δqpos|: largest difference of the final joint positions between the WASM and the native run of the same controls.',
+    ],
+  };
+}
+
+function pairsTable(config: BenchConfig, pairs: Map<string, PairsMeasure>): Table {
+  return {
+    title: `Contacts as explicit pairs against the broad phase: bare stepping of the fixed sequence (${config.seconds} s × ${config.bareRunsPerRep} per repetition), one thread, steps/s`,
+    header: ['character', 'broad phase (earlier model)', 'explicit pairs (model now)', 'pairs ÷ broad phase', 'same end state'],
+    rows: [...pairs].map(([id, p]) => [id, `${fmtSummary(p.broadPhase)} (${p.earlier})`, fmtSummary(p.pairs), fmt(p.speedup), p.bitExact ? 'yes, bit for bit' : 'NO']),
+    notes: [
+      'broad phase: the version of the model before session 33, whose contacts the contype/conaffinity filter found (tests/fixtures/models/);',
+      '  explicit pairs: the model now, the same contacts listed as <pair>s, so MuJoCo skips its broad phase (the same physics, bit for bit).',
+      'One repetition of each in turn; pairs ÷ broad phase is the median of the repetitions\' ratios.',
     ],
   };
 }

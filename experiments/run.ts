@@ -6,19 +6,19 @@
  *   npm run experiments -- --kept-only    # the table of the runs made so far, computing none
  *
  * Each run is kept in <out>/runs/ and reused by a later invocation with identical settings
- * and an identical character model whose best, assessed again, gives the very verdict it
- * recorded, and whose first generations, evolved again, the very scores (so an interrupted
- * table continues, but not on changed code), unless --fresh. The
+ * and the same character model (or a version of it that steps the same, bit for bit) whose
+ * best, assessed again, gives the very verdict it recorded, and whose first generations,
+ * evolved again, the very scores (so an interrupted table continues, but not on changed code),
+ * unless --fresh. The
  * table goes between the markers of EXPERIMENTS.md (full mode), into <out>/RESULTS.md (quick
  * mode) or into --table FILE; plots go to <out>/plots/.
  */
-import { createHash } from 'node:crypto';
 import { existsSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import { Command, InvalidArgumentError, Option } from 'commander';
-import { characterIds, getCharacter } from '../src/characters/registry.ts';
-import { createCharacterSim, readModelXml } from '../src/characters/model-xml-node.ts';
+import { characterIds, getCharacter, isSameModel, modelFingerprintOf } from '../src/characters/registry.ts';
+import { createCharacterSim } from '../src/characters/model-xml-node.ts';
 import { validateSettings } from '../src/core/settings.ts';
 import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { stringifyRunFile, toRunFile } from '../src/evaluate/run-file.ts';
@@ -64,11 +64,6 @@ const tableFile = opts.table ?? (quick ? path.join(outDir, 'RESULTS.md') : 'EXPE
 
 const commit = commitLabel(process.cwd(), [tableFile, outDir]);
 
-/** The character's MJCF, fingerprinted: a run evolved on another model is not reused (the biped's hips moved in session 8). */
-function modelHash(character: string): string {
-  return createHash('sha256').update(readModelXml(getCharacter(character))).digest('hex').slice(0, 16);
-}
-
 /** A record's run file (the CLI's format: the best's genome, for replays and the kept-run check). */
 const runFilePath = (recordFile: string) => recordFile.replace(/\.json$/, '.run.json');
 
@@ -96,13 +91,15 @@ let computed = 0;
 for (const [i, plan] of plans.entries()) {
   const file = path.join(outDir, 'runs', `${plan.character}-${plan.variant}-seed${plan.seed}.json`);
   const settings = planSettings(plan);
-  const model = modelHash(plan.character);
+  // A run evolved on another model is not reused (the biped's hips moved in session 8); one
+  // made on a version that steps the same bit for bit is (model-equivalence.test.ts).
+  const model = modelFingerprintOf(plan.character);
   if (!opts.fresh && existsSync(file)) {
     const kept = JSON.parse(readFileSync(file, 'utf8')) as RunRecord;
     // A setting added since the run was made is absent from its record: read it as everywhere
     // else, at its default, or no run made before a new setting would ever be kept again.
     const keptSettings = validateSettings(kept.settings);
-    if (keptSettings.ok && JSON.stringify(keptSettings.value) === JSON.stringify(settings) && kept.model === model) {
+    if (keptSettings.ok && JSON.stringify(keptSettings.value) === JSON.stringify(settings) && isSameModel(plan.character, kept.model)) {
       const runFile = runFilePath(file);
       keptPool ??= new NodeWorkerPool({ workers: opts.workers });
       const mismatch = await keptRunMismatch(keptSim(plan.character), keptPool, { ...kept, settings }, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);

@@ -15,6 +15,7 @@
  *   npx tsx scripts/gait-shape.ts experiments/biped/*.json experiments/results/runs/biped-*.run.json
  */
 import { sampleRankCorrelation } from 'simple-statistics';
+import { isSameModel } from '../src/characters/registry.ts';
 import { defaultCriteria, penaltyFree, robustness } from '../src/sim/assess.ts';
 import { inputOffsets } from '../src/sim/sensors.ts';
 import { eachRun } from './each-run.ts';
@@ -55,7 +56,7 @@ await eachRun(process.argv.slice(2), (file, runner, genome, model) => {
   const { spec, sim } = runner;
   if (spec.feet.length !== 2) return console.log(`${file}: skipped, not a biped`);
   // A run file without a fingerprint may be older than the model (the hips were 0.2 m apart until session 8).
-  if (model !== spec.modelFingerprint) return console.log(`${file}: skipped, made on ${model === undefined ? 'a model it does not record' : `another model (${model})`}`);
+  if (!isSameModel(spec.id, model)) return console.log(`${file}: skipped, made on ${model === undefined ? 'a model it does not record' : `another model (${model})`}`);
   const dt = sim.timestep;
   const { angles: first, contacts: end } = inputOffsets(spec);
   const legJoints = (end - first) / 2; // the left leg's joints, then the right's (biped.ts)

@@ -33,6 +33,12 @@
     about 0.9 the contact solver and the implicit damping fight and a foot pressed on the
     floor chatters.
   - Contacts: MuJoCo defaults (soft, condim 3), friction 1 (rubber foot 1.2).
+  - Contacts are listed as explicit pairs (<contact>), and no geom has a contype or conaffinity:
+    MuJoCo then skips its broad phase, 1.2 us of a 12.7 us biped step natively. The pairs are
+    the ones the contype/conaffinity filter allowed until session 33, in the order it found
+    them and with its mixed friction, so the physics is the same bit for bit, and a step in
+    WebAssembly is 8-10 % faster (tests/characters/model-equivalence.test.ts). A geom added to
+    a model collides with nothing until a pair names it.
   - The ankle servo (500 N m/rad per ankle) is stiffer than gravity's toppling stiffness
     (m g h = 425 N m/rad), so the biped stands still with zero targets.
   - memory 256K: maxuse_arena is 33 KB under random control and 57 KB with every geom
@@ -44,14 +50,14 @@
   <size memory="256K"/>
 
   <default>
-    <geom contype="1" conaffinity="0" friction="1 0.005 0.0001" rgba="0.75 0.6 0.45 1"/>
+    <geom contype="0" conaffinity="0" friction="1 0.005 0.0001" rgba="0.75 0.6 0.45 1"/>
     <joint type="hinge" armature="0.02" damping="5"/>
     <site group="3" rgba="0.2 0.8 0.2 0.3"/>
   </default>
 
   <worldbody>
     <light pos="0 0 4" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
+    <geom name="floor" type="plane" size="0 0 0.05" rgba="0.8 0.8 0.8 1"/>
 
     <!-- hip joint height: shank 0.42 + thigh 0.42 + ankle height 0.075 -->
     <body name="pelvis" pos="0 0 0.915">
@@ -92,6 +98,18 @@
       </body>
     </body>
   </worldbody>
+
+  <!-- Every contact the character can make (see the header). -->
+  <contact>
+    <pair geom1="floor" geom2="pelvis"/>
+    <pair geom1="floor" geom2="head"/>
+    <pair geom1="floor" geom2="thigh_l"/>
+    <pair geom1="floor" geom2="shank_l"/>
+    <pair geom1="floor" geom2="foot_l"/>
+    <pair geom1="floor" geom2="thigh_r"/>
+    <pair geom1="floor" geom2="shank_r"/>
+    <pair geom1="floor" geom2="foot_r"/>
+  </contact>
 
   <actuator>
     <position name="hip_l" joint="hip_l" ctrlrange="-0.5 1.2" kp="400" kv="30" forcerange="-120 120"/>

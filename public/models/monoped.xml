@@ -30,6 +30,12 @@
     about 0.9 the contact solver and the implicit damping fight and a foot pressed on the
     floor chatters.
   - Contacts: MuJoCo defaults (soft, condim 3), friction 1 (rubber foot 1.2).
+  - Contacts are listed as explicit pairs (<contact>), and no geom has a contype or conaffinity:
+    MuJoCo then skips its broad phase, 1.2 us of a 12.7 us biped step natively. The pairs are
+    the ones the contype/conaffinity filter allowed until session 33, in the order it found
+    them and with its mixed friction, so the physics is the same bit for bit, and a step in
+    WebAssembly is 8-10 % faster (tests/characters/model-equivalence.test.ts). A geom added to
+    a model collides with nothing until a pair names it.
   - memory 128K: maxuse_arena is 17 KB under random control and 26 KB with every geom
     touching the floor at once (the most contacts this geometry allows).
 -->
@@ -39,14 +45,14 @@
   <size memory="128K"/>
 
   <default>
-    <geom contype="1" conaffinity="0" friction="1 0.005 0.0001" rgba="0.75 0.6 0.45 1"/>
+    <geom contype="0" conaffinity="0" friction="1 0.005 0.0001" rgba="0.75 0.6 0.45 1"/>
     <joint armature="0.02" damping="4"/>
     <site group="3" rgba="0.2 0.8 0.2 0.3"/>
   </default>
 
   <worldbody>
     <light pos="0 0 4" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
+    <geom name="floor" type="plane" size="0 0 0.05" rgba="0.8 0.8 0.8 1"/>
 
     <!-- Standing height: foot sole on the floor with the piston at mid-stroke (qpos0). -->
     <body name="head" pos="0 0 0.805">
@@ -72,6 +78,14 @@
       </body>
     </body>
   </worldbody>
+
+  <!-- Every contact the character can make (see the header). -->
+  <contact>
+    <pair geom1="floor" geom2="head"/>
+    <pair geom1="floor" geom2="sleeve"/>
+    <pair geom1="floor" geom2="rod"/>
+    <pair geom1="floor" geom2="foot" friction="1.2 1.2 0.01 0.0001 0.0001"/>
+  </contact>
 
   <actuator>
     <position name="hip_pitch" joint="hip_pitch" ctrlrange="-0.7 0.7" kp="400" kv="20" forcerange="-100 100"/>

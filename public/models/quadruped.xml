@@ -27,6 +27,12 @@
     about 0.9 the contact solver and the implicit damping fight and a foot pressed on the
     floor chatters.
   - Contacts: MuJoCo defaults (soft, condim 3), friction 1 (rubber foot 1.2).
+  - Contacts are listed as explicit pairs (<contact>), and no geom has a contype or conaffinity:
+    MuJoCo then skips its broad phase, 1.2 us of a 12.7 us biped step natively. The pairs are
+    the ones the contype/conaffinity filter allowed until session 33, in the order it found
+    them and with its mixed friction, so the physics is the same bit for bit, and a step in
+    WebAssembly is 8-10 % faster (tests/characters/model-equivalence.test.ts). A geom added to
+    a model collides with nothing until a pair names it.
   - memory 512K: maxuse_arena is 53 KB under random control and drops; 218 KB with every
     collidable pair in contact at once (61 contacts, not reachable in practice).
 -->
@@ -36,17 +42,14 @@
   <size memory="512K"/>
 
   <default>
-    <geom contype="1" conaffinity="0" friction="1 0.005 0.0001" rgba="0.75 0.6 0.45 1"/>
+    <geom contype="0" conaffinity="0" friction="1 0.005 0.0001" rgba="0.75 0.6 0.45 1"/>
     <joint type="hinge" armature="0.02" damping="2.4"/>
     <site group="3" rgba="0.2 0.8 0.2 0.3"/>
-    <default class="leg">
-      <geom contype="3" conaffinity="2"/>
-    </default>
   </default>
 
   <worldbody>
     <light pos="0 0 4" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="0 0 0.05" contype="0" conaffinity="1" rgba="0.8 0.8 0.8 1"/>
+    <geom name="floor" type="plane" size="0 0 0.05" rgba="0.8 0.8 0.8 1"/>
 
     <!-- hip height: 0.06 below the trunk centre, legs 0.22 + 0.22, foot radius 0.03 -->
     <body name="chest" pos="0 0 0.53">
@@ -65,9 +68,9 @@
         <geom name="fl_thigh" type="capsule" fromto="0 0 0 0 0 -0.21" size="0.035" mass="1.5"/>
         <body name="fl_shank" pos="0 0 -0.22">
           <joint name="fl_knee" axis="0 -1 0" range="-0.05 1.8" armature="0.05"/>
-          <geom name="fl_shank" class="leg" type="capsule" fromto="0 0 -0.01 0 0 -0.20" size="0.025" mass="0.8"/>
+          <geom name="fl_shank" type="capsule" fromto="0 0 -0.01 0 0 -0.20" size="0.025" mass="0.8"/>
           <body name="fl_foot" pos="0 0 -0.22">
-            <geom name="fl_foot" class="leg" type="sphere" size="0.03" mass="0.2" rgba="0.2 0.2 0.2 1"/>
+            <geom name="fl_foot" type="sphere" size="0.03" mass="0.2" rgba="0.2 0.2 0.2 1"/>
             <site name="fl_foot_sole" type="sphere" size="0.036"/>
           </body>
         </body>
@@ -78,9 +81,9 @@
         <geom name="fr_thigh" type="capsule" fromto="0 0 0 0 0 -0.21" size="0.035" mass="1.5"/>
         <body name="fr_shank" pos="0 0 -0.22">
           <joint name="fr_knee" axis="0 -1 0" range="-0.05 1.8" armature="0.05"/>
-          <geom name="fr_shank" class="leg" type="capsule" fromto="0 0 -0.01 0 0 -0.20" size="0.025" mass="0.8"/>
+          <geom name="fr_shank" type="capsule" fromto="0 0 -0.01 0 0 -0.20" size="0.025" mass="0.8"/>
           <body name="fr_foot" pos="0 0 -0.22">
-            <geom name="fr_foot" class="leg" type="sphere" size="0.03" mass="0.2" rgba="0.2 0.2 0.2 1"/>
+            <geom name="fr_foot" type="sphere" size="0.03" mass="0.2" rgba="0.2 0.2 0.2 1"/>
             <site name="fr_foot_sole" type="sphere" size="0.036"/>
           </body>
         </body>
@@ -95,9 +98,9 @@
           <geom name="rl_thigh" type="capsule" fromto="0 0 0 0 0 -0.21" size="0.035" mass="1.5"/>
           <body name="rl_shank" pos="0 0 -0.22">
             <joint name="rl_knee" axis="0 1 0" range="-0.05 1.8" armature="0.05"/>
-            <geom name="rl_shank" class="leg" type="capsule" fromto="0 0 -0.01 0 0 -0.20" size="0.025" mass="0.8"/>
+            <geom name="rl_shank" type="capsule" fromto="0 0 -0.01 0 0 -0.20" size="0.025" mass="0.8"/>
             <body name="rl_foot" pos="0 0 -0.22">
-              <geom name="rl_foot" class="leg" type="sphere" size="0.03" mass="0.2" rgba="0.2 0.2 0.2 1"/>
+              <geom name="rl_foot" type="sphere" size="0.03" mass="0.2" rgba="0.2 0.2 0.2 1"/>
               <site name="rl_foot_sole" type="sphere" size="0.036"/>
             </body>
           </body>
@@ -108,9 +111,9 @@
           <geom name="rr_thigh" type="capsule" fromto="0 0 0 0 0 -0.21" size="0.035" mass="1.5"/>
           <body name="rr_shank" pos="0 0 -0.22">
             <joint name="rr_knee" axis="0 1 0" range="-0.05 1.8" armature="0.05"/>
-            <geom name="rr_shank" class="leg" type="capsule" fromto="0 0 -0.01 0 0 -0.20" size="0.025" mass="0.8"/>
+            <geom name="rr_shank" type="capsule" fromto="0 0 -0.01 0 0 -0.20" size="0.025" mass="0.8"/>
             <body name="rr_foot" pos="0 0 -0.22">
-              <geom name="rr_foot" class="leg" type="sphere" size="0.03" mass="0.2" rgba="0.2 0.2 0.2 1"/>
+              <geom name="rr_foot" type="sphere" size="0.03" mass="0.2" rgba="0.2 0.2 0.2 1"/>
               <site name="rr_foot_sole" type="sphere" size="0.036"/>
             </body>
           </body>
@@ -118,6 +121,50 @@
       </body>
     </body>
   </worldbody>
+
+  <!-- Every contact the character can make (see the header). -->
+  <contact>
+    <pair geom1="floor" geom2="chest"/>
+    <pair geom1="floor" geom2="neck"/>
+    <pair geom1="floor" geom2="head"/>
+    <pair geom1="floor" geom2="fl_thigh"/>
+    <pair geom1="floor" geom2="fl_shank"/>
+    <pair geom1="floor" geom2="fl_foot"/>
+    <pair geom1="floor" geom2="fr_thigh"/>
+    <pair geom1="floor" geom2="fr_shank"/>
+    <pair geom1="floor" geom2="fr_foot"/>
+    <pair geom1="floor" geom2="rear"/>
+    <pair geom1="floor" geom2="rl_thigh"/>
+    <pair geom1="floor" geom2="rl_shank"/>
+    <pair geom1="floor" geom2="rl_foot"/>
+    <pair geom1="floor" geom2="rr_thigh"/>
+    <pair geom1="floor" geom2="rr_shank"/>
+    <pair geom1="floor" geom2="rr_foot"/>
+    <pair geom1="fl_shank" geom2="fr_shank"/>
+    <pair geom1="fl_shank" geom2="fr_foot"/>
+    <pair geom1="fl_shank" geom2="rl_shank"/>
+    <pair geom1="fl_shank" geom2="rl_foot"/>
+    <pair geom1="fl_shank" geom2="rr_shank"/>
+    <pair geom1="fl_shank" geom2="rr_foot"/>
+    <pair geom1="fl_foot" geom2="fr_shank"/>
+    <pair geom1="fl_foot" geom2="fr_foot"/>
+    <pair geom1="fl_foot" geom2="rl_shank"/>
+    <pair geom1="fl_foot" geom2="rl_foot"/>
+    <pair geom1="fl_foot" geom2="rr_shank"/>
+    <pair geom1="fl_foot" geom2="rr_foot"/>
+    <pair geom1="fr_shank" geom2="rl_shank"/>
+    <pair geom1="fr_shank" geom2="rl_foot"/>
+    <pair geom1="fr_shank" geom2="rr_shank"/>
+    <pair geom1="fr_shank" geom2="rr_foot"/>
+    <pair geom1="fr_foot" geom2="rl_shank"/>
+    <pair geom1="fr_foot" geom2="rl_foot"/>
+    <pair geom1="fr_foot" geom2="rr_shank"/>
+    <pair geom1="fr_foot" geom2="rr_foot"/>
+    <pair geom1="rl_shank" geom2="rr_shank"/>
+    <pair geom1="rl_shank" geom2="rr_foot"/>
+    <pair geom1="rl_foot" geom2="rr_shank"/>
+    <pair geom1="rl_foot" geom2="rr_foot"/>
+  </contact>
 
   <actuator>
     <position name="fl_hip_pitch" joint="fl_hip_pitch" ctrlrange="-0.8 0.8" kp="200" kv="5" forcerange="-60 60"/>

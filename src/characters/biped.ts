@@ -9,7 +9,9 @@ export const biped: CharacterSpec = {
   label: 'Biped',
   description: 'Two humanlike legs with hip, knee and ankle under a heavy head; sideways balance comes only from its feet.',
   modelFile: 'biped.xml',
-  modelFingerprint: 'e45157bb',
+  modelFingerprint: '3df2009c',
+  // The same physics with its contacts as explicit pairs (session 33).
+  equivalentFingerprints: ['e45157bb'],
   headBody: 'head',
   headVelocitySensor: 'head_vel',
   joints: [

@@ -9,7 +9,9 @@ export const monoped: CharacterSpec = {
   label: 'Monoped',
   description: 'A heavy head on one leg that tilts two ways and a strong piston: it gets around by hopping.',
   modelFile: 'monoped.xml',
-  modelFingerprint: '122bd584',
+  modelFingerprint: '7c81adee',
+  // The same physics with its contacts as explicit pairs (session 33).
+  equivalentFingerprints: ['122bd584'],
   headBody: 'head',
   headVelocitySensor: 'head_vel',
   joints: [

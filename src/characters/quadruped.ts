@@ -21,7 +21,9 @@ export const quadruped: CharacterSpec = {
   label: 'Quadruped',
   description: 'A dog-sized body in two segments with a flexible spine, a head and four legs: it can walk, trot or bound.',
   modelFile: 'quadruped.xml',
-  modelFingerprint: '7d05748e',
+  modelFingerprint: 'ae349788',
+  // The same physics with its contacts as explicit pairs (session 33).
+  equivalentFingerprints: ['7d05748e'],
   headBody: 'head',
   headVelocitySensor: 'head_vel',
   joints: jointNames.map((name) => ({ sensor: `q_${name}`, range: jointRange(name) })),

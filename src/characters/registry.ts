@@ -28,5 +28,11 @@ export function modelFingerprintOf(id: string): string {
 
 /** Why a gait recorded on model `recorded` may move differently in this build, or undefined (model-fingerprint.ts). */
 export function modelChangeOf(id: string, recorded: string | undefined): string | undefined {
-  return modelMismatch(id, modelFingerprintOf(id), recorded);
+  const spec = getCharacter(id);
+  return modelMismatch(id, spec.modelFingerprint, recorded, spec.equivalentFingerprints);
+}
+
+/** Whether fingerprint `recorded` is the character's model in this build, or a version that steps the same. */
+export function isSameModel(id: string, recorded: string | undefined): boolean {
+  return recorded !== undefined && modelChangeOf(id, recorded) === undefined;
 }

@@ -37,6 +37,13 @@ export interface CharacterSpec {
    * evolved before then replays with a warning.
    */
   modelFingerprint: string;
+  /**
+   * Fingerprints of earlier versions of that file that step the same, bit for bit (a rewrite
+   * that changes no physics, such as session 33's explicit contact pairs): a gait recorded on
+   * one replays without a warning. Each is kept in tests/fixtures/models/<id>-<fingerprint>.xml,
+   * and tests/characters/model-equivalence.test.ts steps it beside the model.
+   */
+  equivalentFingerprints?: readonly string[];
   /** Body whose centre is x_h of equation (1). */
   headBody: string;
   /** `velocimeter` sensor on a site in the head: head linear velocity, head frame (m/s). */

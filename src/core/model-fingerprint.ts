@@ -21,9 +21,10 @@ export const FINGERPRINT_PATTERN = /^[0-9a-f]{8}$/;
 
 /**
  * A sentence for a person when `recorded` (what a link or run file says, if anything) is not
- * the model this build has; undefined when they match or nothing was recorded.
+ * the model this build has, nor one of the `equivalent` versions that step the same; undefined
+ * when they match or nothing was recorded.
  */
-export function modelMismatch(character: string, current: string, recorded: string | undefined): string | undefined {
-  if (recorded === undefined || recorded === current) return undefined;
+export function modelMismatch(character: string, current: string, recorded: string | undefined, equivalent: readonly string[] = []): string | undefined {
+  if (recorded === undefined || recorded === current || equivalent.includes(recorded)) return undefined;
   return `it was evolved on another version of the ${character} model (fingerprint ${recorded}; this evogait's is ${current}), so it may move differently than it did then`;
 }

@@ -55,6 +55,9 @@ describe('npm run bench --quick', () => {
     const s = run.stdout;
     const bare = table(s, ['character', 'WASM (Node)', 'native C (mujoco.rollout)', 'WASM/native', 'µs/step WASM', 'µs/step native', 'end |Δqpos|']);
     expectRows(bare, 7);
+    const pairs = table(s, ['character', 'broad phase (earlier model)', 'explicit pairs (model now)', 'pairs ÷ broad phase', 'same end state']);
+    expectRows(pairs, 5);
+    for (const r of pairs) expect(r[4]).toBe('yes, bit for bit');
     const episodes = table(s, ['character', 'episodes/s (default)', 'steps/s (default)', 'steps/ep', 'full-length steps/s', 'replay steps/s', 'full ÷ bare', 'overhead µs/step', 'per core ÷ native']);
     expectRows(episodes, 9);
     for (const r of episodes) expect(r[6]).toMatch(/[✓✗] \(≥ 0\.95\) \[.+–.+\]$/);
@@ -91,6 +94,10 @@ describe('npm run bench --quick', () => {
       rate(c.full.stepsPerSecond);
       rate(c.replay.stepsPerSecond);
       expect(c.replay.bitExact).toBe(true);
+      rate(c.pairs.broadPhase);
+      rate(c.pairs.pairs);
+      expect(c.pairs.speedup).toBeGreaterThan(0);
+      expect(c.pairs.bitExact).toBe(true);
       for (const v of [c.overhead.usPerStepVsReplay, c.overhead.usPerStepVsBare, c.fullOverBare, c.bare.usPerStep, c.full.usPerStep, c.replay.usPerStep]) expect(Number.isFinite(v)).toBe(true);
       expect(c.full.meanSteps).toBeGreaterThan(0);
       expect(c.full.meanSteps).toBeLessThanOrEqual(Math.round(node.config.seconds / c.timestep));

@@ -5,7 +5,7 @@
  */
 import { afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { createCharacterSim, nodeCharacterSource, readModelXml } from '../../src/characters/model-xml-node.ts';
-import { characterIds, characters, getCharacter, isCharacterId } from '../../src/characters/registry.ts';
+import { characterIds, characters, getCharacter, isCharacterId, isSameModel, modelChangeOf } from '../../src/characters/registry.ts';
 import type { CharacterSpec } from '../../src/characters/types.ts';
 import { modelFingerprint, modelMismatch } from '../../src/core/model-fingerprint.ts';
 import type { Sim } from '../../src/sim/sim.ts';
@@ -157,6 +157,14 @@ describe('registry', () => {
     expect(modelMismatch('biped', characters.biped.modelFingerprint, '40f515be')).toMatch(/^it was evolved on another version of the biped model \(fingerprint 40f515be; this evogait's is [0-9a-f]{8}\), so it may move differently/);
     expect(modelMismatch('biped', characters.biped.modelFingerprint, characters.biped.modelFingerprint)).toBeUndefined();
     expect(modelMismatch('biped', characters.biped.modelFingerprint, undefined)).toBeUndefined();
+    // A version that steps the same (model-equivalence.test.ts) is no change; an older one is.
+    const [equivalent] = characters.biped.equivalentFingerprints ?? [];
+    expect(equivalent).toMatch(/^[0-9a-f]{8}$/);
+    expect(modelChangeOf('biped', equivalent)).toBeUndefined();
+    expect(isSameModel('biped', equivalent)).toBe(true);
+    expect(modelChangeOf('biped', '40f515be')).toMatch(/fingerprint 40f515be/);
+    expect(isSameModel('biped', '40f515be')).toBe(false);
+    expect(isSameModel('biped', undefined)).toBe(false);
   });
 
   it('serves spec and MJCF by id for the evaluators', () => {

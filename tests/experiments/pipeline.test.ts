@@ -10,7 +10,7 @@ import { existsSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'no
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { characterIds } from '../../src/characters/registry.ts';
+import { characterIds, characters } from '../../src/characters/registry.ts';
 import { parseRunFile } from '../../src/evaluate/run-file.ts';
 
 const root = new URL('../..', import.meta.url).pathname;
@@ -46,7 +46,7 @@ describe('npm run experiments --quick', () => {
     for (const variant of ['default', 'cpg0']) {
       const record = JSON.parse(readFileSync(join(runs, `monoped-${variant}-seed1.json`), 'utf8'));
       expect(record.plan).toMatchObject({ character: 'monoped', variant, seed: 1 });
-      expect(record.model).toMatch(/^[0-9a-f]{16}$/);
+      expect(record.model).toBe(characters.monoped.modelFingerprint);
       // The run file replays; it is committed for the full table, so it leaves out the strategy state.
       const file = parseRunFile(readFileSync(join(runs, `monoped-${variant}-seed1.run.json`), 'utf8'), characterIds);
       expect(file.ok, file.ok ? '' : file.error).toBe(true);
@@ -67,7 +67,10 @@ describe('npm run experiments --quick', () => {
     delete kept.settings.controller.mirror;
     delete kept.settings.evolution.trialPairs;
     delete kept.settings.fitness.symmetry;
-    writeFileSync(keptPath, JSON.stringify({ ...kept, commit: 'feedbee' }));
+    // Made on an earlier version of the model that steps the same (model-equivalence.test.ts).
+    const model = characters.monoped.equivalentFingerprints?.[0];
+    expect(model).toMatch(/^[0-9a-f]{8}$/);
+    writeFileSync(keptPath, JSON.stringify({ ...kept, commit: 'feedbee', model }));
 
     const second = experiments();
     expect(second).toContain('[1/2] monoped × default, seed 1: kept from');
@@ -96,6 +99,17 @@ describe('npm run experiments --quick', () => {
     expect(readFileSync(table, 'utf8')).toContain('1 of 2 runs made so far');
     writeFileSync(path, original);
     expect(experiments('--kept-only')).toContain('[2/2] monoped × cpg0, seed 1: kept from');
+  }, 60_000);
+
+  it('keeps no run made on another model', () => {
+    const path = join(runs, 'monoped-cpg0-seed1.json');
+    const original = readFileSync(path, 'utf8');
+    writeFileSync(path, JSON.stringify({ ...JSON.parse(original), model: '0badcafe' }));
+    const output = experiments('--kept-only');
+    expect(output).toContain('[1/2] monoped × default, seed 1: kept from');
+    expect(output).not.toContain('[2/2] monoped × cpg0, seed 1: kept from');
+    expect(readFileSync(table, 'utf8')).toContain('1 of 2 runs made so far');
+    writeFileSync(path, original);
   }, 60_000);
 
   it('keeps no run whose first generations evolve differently today (as after a change to the strategy code)', () => {
