@@ -68,9 +68,19 @@ const commit = commitLabel(process.cwd(), [tableFile, outDir]);
 const runFilePath = (recordFile: string) => recordFile.replace(/\.json$/, '.run.json');
 
 const plans: RunPlan[] = [];
+// A variant that is its character's preset would repeat the default row: CPG 3 is every
+// preset's but the biped's, whose CPG 4 is then its default.
+const repeats: string[] = [];
 for (const character of opts.characters)
-  for (const variant of opts.variants)
-    for (let seed = 1; seed <= seeds; seed++) plans.push({ character, command: 'forward', variant, seed, overrides: quick ? QUICK_OVERRIDES : {}, workers: opts.workers });
+  for (const variant of opts.variants) {
+    const planOf = (seed: number, v = variant): RunPlan => ({ character, command: 'forward', variant: v, seed, overrides: quick ? QUICK_OVERRIDES : {}, workers: opts.workers });
+    if (variant !== 'default' && JSON.stringify(planSettings(planOf(1))) === JSON.stringify(planSettings(planOf(1, 'default')))) {
+      repeats.push(`${character} × ${variant}`);
+      continue;
+    }
+    for (let seed = 1; seed <= seeds; seed++) plans.push(planOf(seed));
+  }
+if (repeats.length) console.log(`left out, as the default rows: ${repeats.join(', ')}`);
 
 mkdirSync(path.join(outDir, 'runs'), { recursive: true });
 mkdirSync(path.join(outDir, 'plots'), { recursive: true });

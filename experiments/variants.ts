@@ -25,14 +25,24 @@ const set =
     return { ok: true, value: next };
   };
 
+/**
+ * A CPG of `n` neurons. The swap mirror of a mirrored preset (the biped's) takes 0 or 4 and
+ * refuses 2 and 3 (evolution.ts's `mirrorFor`), so for those the row is untied, as the paper's
+ * networks were.
+ */
+const cpg =
+  (n: number) =>
+  (s: Settings): Result<Settings> =>
+    set({ neurons: n, ...(s.controller.mirror === 'swap' && (n === 2 || n === 3) ? { mirror: 'none' } : {}) })(s);
+
 export const VARIANTS: readonly Variant[] = [
   {
     id: 'default',
-    label: 'the preset: CPG 3 with reflexes, center-crossing init (default)',
+    label: 'the preset (default): center-crossing init, reflexes, CPG 3 (the biped: 4, mirrored)',
     change: set({}),
     paper: {
       monoped: 'up to 6 jumps, then fell (run 9)',
-      biped: '3-neuron CPG not reported for the biped',
+      biped: '4-neuron CPG not reported for the biped',
       quadruped: 'walked, but in a circle (run 3); control runs walked',
     },
   },
@@ -46,26 +56,34 @@ export const VARIANTS: readonly Variant[] = [
   {
     id: 'cpg0',
     label: 'CPG 0 (reflexes only)',
-    change: set({ neurons: 0 }),
+    change: cpg(0),
     paper: { monoped: '', biped: 'walked stiffly, by reflexes (run 20); a control run walked by its ankles only', quadruped: '' },
   },
   {
     id: 'cpg2',
     label: 'CPG 2',
-    change: set({ neurons: 2 }),
+    change: cpg(2),
     paper: { monoped: 'no locomotion', biped: 'walked more naturally (run 24)', quadruped: '' },
+  },
+  {
+    // The default of every preset but the biped's, whose row this is then (run.ts leaves out a
+    // variant that equals its character's preset).
+    id: 'cpg3',
+    label: 'CPG 3',
+    change: cpg(3),
+    paper: { monoped: 'up to 6 jumps, then fell (run 9)', biped: '3-neuron CPG not reported for the biped', quadruped: 'walked, but in a circle (run 3); control runs walked' },
   },
   {
     id: 'cpg4',
     label: 'CPG 4',
-    change: set({ neurons: 4 }),
+    change: cpg(4),
     paper: { monoped: 'no locomotion', biped: '', quadruped: '' },
   },
   {
     // Every preset now has reflexes beside the CPG (beyond the paper), so "with reflexes" would
     // repeat the default row: this row is the paper's network, the CPG alone, to show what they add.
     id: 'no-reflexes',
-    label: 'CPG 3 without reflexes (the paper’s network; the presets add direct sensor → motor weights)',
+    label: 'the preset’s CPG without reflexes (the paper’s network; the presets add direct sensor → motor weights)',
     change: set({ reflexes: false, 'reflex-gate': false }),
     paper: { monoped: 'the paper’s network: see the default row', biped: 'the paper’s network: see the default row', quadruped: 'the paper’s network: see the default row' },
   },

@@ -69,9 +69,12 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // every criterion; the antiphase mirror with the default 3 neurons, 1 of 4 ("Session 30"). Two
   // trials (239-552 s) or μ 50 (161-406 s) fit as well and made 3 of 5 each ("Session 31"). A
   // fitness weight on the legs' posture offset, or μ 75, did no better; with the nominal
-  // episodes no longer run twice, the 250-generation swap took 530-626 s ("Session 32"). So
-  // not yet the preset: the table's biped rows were made with this one.
+  // episodes no longer run twice, the 250-generation swap took 530-626 s ("Session 32"). With
+  // the contacts as explicit pairs (8 % faster steps, the same bits) its four robust seeds took
+  // 460-522 s ("Session 33"): the preset since.
   biped: {
+    neurons: 4,
+    mirror: 'swap',
     reflexes: true,
     'step-size': 0.2,
     'min-step-size': 0.2,

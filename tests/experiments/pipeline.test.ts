@@ -40,7 +40,7 @@ describe('npm run experiments --quick', () => {
     const text = readFileSync(table, 'utf8');
     expect(text).toContain('2 of 2 runs computed in this invocation');
     expect(text).toMatch(/The runs were made at commit [^,]+ \(2 runs\)\./);
-    expect(text).toMatch(/\| monoped \| the preset: CPG 3 with reflexes.*\|/);
+    expect(text).toMatch(/\| monoped \| the preset \(default\): center-crossing init, reflexes, CPG 3.*\|/);
     expect(text).toMatch(/\| monoped \| CPG 0 \(reflexes only\).*\|/);
     expect(readFileSync(join(out, 'plots', 'monoped.svg'), 'utf8')).toMatch(/^<svg[\s\S]*<\/svg>\s*$/);
     for (const variant of ['default', 'cpg0']) {
@@ -135,7 +135,7 @@ describe('npm run experiments --quick', () => {
     const text = readFileSync(table, 'utf8');
     expect(text).toContain('1 of 2 runs made so far, kept from earlier invocations with identical settings and models, their bests replaying and their first generations evolving again as recorded; none computed in this one. Not yet made, 1 run: monoped × cpg0 (seed 1).');
     // Its one run, succeeded or not (0/1, 1/1).
-    expect(text).toMatch(/\| monoped \| the preset: CPG 3 with reflexes[^|]*\| [01]\/1 \|/);
+    expect(text).toMatch(/\| monoped \| the preset \(default\): center-crossing init, reflexes, CPG 3[^|]*\| [01]\/1 \|/);
     expect(text).not.toMatch(/\| monoped \| CPG 0/);
   }, 60_000);
 });
