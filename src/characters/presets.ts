@@ -71,7 +71,7 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // fitness weight on the legs' posture offset, or μ 75, did no better; with the nominal
   // episodes no longer run twice, the 250-generation swap took 530-626 s ("Session 32"). With
   // the contacts as explicit pairs (8 % faster steps, the same bits) its four robust seeds took
-  // 460-522 s ("Session 33"): the preset since.
+  // 460-522 s ("Sessions 33-34"): the preset since.
   biped: {
     neurons: 4,
     mirror: 'swap',
@@ -106,7 +106,13 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
     'starts-generations': 25,
   },
 };
-const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {};
+// The biped's mirror ties each leg's weights to the other's and no input says where the target
+// is, so its controller has no side to turn to but by a gait that breaks its own symmetry: the
+// turns keep the untied CPG 3 they were measured with (EXPERIMENTS.md, "Turning").
+const UNTIED: Preset = { neurons: 3, mirror: 'none' };
+const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
+  biped: { left: UNTIED, right: UNTIED },
+};
 
 /**
  * Every name some preset sets, at its default value: each preset states them all, so that

@@ -45,6 +45,12 @@ describe('presets', () => {
         }
   });
 
+  it('mirrors no controller that must turn (a mirrored one has no side to turn to)', () => {
+    for (const id of characterIds)
+      for (const command of ['left', 'right'] as const) expect(applied(fresh(id, command)).controller.mirror, `${id} × ${command}`).toBe('none');
+    expect(applied(fresh('biped', 'forward')).controller.mirror).toBe('swap');
+  });
+
   it('applies only the names asked for', () => {
     const base = cloneSettings(DEFAULT_SETTINGS);
     const r = applyPreset(base, (name) => name === 'eta');
