@@ -3,6 +3,7 @@
  * respect, and says what the paper saw when it tried the same (§4.3).
  */
 import { withSetting, type Result, type Settings } from '../src/core/settings.ts';
+import { swapRefusal } from '../src/core/mirror.ts';
 
 export interface Variant {
   id: string;
@@ -26,14 +27,13 @@ const set =
   };
 
 /**
- * A CPG of `n` neurons. The swap mirror of a mirrored preset (the biped's) takes 0 or 4 and
- * refuses 2 and 3 (evolution.ts's `mirrorFor`), so for those the row is untied, as the paper's
- * networks were.
+ * A CPG of `n` neurons. Where the swap mirror of a mirrored preset (the biped's) cannot tie it
+ * (`swapRefusal`: 2 and 3), the row is untied, as the paper's networks were.
  */
 const cpg =
   (n: number) =>
   (s: Settings): Result<Settings> =>
-    set({ neurons: n, ...(s.controller.mirror === 'swap' && (n === 2 || n === 3) ? { mirror: 'none' } : {}) })(s);
+    set({ neurons: n, ...(s.controller.mirror === 'swap' && swapRefusal(n) ? { mirror: 'none' } : {}) })(s);
 
 export const VARIANTS: readonly Variant[] = [
   {

@@ -57,6 +57,18 @@ export function neuronPartner(n: number): Int32Array {
   return Int32Array.from({ length: n }, (_, i) => (i === n - 1 && n % 2 === 1 ? i : i ^ 1));
 }
 
+/**
+ * Why the swap mirror cannot tie a CPG of `neurons`, or undefined where it can (0 or 4; evolution.ts's
+ * `mirrorFor` refuses the rest). Swapped, W01 = W10: a symmetric pair of CTRNN neurons settles, it cannot
+ * oscillate (Cohen–Grossberg). Three, a pair and a neuron of its own, oscillate with the pair in step: none
+ * of 40 tied initial CPGs alternated (session 29), so the legs would move alike. Four: 13 of 40.
+ */
+export function swapRefusal(neurons: number): string | undefined {
+  if (neurons === 2) return 'two mirrored neurons cannot oscillate';
+  if (neurons === 3) return 'three mirrored neurons oscillate with both legs in step';
+  return undefined;
+}
+
 /** The mirror of every gene of a network of `shape` (its layout is network.ts's). */
 export function geneMirror(shape: NetworkShape, io: IoMirror, kind: MirrorKind = 'swap'): GeneMirror {
   const { inputs, outputs, neurons: n } = shape;

@@ -7,7 +7,7 @@ import type { CharacterSpec } from '../core/character.ts';
 import type { FitnessTerms } from '../core/fitness.ts';
 import { ask, initState, makeEsConfig, randomPopulation, rescoreParents, stop, tell, type EsConfig, type EsState, type StopReason } from '../core/es/index.ts';
 import { centerCrossingGenome } from '../core/init.ts';
-import { alternates, geneMirror, isFree, mirrorGenome, type GeneMirror } from '../core/mirror.ts';
+import { alternates, geneMirror, isFree, mirrorGenome, swapRefusal, type GeneMirror } from '../core/mirror.ts';
 import { geneBounds, type NetworkShape } from '../core/network.ts';
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
@@ -174,13 +174,8 @@ function streamOf(name: 'init' | 'es', start: number): string {
 export function mirrorFor(settings: Settings, spec: CharacterSpec, shape: NetworkShape): GeneMirror | undefined {
   const kind = settings.controller.mirror;
   if (kind === 'none') return undefined;
-  // Swapped, W01 = W10: a symmetric pair of CTRNN neurons settles, it cannot oscillate (Cohen–Grossberg).
-  // Three, a pair and a neuron of its own, oscillate with the pair in step: none of 40 tied
-  // initial CPGs alternated (session 29), so the legs would move alike. Four: 13 of 40.
-  if (kind === 'swap' && (shape.neurons === 2 || shape.neurons === 3)) {
-    const why = shape.neurons === 2 ? 'two mirrored neurons cannot oscillate' : 'three mirrored neurons oscillate with both legs in step';
-    throw new Error(`the swap mirror needs 0 or 4 CPG neurons (${why}); the antiphase mirror takes any`);
-  }
+  const why = kind === 'swap' ? swapRefusal(shape.neurons) : undefined;
+  if (why) throw new Error(`the swap mirror needs 0 or 4 CPG neurons (${why}); the antiphase mirror takes any`);
   return geneMirror(shape, ioMirror(spec), kind);
 }
 
