@@ -5,7 +5,7 @@
  * Each disturbed start prints its distance, with ! after a penalty and its heading error where
  * that was beyond the criteria's (a turn off its arc).
  */
-import { assessGait, defaultCriteria, robustness, type EpisodeCheck, type GaitCriteria } from '../src/sim/assess.ts';
+import { assessGait, bipedGait, defaultCriteria, robustness, type EpisodeCheck, type GaitCriteria } from '../src/sim/assess.ts';
 import { eachRun } from './each-run.ts';
 
 await eachRun(process.argv.slice(2), (file, runner, genome) => {
@@ -15,10 +15,16 @@ await eachRun(process.argv.slice(2), (file, runner, genome) => {
   const fails = Object.entries(a.passes).filter(([, ok]) => !ok).map(([k]) => k);
   console.log(
     `${file}: ${a.success ? 'SUCCESS' : 'fail (' + fails.join(', ') + ')'}  d=${n.terms.distance.toFixed(2)} m  heading ${n.terms.headingError.toFixed(1)}°  ` +
-      `touchdowns ${n.rhythm.touchdowns} period ${n.rhythm.period.toFixed(2)} s maxGap ${n.rhythm.maxGap.toFixed(2)} s  penalty ${n.noPenalty ? 'none' : n.terms.penaltyTime.toFixed(2) + ' s'}  ` +
+      `touchdowns ${n.rhythm.touchdowns} period ${n.rhythm.period.toFixed(2)} s maxGap ${n.rhythm.maxGap.toFixed(2)} s  ${footfall(n)}  penalty ${n.noPenalty ? 'none' : n.terms.penaltyTime.toFixed(2) + ' s'}  ` +
       `perturbed [${a.perturbed.map((p) => disturbed(p, criteria)).join(' ')}]  fitness ${n.fitness.toFixed(1)}  robustness ${(100 * robustness(runner, genome, criteria)).toFixed(0)} % of 40 starts`,
   );
 });
+
+/** Duty factors and phases of the feet (for two feet, the gait they make). */
+function footfall({ footfall: f }: EpisodeCheck): string {
+  const gait = f.phases.length === 2 ? `${bipedGait(f)}: ` : '';
+  return `${gait}duty ${f.dutyFactors.map((d) => d.toFixed(2)).join('/')} phase ${f.phases.map((p) => p.toFixed(2)).join('/')}`;
+}
 
 function disturbed(p: EpisodeCheck, criteria: GaitCriteria): string {
   const off = p.terms.headingError > criteria.maxPerturbedHeadingError ? ` (${p.terms.headingError.toFixed(0)}° off)` : '';

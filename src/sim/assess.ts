@@ -64,10 +64,31 @@ export interface Rhythm {
   maxGap: number;
 }
 
+/**
+ * The footfall pattern by which gaits are told apart (Alexander & Jayes 1983), measured after
+ * the first second: a biped walks with feet in antiphase on the ground more than half the time,
+ * runs in antiphase with flights, and hops with both together. The criteria do not ask for one
+ * (the issue asks rhythm); it says what a success is (session 35: one of the biped preset's
+ * successes hops on both feet).
+ */
+export interface Footfall {
+  /** Each foot's share of the time on the floor (the debounced contact the touchdowns count). */
+  dutyFactors: number[];
+  /**
+   * Each foot's touchdowns as a share of the first foot's cycle, their circular mean in [0, 1):
+   * 0 for the first foot itself and for a foot that lands with it, 0.5 for one landing halfway
+   * between its touchdowns; NaN without two touchdowns of the first foot and one of this foot.
+   */
+  phases: number[];
+}
+
+export type BipedGait = 'walk' | 'run' | 'hop' | 'skip' | 'none';
+
 export interface EpisodeCheck {
   terms: FitnessTerms;
   fitness: number;
   rhythm: Rhythm;
+  footfall: Footfall;
   /** Never fallen, never a non-foot body on the floor, never unstable. */
   noPenalty: boolean;
 }
@@ -87,12 +108,15 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
   const stable = new Uint8Array(feet).fill(1); // every foot starts on the ground
   const since = new Float64Array(feet);
   const touchdowns: number[][] = Array.from({ length: feet }, () => []);
+  const stance = new Float64Array(feet);
+  let counted = 0;
   let step = 0;
   const episode = runner.start(genome, perturbation);
   while (!episode.done) {
     episode.step();
     step++;
     const t = step * dt;
+    if (t > 1) counted++;
     for (let f = 0; f < feet; f++) {
       const on = episode.footForces[f] > contactThreshold ? 1 : 0;
       if (on === stable[f]) {
@@ -102,10 +126,48 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
         since[f] = t;
         if (on) touchdowns[f].push(t);
       }
+      if (t > 1) stance[f] += stable[f];
     }
   }
   const { terms, fitness } = episode.result();
-  return { terms, fitness, rhythm: rhythmOf(touchdowns, terms.duration), noPenalty: penaltyFree(terms) };
+  const footfall = { dutyFactors: Array.from(stance, (s) => (counted ? s / counted : NaN)), phases: relativePhases(touchdowns.map((ts) => ts.filter((t) => t > 1))) };
+  return { terms, fitness, rhythm: rhythmOf(touchdowns, terms.duration), footfall, noPenalty: penaltyFree(terms) };
+}
+
+/** Each foot's touchdowns placed in the first foot's cycles, as `Footfall.phases`. */
+export function relativePhases(touchdowns: number[][]): number[] {
+  const cycles = touchdowns[0] ?? [];
+  return touchdowns.map((ts) => {
+    let sin = 0;
+    let cos = 0;
+    let n = 0;
+    for (const t of ts) {
+      let i = 0;
+      while (i + 1 < cycles.length && cycles[i + 1] <= t) i++;
+      if (i + 1 >= cycles.length || cycles[i] > t) continue; // before the first cycle or after the last
+      const angle = (2 * Math.PI * (t - cycles[i])) / (cycles[i + 1] - cycles[i]);
+      sin += Math.sin(angle);
+      cos += Math.cos(angle);
+      n++;
+    }
+    if (n === 0) return NaN;
+    const phase = Math.atan2(sin, cos) / (2 * Math.PI);
+    return phase < 0 ? phase + 1 : phase;
+  });
+}
+
+/**
+ * A two-footed gait by its footfall: feet within an eighth of a cycle of antiphase walk (each on
+ * the floor more than half the time) or run; within an eighth of in phase they hop; between, a
+ * skip (one foot follows the other closely, as in a gallop).
+ */
+export function bipedGait(footfall: Footfall): BipedGait {
+  const phase = footfall.phases[1];
+  if (footfall.phases.length !== 2 || !Number.isFinite(phase)) return 'none';
+  const fromAntiphase = Math.abs(phase - 0.5);
+  if (fromAntiphase <= 0.125) return footfall.dutyFactors.every((d) => d > 0.5) ? 'walk' : 'run';
+  if (fromAntiphase >= 0.375) return 'hop';
+  return 'skip';
 }
 
 /** Never fallen, never a non-foot body on the floor, never unstable: the criteria's "no penalty". */

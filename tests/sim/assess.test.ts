@@ -3,7 +3,7 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
-import { assessGait, assessmentStart, checkEpisode, defaultCriteria, reaches, rhythmOf, robustness } from '../../src/sim/assess.ts';
+import { assessGait, assessmentStart, bipedGait, checkEpisode, defaultCriteria, reaches, relativePhases, rhythmOf, robustness } from '../../src/sim/assess.ts';
 import { emptyTerms } from '../../src/core/fitness.ts';
 import { keptRun, shippedRun } from '../fixtures/shipped.ts';
 import { PERTURBATION } from '../../src/sim/perturb.ts';
@@ -35,6 +35,37 @@ describe('rhythmOf', () => {
     expect(r.touchdowns).toBe(0);
     expect(r.period).toBeNaN();
     expect(r.maxGap).toBe(9);
+  });
+});
+
+describe('the footfall', () => {
+  it("places each foot's touchdowns in the first foot's cycles, in phase across the wrap", () => {
+    const left = [1, 2, 3, 4, 5];
+    const [own, half, together] = relativePhases([left, [1.5, 2.5, 3.5, 4.5], [1.98, 3.01, 3.99, 4.02]]);
+    expect(own).toBeCloseTo(0, 12);
+    expect(half).toBeCloseTo(0.5, 12);
+    expect(Math.min(together, 1 - together)).toBeLessThan(0.02); // just before and just after the left foot
+    expect(relativePhases([[2], [2.5]])).toEqual([NaN, NaN]); // no whole cycle of the first foot
+    expect(relativePhases([left, [0.5, 6]])[1]).toBeNaN(); // nothing within the first foot's cycles
+  });
+
+  it('names a two-footed gait by its phase and duty factors', () => {
+    expect(bipedGait({ dutyFactors: [0.6, 0.62], phases: [0, 0.52] })).toBe('walk');
+    expect(bipedGait({ dutyFactors: [0.6, 0.45], phases: [0, 0.45] })).toBe('run');
+    expect(bipedGait({ dutyFactors: [0.3, 0.3], phases: [0, 0.95] })).toBe('hop');
+    expect(bipedGait({ dutyFactors: [0.7, 0.6], phases: [0, 0.22] })).toBe('skip');
+    expect(bipedGait({ dutyFactors: [1, 1], phases: [NaN, NaN] })).toBe('none');
+    expect(bipedGait({ dutyFactors: [0.5], phases: [0] })).toBe('none');
+  });
+
+  it("tells the shipped biped, which walks, from the preset's seed 5, which meets every criterion hopping on both feet", async () => {
+    // Session 35: the rhythm the criteria ask is met by a hop as well as by a walk.
+    const spec = getCharacter('biped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const gaitOf = (file: ReturnType<typeof shippedRun>): string => bipedGait(checkEpisode(new EpisodeRunner(sim, spec, file.settings), Float32Array.from(file.best.genome)).footfall);
+    expect(gaitOf(shippedRun('biped'))).toBe('walk');
+    expect(gaitOf(keptRun('experiments/results/runs/biped-default-seed5.run.json', 'biped'))).toBe('hop');
   });
 });
 
