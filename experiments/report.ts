@@ -3,6 +3,7 @@
  */
 import * as vega from 'vega';
 import { compile, type TopLevelSpec } from 'vega-lite';
+import { gaitName, type Footfall } from '../src/sim/assess.ts';
 import type { RunPlan, RunRecord } from './run-one.ts';
 import { VARIANTS } from './variants.ts';
 
@@ -33,11 +34,22 @@ export function groupCells(records: readonly RunRecord[]): Cell[] {
   return [...cells.values()].sort((a, b) => chars.indexOf(a.character) - chars.indexOf(b.character) || order(a) - order(b));
 }
 
+/** How many of `runs` make each gait (gaitName), most first: "walk (2), run (1), hop (1)"; – for none. */
+export function gaitCounts(runs: readonly RunRecord[], footfalls: ReadonlyMap<RunRecord, Footfall>): string {
+  const counts = new Map<string, number>();
+  for (const r of runs) {
+    const f = footfalls.get(r);
+    const name = f ? gaitName(f) : 'unknown';
+    counts.set(name, (counts.get(name) ?? 0) + 1);
+  }
+  return [...counts].sort((a, b) => b[1] - a[1]).map(([name, n]) => `${name} (${n})`).join(', ') || '–';
+}
+
 /** The summary table: one row per character × variant. */
-export function summaryTable(records: readonly RunRecord[]): string {
+export function summaryTable(records: readonly RunRecord[], footfalls: ReadonlyMap<RunRecord, Footfall> = new Map()): string {
   const rows = [
-    '| character | variant | success | median distance (m) | median generations to success | … to all but robustness | median wall time (s) | what the paper saw |',
-    '|---|---|---|---|---|---|---|---|',
+    "| character | variant | success | the successes' gaits | median distance (m) | median generations to success | … to all but robustness | median wall time (s) | what the paper saw |",
+    '|---|---|---|---|---|---|---|---|---|',
   ];
   for (const cell of groupCells(records)) {
     const v = VARIANTS.find((x) => x.id === cell.variant)!;
@@ -45,7 +57,7 @@ export function summaryTable(records: readonly RunRecord[]): string {
     const reached = cell.runs.map((r) => r.successAt).filter((g): g is number => g !== null);
     const nominal = cell.runs.map((r) => r.nominalAt ?? null).filter((g): g is number => g !== null);
     rows.push(
-      `| ${cell.character} | ${v.label} | ${ok}/${cell.runs.length} | ${fmt(median(cell.runs.map((r) => r.final.distance)))} | ` +
+      `| ${cell.character} | ${v.label} | ${ok}/${cell.runs.length} | ${gaitCounts(cell.runs.filter((r) => r.final.success), footfalls)} | ${fmt(median(cell.runs.map((r) => r.final.distance)))} | ` +
         `${reached.length ? `${median(reached)} (${reached.length} reached)` : '–'} | ${nominal.length ? `${median(nominal)} (${nominal.length} reached)` : '–'} | ${fmt(median(cell.runs.map((r) => r.stats.wallSeconds)), 0)} | ${v.paper[cell.character] || 'not tried'} |`,
     );
   }
@@ -53,17 +65,19 @@ export function summaryTable(records: readonly RunRecord[]): string {
 }
 
 /** Every run: its seed and how its best individual fared against each criterion. */
-export function runTable(records: readonly RunRecord[]): string {
+export function runTable(records: readonly RunRecord[], footfalls: ReadonlyMap<RunRecord, Footfall> = new Map()): string {
   const rows = [
-    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | penalty-free | disturbed starts ≥ 3 m | exploit signs | success (at gen.) | commit |',
-    '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|',
+    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | gait (duty factors) | penalty-free | disturbed starts ≥ 3 m | exploit signs | success (at gen.) | commit |',
+    '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|',
   ];
   for (const cell of groupCells(records)) {
     for (const r of [...cell.runs].sort((a, b) => a.plan.seed - b.plan.seed)) {
       const f = r.final;
+      const feet = footfalls.get(r);
+      const gait = feet ? `${gaitName(feet)} (${feet.dutyFactors.map((d) => fmt(d)).join('/')})` : '–';
       rows.push(
         `| ${cell.character} | ${cell.variant} | ${r.plan.seed} | ${r.history.length - 1} | ${fmt(r.stats.wallSeconds, 0)} | ${fmt(f.distance)} | ${fmt(f.headingError, 1)} | ${fmt(f.period)} | ` +
-          `${f.touchdowns} | ${fmt(f.maxGap)} | ${f.noPenalty ? 'yes' : f.fell ? 'no (fell)' : 'no'} | ${f.perturbed.filter((d) => d >= 3).length}/${f.perturbed.length} | ${f.exploits?.length ? f.exploits.join('; ') : 'none'} | ` +
+          `${f.touchdowns} | ${fmt(f.maxGap)} | ${gait} | ${f.noPenalty ? 'yes' : f.fell ? 'no (fell)' : 'no'} | ${f.perturbed.filter((d) => d >= 3).length}/${f.perturbed.length} | ${f.exploits?.length ? f.exploits.join('; ') : 'none'} | ` +
           `${f.success ? 'yes' : 'no'}${r.successAt !== null ? ` (${r.successAt})` : ''} | ${r.commit ?? 'unknown'} |`,
       );
     }

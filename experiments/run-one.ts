@@ -11,7 +11,7 @@ import { evolve, EvolutionRun, type EvolutionResult, type GenerationRecord } fro
 import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { parseRunFile } from '../src/evaluate/run-file.ts';
 import type { Evaluator } from '../src/evaluate/types.ts';
-import { assessGait, defaultCriteria, type GaitAssessment } from '../src/sim/assess.ts';
+import { assessGait, checkEpisode, defaultCriteria, type Footfall, type GaitAssessment } from '../src/sim/assess.ts';
 import { EpisodeRunner } from '../src/sim/episode.ts';
 import type { Sim } from '../src/sim/sim.ts';
 import { scanForExploits } from '../src/sim/exploits.ts';
@@ -136,6 +136,14 @@ export async function keptRunMismatch(sim: Sim, evaluator: Evaluator, record: Ru
   if (differs < 0) return '';
   const [was, is] = [record.history[differs], run.history[differs]];
   return `its generation ${differs} evolves differently today (best ${is.best}, mean ${is.mean}, σ ${is.sigma}; recorded ${was.best}, ${was.mean}, ${was.sigma}): the initialisation or the strategy changed what it makes`;
+}
+
+/** The footfall of a run's best in its nominal episode (for the table; not part of the verdict, which a kept run must repeat bit for bit), or undefined without a readable run file. */
+export function bestFootfall(sim: Sim, settings: Settings, runFileText: string | undefined): Footfall | undefined {
+  const file = runFileText === undefined ? undefined : parseRunFile(runFileText, characterIds);
+  if (!file?.ok) return undefined;
+  const runner = new EpisodeRunner(sim, getCharacter(settings.character), settings);
+  return checkEpisode(runner, Float32Array.from(file.value.best.genome)).footfall;
 }
 
 export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => void = () => {}): Promise<{ record: RunRecord; result: EvolutionResult }> {

@@ -26,7 +26,8 @@ import type { Sim } from '../src/sim/sim.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
 import { commitLabel } from './commit-label.ts';
 import { fitnessPlot, notYetMade, provenance, runTable, summaryTable } from './report.ts';
-import { keptRunMismatch, planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
+import type { Footfall } from '../src/sim/assess.ts';
+import { bestFootfall, keptRunMismatch, planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
 import { VARIANTS, getVariant } from './variants.ts';
 
 const list = (known: readonly string[]) => (value: string) => {
@@ -141,6 +142,13 @@ for (const [i, plan] of plans.entries()) {
   writeFileSync(runFilePath(file), stringifyRunFile(runFile));
   records.push(made);
 }
+// The footfall of every best, for the table: 10–20 ms a run.
+const footfalls = new Map<RunRecord, Footfall>();
+for (const r of records) {
+  const file = runFilePath(path.join(outDir, 'runs', `${r.plan.character}-${r.plan.variant}-seed${r.plan.seed}.json`));
+  const footfall = bestFootfall(keptSim(r.plan.character), r.settings, existsSync(file) ? readFileSync(file, 'utf8') : undefined);
+  if (footfall) footfalls.set(r, footfall);
+}
 for (const sim of keptSims.values()) sim.dispose();
 await keptPool?.close();
 const minutes = (performance.now() - started) / 60000;
@@ -164,7 +172,7 @@ const header = [
     `the quadruped also ends within 10° of the target's heading. Generations to success: the first generation whose best met all of it.`,
 ].join('\n');
 const plotLinks = plotted.map((c) => `![${c}](${path.relative(path.dirname(tableFile), path.join(outDir, 'plots', `${c}.svg`))})`).join('\n');
-const body = `${header}\n\n${summaryTable(records)}\n\n### Every run\n\n${runTable(records)}\n\n### Fitness per generation\n\n${plotLinks}\n`;
+const body = `${header}\n\n${summaryTable(records, footfalls)}\n\n### Every run\n\n${runTable(records, footfalls)}\n\n### Fitness per generation\n\n${plotLinks}\n`;
 
 if (tableFile !== 'EXPERIMENTS.md') {
   writeFileSync(tableFile, `# ${quick ? 'Quick experiments' : 'Experiments'}\n\n${body}`);

@@ -84,6 +84,9 @@ export interface Footfall {
 
 export type BipedGait = 'walk' | 'run' | 'hop' | 'skip' | 'none';
 
+/** A foot on the floor less than this share of the time is held up: the gait goes on the others. */
+export const HELD_UP_DUTY = 0.1;
+
 export interface EpisodeCheck {
   terms: FitnessTerms;
   fitness: number;
@@ -168,6 +171,17 @@ export function bipedGait(footfall: Footfall): BipedGait {
   if (fromAntiphase <= 0.125) return footfall.dutyFactors.every((d) => d > 0.5) ? 'walk' : 'run';
   if (fromAntiphase >= 0.375) return 'hop';
   return 'skip';
+}
+
+/**
+ * A short name for any character's footfall, for the results table: a one-footed gait hops, a
+ * two-footed one is named by `bipedGait`, and one of more feet says how many it uses.
+ */
+export function gaitName(footfall: Footfall): string {
+  const feet = footfall.dutyFactors.length;
+  if (feet === 1) return Number.isFinite(footfall.phases[0]) ? 'hop' : 'none';
+  if (feet === 2) return bipedGait(footfall);
+  return `on ${footfall.dutyFactors.filter((d) => d >= HELD_UP_DUTY).length} of ${feet} feet`;
 }
 
 /** Never fallen, never a non-foot body on the floor, never unstable: the criteria's "no penalty". */

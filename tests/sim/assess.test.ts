@@ -3,7 +3,7 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
-import { assessGait, assessmentStart, bipedGait, checkEpisode, defaultCriteria, reaches, relativePhases, rhythmOf, robustness } from '../../src/sim/assess.ts';
+import { assessGait, assessmentStart, bipedGait, checkEpisode, gaitName, defaultCriteria, reaches, relativePhases, rhythmOf, robustness } from '../../src/sim/assess.ts';
 import { emptyTerms } from '../../src/core/fitness.ts';
 import { keptRun, shippedRun } from '../fixtures/shipped.ts';
 import { PERTURBATION } from '../../src/sim/perturb.ts';
@@ -56,6 +56,14 @@ describe('the footfall', () => {
     expect(bipedGait({ dutyFactors: [0.7, 0.6], phases: [0, 0.22] })).toBe('skip');
     expect(bipedGait({ dutyFactors: [1, 1], phases: [NaN, NaN] })).toBe('none');
     expect(bipedGait({ dutyFactors: [0.5], phases: [0] })).toBe('none');
+  });
+
+  it("names any gait for the table: a hop on one foot, a biped's by its phase, and how many feet the others use", () => {
+    expect(gaitName({ dutyFactors: [0.36], phases: [0] })).toBe('hop');
+    expect(gaitName({ dutyFactors: [1], phases: [NaN] })).toBe('none');
+    expect(gaitName({ dutyFactors: [0.3, 0.3], phases: [0, 0.02] })).toBe('hop');
+    expect(gaitName({ dutyFactors: [0.86, 0.49, 0, 0.57], phases: [0, 0.58, NaN, 0.09] })).toBe('on 3 of 4 feet');
+    expect(gaitName({ dutyFactors: [0.48, 0.56, 0.85, 0.6], phases: [0, 0.5, 0.21, 0.21] })).toBe('on 4 of 4 feet');
   });
 
   it("tells the shipped biped, which walks, from the preset's seed 5, which meets every criterion hopping on both feet", async () => {
