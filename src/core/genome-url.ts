@@ -13,11 +13,12 @@ import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, checkSetting,
 /**
  * 2 added the episode settings whose schema entry has `since: 2`; 3 those with `since: 3` and
  * the model's fingerprint; 4 those with `since: 4` (the reflex gate); 9 those with `since: 9`
- * (the symmetry weight). The format follows the settings' versions, and 5–8 added no episode
- * setting, so no link has them. Older links still read, a setting they lack taking its default.
+ * (the symmetry weight); 10 the turn input. The format follows the settings' versions, and 5–8
+ * added no episode setting, so no link has them. Older links still read, a setting they lack
+ * taking its default.
  */
-export const GENOME_URL_VERSION = 9;
-const URL_VERSIONS: readonly number[] = [1, 2, 3, 4, 9];
+export const GENOME_URL_VERSION = 10;
+const URL_VERSIONS: readonly number[] = [1, 2, 3, 4, 9, 10];
 /** Far above any of our genomes (a few hundred genes), far below what would hang a decoder. */
 export const MAX_FRAGMENT_LENGTH = 32_768;
 const MAX_GENES = 4096;

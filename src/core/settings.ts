@@ -46,6 +46,12 @@ export interface ControllerSettings {
    * the genome it gives is an ordinary one and replays as any other.
    */
   mirror: MirrorSetting;
+  /**
+   * An input that says which way to turn: +1 for turn left, −1 for turn right, 0 walking
+   * forward or standing. The mirror negates it, so a mirrored controller evolved to turn one way
+   * is told to turn the other by the sign alone (session 35).
+   */
+  turnInput: boolean;
 }
 
 export interface EvolutionSettings {
@@ -149,7 +155,7 @@ export interface Settings {
 export const DEFAULT_SETTINGS: Settings = {
   character: 'monoped',
   seed: 1,
-  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true, reflexes: false, reflexGate: false, tiltGain: 1, mirror: 'none' },
+  controller: { neurons: 3, init: 'center-crossing', cpgPeriod: 0.8, eligibility: true, reflexes: false, reflexGate: false, tiltGain: 1, mirror: 'none', turnInput: false },
   episode: { seconds: 10, fallGrace: 0.5 },
   fitness: { ...DEFAULT_FITNESS },
   evolution: {
@@ -228,6 +234,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   'reflex-gate': { kind: 'flag', section: 'controller', key: 'reflexGate', episode: true, since: 4, help: "with reflexes: separate reflex weights for a leg on the ground and in the air, switched by its foot's contact" },
   // Version 8 saved the mirror as a flag, when the swap was the only one.
   mirror: { kind: 'choice', section: 'controller', key: 'mirror', choices: MIRROR_SETTINGS, since: 8, upgrade: (v) => (typeof v === 'boolean' ? (v ? 'swap' : 'none') : v), help: "a left-right mirror-symmetric controller (the biped): each right-leg weight tied to its left-leg image; 'swap' pairs the CPG's neurons (4 of them, or none), 'antiphase' runs the right leg on the same CPG half a cycle later (any size)" },
+  'turn-input': { kind: 'flag', section: 'controller', key: 'turnInput', episode: true, since: 10, help: 'an input saying which way to turn (+1 left, -1 right, 0 forward); the mirror negates it, so a mirrored controller turns either way by its sign' },
   'tilt-gain': { kind: 'number', section: 'controller', key: 'tiltGain', min: 1, max: 20, episode: true, since: 3, help: "gain on the head-tilt inputs, the gravity direction's x and y in the head frame (1 = sin of the tilt)" },
   seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },
   'fall-grace': { kind: 'number', section: 'episode', key: 'fallGrace', min: 0, max: 10, episode: true, help: 'time an episode goes on after a fall (s)' },

@@ -176,7 +176,7 @@ export function mirrorFor(settings: Settings, spec: CharacterSpec, shape: Networ
   if (kind === 'none') return undefined;
   const why = kind === 'swap' ? swapRefusal(shape.neurons) : undefined;
   if (why) throw new Error(`the swap mirror needs 0 or 4 CPG neurons (${why}); the antiphase mirror takes any`);
-  return geneMirror(shape, ioMirror(spec), kind);
+  return geneMirror(shape, ioMirror(spec, settings.controller.turnInput), kind);
 }
 
 /** The initial population of start `start`: oscillating center-crossing CPGs, or uniform random genes; tied for a mirrored controller. */

@@ -13,7 +13,7 @@ import { Network, measureOscillation, type NetworkShape } from '../core/network.
 import { createRng } from '../core/random.ts';
 import type { Settings } from '../core/settings.ts';
 import { gaitPushes, perturbedStart } from './perturb.ts';
-import { controllerShape, floorContact, GRAVITY, mapSensors, mirroredJointInputs, readInputs, writeControls, writeStance, type SensorMap } from './sensors.ts';
+import { controllerShape, floorContact, GRAVITY, mapSensors, mirroredJointInputs, readInputs, turnValue, writeControls, writeStance, type SensorMap } from './sensors.ts';
 import type { Sim } from './sim.ts';
 
 const TRIAL_SEED = 0x7e57;
@@ -98,7 +98,7 @@ export class EpisodeRunner {
     readonly spec: CharacterSpec,
     readonly settings: Settings,
   ) {
-    this.map = mapSensors(sim, spec, settings.controller.tiltGain);
+    this.map = mapSensors(sim, spec, settings.controller.tiltGain, settings.controller.turnInput ? turnValue(settings.fitness.command) : undefined);
     this.shape = controllerShape(spec, settings.controller);
     this.mirroredJoints = mirroredJointInputs(spec, settings.fitness.symmetry);
     this.episodeSteps = Math.round(settings.episode.seconds / sim.timestep);

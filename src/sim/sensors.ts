@@ -1,9 +1,11 @@
 /**
  * The network's inputs, read from a Sim by addresses resolved once per model (paper §4.1):
  * normalised joint angles, foot contact forces as fractions of the body weight, the head's
- * velocity in its own frame, and the gravity direction in the head frame.
+ * velocity in its own frame, and the gravity direction in the head frame; with
+ * `controller.turnInput`, last, which way the command turns.
  */
 import type { CharacterSpec } from '../core/character.ts';
+import type { Command } from '../core/fitness.ts';
 import type { IoMirror } from '../core/mirror.ts';
 import type { CpgSize, NetworkShape } from '../core/network.ts';
 import type { ControllerSettings } from '../core/settings.ts';
@@ -46,10 +48,20 @@ export interface SensorMap {
   inputNames: string[];
   /** Gain on the gravity direction's x and y in the head frame (settings.controller.tiltGain). */
   tiltGain: number;
+  /** The turn input's value (`turnValue`), or NaN for a network without one. */
+  turn: number;
 }
 
-/** Resolves every name in `spec` against the model; throws naming what is missing. */
-export function mapSensors(sim: Sim, spec: CharacterSpec, tiltGain = 1): SensorMap {
+/** The turn input for a command: +1 turn left, −1 turn right, 0 otherwise (the mirror's sign flips it). */
+export function turnValue(command: Command): number {
+  return command === 'left' ? 1 : command === 'right' ? -1 : 0;
+}
+
+/**
+ * Resolves every name in `spec` against the model; throws naming what is missing. `turn`: the
+ * value of a turn input (`turnValue`), or undefined for a network without one.
+ */
+export function mapSensors(sim: Sim, spec: CharacterSpec, tiltGain = 1, turn?: number): SensorMap {
   const model = sim.model;
   const sensorAdr = model.sensor_adr as Int32Array;
   const adrOf = (name: string): number => {
@@ -89,7 +101,7 @@ export function mapSensors(sim: Sim, spec: CharacterSpec, tiltGain = 1): SensorM
   let totalMass = 0;
   for (const m of model.body_mass as Float64Array) totalMass += m;
 
-  const names = inputNames(spec);
+  const names = inputNames(spec, turn !== undefined);
   return {
     inputs: names.length,
     outputs: spec.actuators.length,
@@ -112,18 +124,23 @@ export function mapSensors(sim: Sim, spec: CharacterSpec, tiltGain = 1): SensorM
     ctrlDown: ctrlMid.map((mid, k) => mid - ctrlLo[k]),
     inputNames: names,
     tiltGain,
+    turn: turn ?? NaN,
   };
 }
 
 /** The network inputs of a character, in order; known from its spec alone, without MuJoCo. */
-export function inputNames(spec: CharacterSpec): string[] {
+export function inputNames(spec: CharacterSpec, turnInput = false): string[] {
   return [
     ...spec.joints.map((j) => `angle ${j.sensor.replace(/^q_/, '')}`),
     ...spec.feet.map((f) => `contact ${f.name}`),
     'head vx', 'head vy', 'head vz',
     'gravity x', 'gravity y', 'gravity z',
+    ...(turnInput ? [TURN_INPUT] : []),
   ];
 }
+
+/** The turn input's name (`controller.turnInput`). */
+export const TURN_INPUT = 'turn';
 
 /** Where each group of a character's inputs begins (`inputNames`' order): its joint angles from 0, then the feet's contacts, the head's velocity, the gravity direction. */
 export function inputOffsets(spec: CharacterSpec): { angles: 0; contacts: number; headVelocity: number; gravity: number } {
@@ -138,7 +155,7 @@ export function inputOffsets(spec: CharacterSpec): { angles: 0; contacts: number
  * yet: its hip roll joints' signs are to be checked first), or whose pairs leave a joint or a
  * foot without its image.
  */
-export function ioMirror(spec: CharacterSpec): IoMirror {
+export function ioMirror(spec: CharacterSpec, turnInput = false): IoMirror {
   if (!spec.mirrorPairs?.length) throw new Error(`a mirrored controller is defined for the biped only; the ${spec.id} has no left–right pairs of actuators`);
   const image = new Map<string, string>();
   for (const [a, b] of spec.mirrorPairs) {
@@ -150,7 +167,7 @@ export function ioMirror(spec: CharacterSpec): IoMirror {
     if (k < 0) throw new Error(`${spec.id}: actuator '${name}' has no mirror image`);
     return k;
   });
-  const names = inputNames(spec);
+  const names = inputNames(spec, turnInput);
   const { contacts } = inputOffsets(spec);
   const inputPartner = names.map((name, k) => {
     if (k < contacts) {
@@ -166,9 +183,10 @@ export function ioMirror(spec: CharacterSpec): IoMirror {
       if (other < 0) throw new Error(`${spec.id}: the foot '${spec.feet[f].name}' has no mirror image`);
       return contacts + other;
     }
-    return k; // the head's velocity and the gravity direction are their own images
+    return k; // the head's velocity, the gravity direction and the turn are their own images
   });
-  const inputSign = names.map((name) => (name === 'head vy' || name === 'gravity y' ? -1 : 1));
+  // Sideways, and the way to turn: a left turn's mirror image turns right.
+  const inputSign = names.map((name) => (name === 'head vy' || name === 'gravity y' || name === TURN_INPUT ? -1 : 1));
   return { inputPartner, inputSign, outputPartner };
 }
 
@@ -206,14 +224,14 @@ export function actuatorFeet(spec: CharacterSpec): Int32Array {
  * The controller's shape for a character, a CPG size, whether it has reflexes beside the CPG
  * and whether they are gated by foot contact (both only with a CPG).
  */
-export function characterShape(spec: CharacterSpec, neurons: CpgSize, reflexes = false, reflexGate = false): NetworkShape {
+export function characterShape(spec: CharacterSpec, neurons: CpgSize, reflexes = false, reflexGate = false, turnInput = false): NetworkShape {
   const direct = reflexes && neurons > 0;
-  return { inputs: inputNames(spec).length, outputs: spec.actuators.length, neurons, ...(direct ? { reflexes: true } : {}), ...(direct && reflexGate ? { reflexGate: true } : {}) };
+  return { inputs: inputNames(spec, turnInput).length, outputs: spec.actuators.length, neurons, ...(direct ? { reflexes: true } : {}), ...(direct && reflexGate ? { reflexGate: true } : {}) };
 }
 
 /** `characterShape` from a run's controller settings. */
-export function controllerShape(spec: CharacterSpec, { neurons, reflexes, reflexGate }: ControllerSettings): NetworkShape {
-  return characterShape(spec, neurons, reflexes, reflexGate);
+export function controllerShape(spec: CharacterSpec, { neurons, reflexes, reflexGate, turnInput }: ControllerSettings): NetworkShape {
+  return characterShape(spec, neurons, reflexes, reflexGate, turnInput);
 }
 
 /**
@@ -260,6 +278,7 @@ export function readInputs(sim: Sim, map: SensorMap, inputs: Float64Array, footF
   inputs[k++] = g * (-2 * (x * z - w * y));
   inputs[k++] = g * (-2 * (y * z + w * x));
   inputs[k++] = -(1 - 2 * (x * x + y * y));
+  if (k < map.inputs) inputs[k] = map.turn;
 }
 
 /**

@@ -84,7 +84,17 @@ describe('genome URL', () => {
     expect(old.value.model).toBe('00c0ffee');
     expect(old.value.settings.controller).toMatchObject({ reflexes: true, reflexGate: true });
     expect(old.value.settings.fitness).toMatchObject({ eta: 0.037, symmetry: 0 });
+    expect(old.value.settings.controller.turnInput).toBe(false);
     expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
+  });
+
+  it('carries the turn input (format 10)', () => {
+    const turning = { ...cloneSettings(settings), controller: { ...settings.controller, turnInput: true } };
+    const r = decodeGenomeFragment(encodeGenomeFragment(turning, genome, MODEL), known);
+    if (!r.ok) throw new Error(r.error);
+    expect(r.value.settings.controller.turnInput).toBe(true);
+    const plain = decodeGenomeFragment(encodeGenomeFragment(settings, genome, MODEL), known);
+    expect(plain.ok && plain.value.settings.controller.turnInput).toBe(false);
   });
 
   it('carries the fingerprint of the model (format 3), and refuses to write a malformed one', () => {
@@ -105,8 +115,8 @@ describe('genome URL', () => {
       ['genome=' + body.slice(0, body.length - 7), /truncated|checksum/],
       ['genome=' + body.slice(0, 3), /truncated/],
       ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
-      ['genome=' + 'BQ' + body.slice(2), /format version 5; this evogait reads versions 1, 2, 3, 4, 9/],
-      ['genome=' + 'Cg' + body.slice(2), /format version 10/],
+      ['genome=' + 'BQ' + body.slice(2), /format version 5; this evogait reads versions 1, 2, 3, 4, 9, 10/],
+      ['genome=' + 'Cw' + body.slice(2), /format version 11/],
       ['genome=<script>alert(1)</script>', /characters that base64url does not use/],
       ['x'.repeat(MAX_FRAGMENT_LENGTH + 1), /too long/],
     ];

@@ -149,8 +149,17 @@ describe('a mirror-symmetric controller', () => {
     }
   });
 
-  it.each([0, 3] as const)('acts on the mirrored body as on the body (%i neurons; the CPG silent)', (neurons) => {
-    const shape: NetworkShape = characterShape(biped, neurons, true, true);
+  it("negates the turn input: a left turn's mirror image is a right turn", () => {
+    const turning = ioMirror(biped, true);
+    const names = inputNames(biped, true);
+    expect(names.at(-1)).toBe('turn');
+    expect([turning.inputPartner.at(-1), turning.inputSign.at(-1)]).toEqual([names.length - 1, -1]);
+    expect(Array.from(turning.inputPartner).slice(0, -1)).toEqual(Array.from(io.inputPartner));
+  });
+
+  it.each([[0, false], [3, false], [3, true]] as const)('acts on the mirrored body as on the body (%i neurons; the CPG silent; a turn input %s, negated)', (neurons, turn) => {
+    const shape: NetworkShape = characterShape(biped, neurons, true, true, turn);
+    const io = ioMirror(biped, turn);
     const mirror = geneMirror(shape, io);
     const layout = geneLayout(shape);
     const g = tiedGenome(mirror, layout.size, 11);

@@ -117,6 +117,25 @@ describe('EpisodeRunner', () => {
     expect((await runner(tilted)).map.tiltGain).toBe(3);
   });
 
+  it('with a turn input, tells the network which way the command turns, last: +1 left, −1 right, 0 forward', async () => {
+    const plain = await runner();
+    expect(plain.map.inputNames).not.toContain('turn');
+    expect(plain.map.turn).toBeNaN();
+    for (const [command, value] of [['left', 1], ['right', -1], ['forward', 0], ['still', 0]] as const) {
+      const s = testSettings('biped', { seconds: 0.2 });
+      s.controller.turnInput = true;
+      s.fitness.command = command;
+      const r = await runner(s);
+      expect(r.map.inputs).toBe(plain.map.inputs + 1);
+      expect(r.shape.inputs).toBe(r.map.inputs);
+      expect(r.map.inputNames.at(-1)).toBe('turn');
+      const g = centerCrossingGenome(r.shape, createRng(1), { targetPeriod: s.controller.cpgPeriod });
+      const seen: number[] = [];
+      r.run(g, (_sim, _network, inputs) => seen.push(inputs[inputs.length - 1]));
+      expect(new Set(seen)).toEqual(new Set([value]));
+    }
+  });
+
   it('with the reflex gate, switches each leg between its stance and swing reflexes on its own foot contact', async () => {
     const settings = testSettings('biped', { seconds: 3 });
     settings.controller.reflexes = true;
