@@ -1,14 +1,17 @@
 /**
  * Checks the best genome of run files against the gait criteria of issue 4, and measures its
  * robustness on 40 further disturbed starts:
- *   npx tsx scripts/assess.ts runs/*.json
+ *   npx tsx scripts/assess.ts [--command right] runs/*.json
+ * With `--command`, under that command and its criteria instead of the run's own.
  * Each disturbed start prints its distance, with ! after a penalty and its heading error where
  * that was beyond the criteria's (a turn off its arc).
  */
 import { assessGait, bipedGait, defaultCriteria, robustness, type EpisodeCheck, type GaitCriteria } from '../src/sim/assess.ts';
-import { eachRun } from './each-run.ts';
+import { eachRun, takeCommand } from './each-run.ts';
 
-await eachRun(process.argv.slice(2), (file, runner, genome) => {
+const args = process.argv.slice(2);
+const command = takeCommand(args);
+await eachRun(args, (file, runner, genome) => {
   const criteria = defaultCriteria(runner.spec.id, runner.settings.fitness.command);
   const a = assessGait(runner, genome, criteria);
   const n = a.nominal;
@@ -18,7 +21,7 @@ await eachRun(process.argv.slice(2), (file, runner, genome) => {
       `touchdowns ${n.rhythm.touchdowns} period ${n.rhythm.period.toFixed(2)} s maxGap ${n.rhythm.maxGap.toFixed(2)} s  ${footfall(n)}  penalty ${n.noPenalty ? 'none' : n.terms.penaltyTime.toFixed(2) + ' s'}  ` +
       `perturbed [${a.perturbed.map((p) => disturbed(p, criteria)).join(' ')}]  fitness ${n.fitness.toFixed(1)}  robustness ${(100 * robustness(runner, genome, criteria)).toFixed(0)} % of 40 starts`,
   );
-});
+}, command);
 
 /** Duty factors and phases of the feet (for two feet, the gait they make). */
 function footfall({ footfall: f }: EpisodeCheck): string {

@@ -2,13 +2,17 @@
 import { getCharacter } from '../src/characters/registry.ts';
 import { createCharacterSim } from '../src/characters/model-xml-node.ts';
 import { readGenomeSource } from '../src/cli/replay.ts';
-import type { FitnessTerms } from '../src/core/fitness.ts';
+import { COMMANDS, type Command, type FitnessTerms } from '../src/core/fitness.ts';
 import { penaltyFree, reaches, robustnessStart, type GaitCriteria } from '../src/sim/assess.ts';
 import { EpisodeRunner, type StartPerturbation } from '../src/sim/episode.ts';
 import { loadMujoco } from '../wasm/mujoco.ts';
 
-/** `use` gets each source's runner and genome, and the fingerprint of the model the run was made on where the file records one. */
-export async function eachRun(sources: readonly string[], use: (source: string, runner: EpisodeRunner, genome: Float32Array, model?: string) => void): Promise<void> {
+/**
+ * `use` gets each source's runner and genome, and the fingerprint of the model the run was made
+ * on where the file records one. `command`: the runner plays the genome under that command
+ * instead of its own (a mirrored turner with a turn input, told to turn the other way).
+ */
+export async function eachRun(sources: readonly string[], use: (source: string, runner: EpisodeRunner, genome: Float32Array, model?: string) => void, command?: Command): Promise<void> {
   const mj = await loadMujoco();
   for (const source of sources) {
     const read = readGenomeSource(source);
@@ -17,6 +21,7 @@ export async function eachRun(sources: readonly string[], use: (source: string, 
       continue;
     }
     const { settings, genome, model } = read.value;
+    if (command) settings.fitness.command = command;
     const spec = getCharacter(settings.character);
     const sim = createCharacterSim(mj, spec);
     try {
@@ -25,6 +30,15 @@ export async function eachRun(sources: readonly string[], use: (source: string, 
       sim.dispose();
     }
   }
+}
+
+/** Takes `--command C` out of `args`: the command to play the runs under (their own without it). */
+export function takeCommand(args: string[]): Command | undefined {
+  const at = args.indexOf('--command');
+  if (at < 0) return undefined;
+  const command = args.splice(at, 2)[1];
+  if (!COMMANDS.includes(command as Command)) throw new Error(`--command must be one of ${COMMANDS.join(', ')}, not ${JSON.stringify(command)}`);
+  return command as Command;
 }
 
 /** Takes `--starts N` out of `args`: how many of the robustness series' starts a script runs (40 without it). */

@@ -153,7 +153,8 @@ describe('a mirror-symmetric controller', () => {
     const turning = ioMirror(biped, true);
     const names = inputNames(biped, true);
     expect(names.at(-1)).toBe('turn');
-    expect([turning.inputPartner.at(-1), turning.inputSign.at(-1)]).toEqual([names.length - 1, -1]);
+    const last = names.length - 1;
+    expect([turning.inputPartner[last], turning.inputSign[last]]).toEqual([last, -1]);
     expect(Array.from(turning.inputPartner).slice(0, -1)).toEqual(Array.from(io.inputPartner));
   });
 
