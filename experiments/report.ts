@@ -67,14 +67,14 @@ export function summaryTable(records: readonly RunRecord[], footfalls: ReadonlyM
 /** Every run: its seed and how its best individual fared against each criterion. */
 export function runTable(records: readonly RunRecord[], footfalls: ReadonlyMap<RunRecord, Footfall> = new Map()): string {
   const rows = [
-    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | gait (duty factors) | penalty-free | disturbed starts ≥ 3 m | exploit signs | success (at gen.) | commit |',
+    '| character | variant | seed | generations | wall (s) | distance (m) | heading (°) | period (s) | touchdowns | longest gap (s) | gait (duty factors; flight) | penalty-free | disturbed starts ≥ 3 m | exploit signs | success (at gen.) | commit |',
     '|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|',
   ];
   for (const cell of groupCells(records)) {
     for (const r of [...cell.runs].sort((a, b) => a.plan.seed - b.plan.seed)) {
       const f = r.final;
       const feet = footfalls.get(r);
-      const gait = feet ? `${gaitName(feet)} (${feet.dutyFactors.map((d) => fmt(d)).join('/')})` : '–';
+      const gait = feet ? `${gaitName(feet)} (${feet.dutyFactors.map((d) => fmt(d)).join('/')}; ${fmt(feet.flight)})` : '–';
       rows.push(
         `| ${cell.character} | ${cell.variant} | ${r.plan.seed} | ${r.history.length - 1} | ${fmt(r.stats.wallSeconds, 0)} | ${fmt(f.distance)} | ${fmt(f.headingError, 1)} | ${fmt(f.period)} | ` +
           `${f.touchdowns} | ${fmt(f.maxGap)} | ${gait} | ${f.noPenalty ? 'yes' : f.fell ? 'no (fell)' : 'no'} | ${f.perturbed.filter((d) => d >= 3).length}/${f.perturbed.length} | ${f.exploits?.length ? f.exploits.join('; ') : 'none'} | ` +

@@ -26,7 +26,7 @@ await eachRun(args, (file, runner, genome) => {
 /** Duty factors and phases of the feet (for two feet, the gait they make). */
 function footfall({ footfall: f }: EpisodeCheck): string {
   const gait = f.phases.length === 2 ? `${bipedGait(f)}: ` : '';
-  return `${gait}duty ${f.dutyFactors.map((d) => d.toFixed(2)).join('/')} phase ${f.phases.map((p) => p.toFixed(2)).join('/')}`;
+  return `${gait}duty ${f.dutyFactors.map((d) => d.toFixed(2)).join('/')} phase ${f.phases.map((p) => p.toFixed(2)).join('/')} flight ${f.flight.toFixed(2)}`;
 }
 
 function disturbed(p: EpisodeCheck, criteria: GaitCriteria): string {

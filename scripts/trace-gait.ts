@@ -1,10 +1,9 @@
 /**
  * What a gait does with its feet, from a run's nominal episode (session 35: is the distance-only
  * biped's 15 m a cheat?), beside the footfall that scripts/assess.ts prints. One line per run:
- * the share of the episode with no foot on the floor (touch force under 5 % of body weight), the
- * peak foot force (body weights) and the head's lowest and highest point. With `--every S`, also
- * a row every S seconds: the head's position and, per foot, the touch force, horizontal speed
- * and height.
+ * the peak foot force (body weights) and the head's lowest and highest point. With `--every S`,
+ * also a row every S seconds: the head's position and, per foot, the touch force (body weights),
+ * horizontal speed and height.
  *   npx tsx scripts/trace-gait.ts [--every 0.1] experiments/results/runs/biped-distance-only-seed*.run.json
  */
 import { eachRun } from './each-run.ts';
@@ -12,7 +11,6 @@ import { eachRun } from './each-run.ts';
 const args = process.argv.slice(2);
 const at = args.indexOf('--every');
 const every = at >= 0 ? Number(args.splice(at, 2)[1]) : 0;
-const ON = 0.05;
 
 await eachRun(args, (file, runner, genome) => {
   const { spec, sim } = runner;
@@ -23,7 +21,6 @@ await eachRun(args, (file, runner, genome) => {
   const head = sim.id('body', spec.headBody);
   const weight = (sim.model.body_subtreemass as Float64Array)[0] * 9.81;
   const last = feet.map(() => [0, 0]);
-  let flight = 0;
   let peak = 0;
   let low = Infinity;
   let high = -Infinity;
@@ -33,7 +30,6 @@ await eachRun(args, (file, runner, genome) => {
     const x = s.data.xpos as Float64Array;
     const sd = s.data.sensordata as Float64Array;
     const forces = touch.map((a) => sd[a] / weight);
-    if (forces.every((f) => f <= ON)) flight++;
     peak = Math.max(peak, ...forces);
     low = Math.min(low, x[3 * head + 2]);
     high = Math.max(high, x[3 * head + 2]);
@@ -47,8 +43,5 @@ await eachRun(args, (file, runner, genome) => {
     feet.forEach((b, i) => (last[i] = [x[3 * b], x[3 * b + 1]]));
     n++;
   });
-  const share = (k: number): string => `${Math.round((100 * k) / n)} %`;
-  console.log(
-    `${file}: flight ${share(flight)}, peak foot ${peak.toFixed(1)} BW, head ${low.toFixed(2)}–${high.toFixed(2)} m`,
-  );
+  console.log(`${file}: peak foot ${peak.toFixed(1)} BW, head ${low.toFixed(2)}–${high.toFixed(2)} m`);
 });

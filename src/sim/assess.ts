@@ -72,7 +72,11 @@ export interface Rhythm {
  * successes hops on both feet).
  */
 export interface Footfall {
-  /** Each foot's share of the time on the floor (the debounced contact the touchdowns count). */
+  /**
+   * Each foot's share of the time on the floor: its touch force above the contact threshold,
+   * step by step, not debounced as the touchdowns are (a jog's flights are shorter than the
+   * debounce, and would read as a walk's double support).
+   */
   dutyFactors: number[];
   /**
    * Each foot's touchdowns as a share of the first foot's cycle, their circular mean in [0, 1):
@@ -80,6 +84,8 @@ export interface Footfall {
    * between its touchdowns; NaN without two touchdowns of the first foot and one of this foot.
    */
   phases: number[];
+  /** The share of the time with no foot on the floor (by the same contact). */
+  flight: number;
 }
 
 export type BipedGait = 'walk' | 'run' | 'hop' | 'skip' | 'none';
@@ -113,13 +119,15 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
   const touchdowns: number[][] = Array.from({ length: feet }, () => []);
   const stance = new Float64Array(feet);
   let counted = 0;
+  let flight = 0;
   let step = 0;
   const episode = runner.start(genome, perturbation);
   while (!episode.done) {
     episode.step();
     step++;
     const t = step * dt;
-    if (t > 1) counted++;
+    let airborne = t > 1;
+    if (airborne) counted++;
     for (let f = 0; f < feet; f++) {
       const on = episode.footForces[f] > contactThreshold ? 1 : 0;
       if (on === stable[f]) {
@@ -129,11 +137,16 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
         since[f] = t;
         if (on) touchdowns[f].push(t);
       }
-      if (t > 1) stance[f] += stable[f];
+      if (t > 1 && on) {
+        stance[f]++;
+        airborne = false;
+      }
     }
+    if (airborne) flight++;
   }
   const { terms, fitness } = episode.result();
-  const footfall = { dutyFactors: Array.from(stance, (s) => (counted ? s / counted : NaN)), phases: relativePhases(touchdowns.map((ts) => ts.filter((t) => t > 1))) };
+  const share = (n: number): number => (counted ? n / counted : NaN);
+  const footfall = { dutyFactors: Array.from(stance, share), phases: relativePhases(touchdowns.map((ts) => ts.filter((t) => t > 1))), flight: share(flight) };
   return { terms, fitness, rhythm: rhythmOf(touchdowns, terms.duration), footfall, noPenalty: penaltyFree(terms) };
 }
 
@@ -164,7 +177,7 @@ export function relativePhases(touchdowns: number[][]): number[] {
  * the floor more than half the time) or run; within an eighth of in phase they hop; between, a
  * skip (one foot follows the other closely, as in a gallop).
  */
-export function bipedGait(footfall: Footfall): BipedGait {
+export function bipedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): BipedGait {
   const phase = footfall.phases[1];
   if (footfall.phases.length !== 2 || !Number.isFinite(phase)) return 'none';
   const fromAntiphase = Math.abs(phase - 0.5);
@@ -177,7 +190,7 @@ export function bipedGait(footfall: Footfall): BipedGait {
  * A short name for any character's footfall, for the results table: a one-footed gait hops, a
  * two-footed one is named by `bipedGait`, and one of more feet says how many it uses.
  */
-export function gaitName(footfall: Footfall): string {
+export function gaitName(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): string {
   const feet = footfall.dutyFactors.length;
   if (feet === 1) return Number.isFinite(footfall.phases[0]) ? 'hop' : 'none';
   if (feet === 2) return bipedGait(footfall);

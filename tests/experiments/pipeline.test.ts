@@ -42,8 +42,8 @@ describe('npm run experiments --quick', () => {
     expect(text).toMatch(/The runs were made at commit [^,]+ \(2 runs\)\./);
     expect(text).toMatch(/\| monoped \| the preset \(default\): center-crossing init, reflexes, CPG 3.*\|/);
     expect(text).toMatch(/\| monoped \| CPG 0 \(reflexes only\).*\|/);
-    // Each run's gait, by the footfall of its best (one foot: a hop, or none without rhythm).
-    expect(text).toMatch(/^\| monoped \| default \| 1 \|(?: [^|]+ \|){7} (?:hop|none) \((?:0\.\d\d|1\.00)\) \|/m);
+    // Each run's gait, by the footfall of its best (one foot: a hop, or none without rhythm), its duty factor and flight.
+    expect(text).toMatch(/^\| monoped \| default \| 1 \|(?: [^|]+ \|){7} (?:hop|none) \((?:0\.\d\d|1\.00|–); (?:0\.\d\d|1\.00|–)\) \|/m);
     expect(readFileSync(join(out, 'plots', 'monoped.svg'), 'utf8')).toMatch(/^<svg[\s\S]*<\/svg>\s*$/);
     for (const variant of ['default', 'cpg0']) {
       const record = JSON.parse(readFileSync(join(runs, `monoped-${variant}-seed1.json`), 'utf8'));
