@@ -67,8 +67,8 @@ export interface Rhythm {
 /**
  * The footfall pattern by which gaits are told apart (Alexander & Jayes 1983), measured after
  * the first second: a biped walks with feet in antiphase on the ground more than half the time,
- * runs in antiphase with flights, and hops with both together. The criteria do not ask for one
- * (the issue asks rhythm); it says what a success is (session 35: one of the biped preset's
+ * runs in antiphase with flights, and hops with both together. It describes a gait and judges
+ * nothing: the criteria ask rhythm, not a kind of gait (session 35: one of the biped preset's
  * successes hops on both feet).
  */
 export interface Footfall {
@@ -126,8 +126,9 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
     episode.step();
     step++;
     const t = step * dt;
-    let airborne = t > 1;
-    if (airborne) counted++;
+    const measured = t > 1; // the footfall leaves out the start-up, as the rhythm's gap does
+    let airborne = measured;
+    if (measured) counted++;
     for (let f = 0; f < feet; f++) {
       const on = episode.footForces[f] > contactThreshold ? 1 : 0;
       if (on === stable[f]) {
@@ -137,7 +138,7 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
         since[f] = t;
         if (on) touchdowns[f].push(t);
       }
-      if (t > 1 && on) {
+      if (measured && on) {
         stance[f]++;
         airborne = false;
       }
@@ -188,7 +189,7 @@ export function bipedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): B
 
 /**
  * A short name for any character's footfall, for the results table: a one-footed gait hops, a
- * two-footed one is named by `bipedGait`, and one of more feet says how many it uses.
+ * two-footed one is named by `bipedGait`, and one of more than two says how many feet it uses.
  */
 export function gaitName(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): string {
   const feet = footfall.dutyFactors.length;
