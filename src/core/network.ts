@@ -176,10 +176,14 @@ export class Network {
 
   /**
    * Initial neuron states: small, distinct values, so that a CPG whose equilibrium sits at
-   * y = 0 (as center-crossing puts it) is not started exactly there.
+   * y = 0 (as center-crossing puts it) is not started exactly there. `mirrored`: the same values
+   * with the neurons swapped in pairs (0 ↔ 1, 2 ↔ 3, an odd last one kept), the swap mirror's
+   * image of that start (core/mirror.ts), so that a tied CPG told to turn right starts as the
+   * mirror image of one told to turn left.
    */
-  reset(): void {
-    for (let i = 0; i < this.y.length; i++) this.y[i] = 0.1 * (i + 1);
+  reset(mirrored = false): void {
+    const n = this.y.length;
+    for (let i = 0; i < n; i++) this.y[i] = 0.1 * ((mirrored && !(i === n - 1 && n % 2 === 1) ? i ^ 1 : i) + 1);
     this.refreshNeuronOutputs();
     this.outputs.fill(0);
     this.stance.fill(1);

@@ -222,6 +222,8 @@ export class Episode {
     const { settings, sim, map, shape } = runner;
     this.runner = runner;
     this.network = new Network(shape, genome);
+    // Told to turn right, a mirrored controller starts as the mirror image of one told to turn left.
+    if (map.turn < 0) this.network.reset(true);
     this.inputs = new Float64Array(map.inputs);
     this.footForces = new Float64Array(map.touchAdr.length);
     this.ctrlDirection = new Int8Array(map.outputs);

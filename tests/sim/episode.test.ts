@@ -6,6 +6,8 @@ import { geneLayout } from '../../src/core/network.ts';
 import { createRng } from '../../src/core/random.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
 import { characterShape, readInputs } from '../../src/sim/sensors.ts';
+import { alternates, mirrorGenome } from '../../src/core/mirror.ts';
+import { mirrorFor } from '../../src/evaluate/evolution.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { testSettings } from '../fixtures/settings.ts';
@@ -134,6 +136,31 @@ describe('EpisodeRunner', () => {
       r.run(g, (_sim, _network, inputs) => seen.push(inputs[inputs.length - 1]));
       expect(new Set(seen)).toEqual(new Set([value]));
     }
+  });
+
+  it('with a turn input, a swap-mirrored controller told to turn right walks the mirror image of its left turn', async () => {
+    const traces: Record<string, number[][]> = {};
+    let genome: Float32Array | undefined;
+    for (const command of ['left', 'right'] as const) {
+      const s = testSettings('biped', { seconds: 2 });
+      Object.assign(s.controller, { neurons: 4, mirror: 'swap', reflexes: true, turnInput: true });
+      s.fitness.command = command;
+      const r = await runner(s);
+      const mirror = mirrorFor(s, biped, r.shape)!;
+      genome ??= centerCrossingGenome(r.shape, createRng(3), { targetPeriod: 0.8, tie: (g) => void mirrorGenome(mirror, g), accept: (g) => alternates(mirror, g) });
+      const head = r.sim.id('body', 'head');
+      traces[command] = [];
+      r.run(genome, (sim) => traces[command].push(Array.from((sim.data.xpos as Float64Array).subarray(3 * head, 3 * head + 3))));
+    }
+    const [left, right] = [traces.left, traces.right];
+    expect(right).toHaveLength(left.length);
+    const sway = Math.max(...left.map((p) => Math.abs(p[1])));
+    expect(sway).toBeGreaterThan(0.005); // it leans or turns: the mirror has something to map
+    left.forEach((p, t) => {
+      expect(right[t][0]).toBeCloseTo(p[0], 9);
+      expect(right[t][1]).toBeCloseTo(-p[1], 9);
+      expect(right[t][2]).toBeCloseTo(p[2], 9);
+    });
   });
 
   it('with the reflex gate, switches each leg between its stance and swing reflexes on its own foot contact', async () => {
