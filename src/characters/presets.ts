@@ -106,12 +106,16 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
     'starts-generations': 25,
   },
 };
-// The biped's mirror ties each leg's weights to the other's and no input says where the target
-// is, so its controller has no side to turn to but by a gait that breaks its own symmetry: the
-// turns keep the untied CPG 3 they were measured with (EXPERIMENTS.md, "Turning").
-const UNTIED: Preset = { neurons: 3, mirror: 'none' };
+// The biped's mirror ties each leg's weights to the other's, so a mirrored controller has no
+// side to turn to unless an input says which: the turn input (+1 left, −1 right), which the
+// mirror negates. Untied (CPG 3), seed 1 turned both ways without a penalty and robust from 13
+// and 20 % of 40 disturbed starts (session 8). Mirrored with the turn input, 2 of 5 seeds met
+// every criterion turning left, robust from 68 and 60 %; told to turn right, the same genomes
+// turn the mirror image of their left turn (robust from 63 and 65 %, though 2 and 1 of their 5
+// assessment starts) (EXPERIMENTS.md, "Session 35"). Evolving a right turn is the mirror image
+// of evolving a left one, its disturbances drawn from the same, mirror-symmetric distribution.
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
-  biped: { left: UNTIED, right: UNTIED },
+  biped: { left: { 'turn-input': true }, right: { 'turn-input': true } },
 };
 
 /**

@@ -45,10 +45,14 @@ describe('presets', () => {
         }
   });
 
-  it('mirrors no controller that must turn (a mirrored one has no side to turn to)', () => {
+  it('tells a mirrored controller that must turn which way, by the turn input', () => {
     for (const id of characterIds)
-      for (const command of ['left', 'right'] as const) expect(applied(fresh(id, command)).controller.mirror, `${id} × ${command}`).toBe('none');
-    expect(applied(fresh('biped', 'forward')).controller.mirror).toBe('swap');
+      for (const command of ['left', 'right'] as const) {
+        const { controller } = applied(fresh(id, command));
+        expect(controller.turnInput, `${id} × ${command}`).toBe(controller.mirror !== 'none');
+      }
+    expect(applied(fresh('biped', 'left')).controller).toMatchObject({ mirror: 'swap', neurons: 4, turnInput: true });
+    expect(applied(fresh('biped', 'forward')).controller).toMatchObject({ mirror: 'swap', turnInput: false });
   });
 
   it('applies only the names asked for', () => {
