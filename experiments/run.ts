@@ -67,6 +67,8 @@ const commit = commitLabel(process.cwd(), [tableFile, outDir]);
 
 /** A record's run file (the CLI's format: the best's genome, for replays and the kept-run check). */
 const runFilePath = (recordFile: string) => recordFile.replace(/\.json$/, '.run.json');
+/** Where a plan's record is kept. */
+const recordPath = ({ character, variant, seed }: RunPlan) => path.join(outDir, 'runs', `${character}-${variant}-seed${seed}.json`);
 
 const plans: RunPlan[] = [];
 // A variant that is its character's preset would repeat the default row: CPG 3 is every
@@ -100,7 +102,7 @@ const missing: RunPlan[] = [];
 const started = performance.now();
 let computed = 0;
 for (const [i, plan] of plans.entries()) {
-  const file = path.join(outDir, 'runs', `${plan.character}-${plan.variant}-seed${plan.seed}.json`);
+  const file = recordPath(plan);
   const settings = planSettings(plan);
   // A run evolved on another model is not reused (the biped's hips moved in session 8); one
   // made on a version that steps the same bit for bit is (model-equivalence.test.ts).
@@ -145,7 +147,7 @@ for (const [i, plan] of plans.entries()) {
 // The footfall of every best, for the table: 10–20 ms a run.
 const footfalls = new Map<RunRecord, Footfall>();
 for (const r of records) {
-  const file = runFilePath(path.join(outDir, 'runs', `${r.plan.character}-${r.plan.variant}-seed${r.plan.seed}.json`));
+  const file = runFilePath(recordPath(r.plan));
   const footfall = bestFootfall(keptSim(r.plan.character), r.settings, existsSync(file) ? readFileSync(file, 'utf8') : undefined);
   if (footfall) footfalls.set(r, footfall);
 }
@@ -194,7 +196,7 @@ if (opts.ship) {
     const candidates = records.filter((r) => r.plan.character === character && r.plan.variant === 'default');
     const best = candidates.sort((x, y) => Number(y.final.success) - Number(x.final.success) || y.final.distance - x.final.distance)[0];
     if (!best) continue;
-    const source = path.join(outDir, 'runs', `${character}-default-seed${best.plan.seed}.run.json`);
+    const source = runFilePath(recordPath(best.plan));
     writeFileSync(`public/genomes/${character}-forward.json`, readFileSync(source, 'utf8'));
     console.log(`shipped ${source} as public/genomes/${character}-forward.json (${best.final.distance.toFixed(2)} m, ${best.final.success ? 'a success' : 'not a success'})`);
   }

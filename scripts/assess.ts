@@ -6,7 +6,7 @@
  * Each disturbed start prints its distance, with ! after a penalty and its heading error where
  * that was beyond the criteria's (a turn off its arc).
  */
-import { assessGait, bipedGait, defaultCriteria, robustness, type EpisodeCheck, type GaitCriteria } from '../src/sim/assess.ts';
+import { assessGait, defaultCriteria, gaitName, robustness, type EpisodeCheck, type GaitCriteria } from '../src/sim/assess.ts';
 import { eachRun, takeCommand } from './each-run.ts';
 
 const args = process.argv.slice(2);
@@ -23,10 +23,9 @@ await eachRun(args, (file, runner, genome) => {
   );
 }, command);
 
-/** Duty factors and phases of the feet (for two feet, the gait they make). */
+/** The gait the feet make, their duty factors, phases and flight. */
 function footfall({ footfall: f }: EpisodeCheck): string {
-  const gait = f.phases.length === 2 ? `${bipedGait(f)}: ` : '';
-  return `${gait}duty ${f.dutyFactors.map((d) => d.toFixed(2)).join('/')} phase ${f.phases.map((p) => p.toFixed(2)).join('/')} flight ${f.flight.toFixed(2)}`;
+  return `${gaitName(f)}: duty ${f.dutyFactors.map((d) => d.toFixed(2)).join('/')} phase ${f.phases.map((p) => p.toFixed(2)).join('/')} flight ${f.flight.toFixed(2)}`;
 }
 
 function disturbed(p: EpisodeCheck, criteria: GaitCriteria): string {

@@ -55,6 +55,9 @@ export function assessmentStart(runner: EpisodeRunner, seed: number, index: numb
   return perturbedStart(runner.map, createRng(seed).fork('assessment').fork(index));
 }
 
+/** The start-up (s) the rhythm's longest gap and the footfall leave out: the first second. */
+export const START_UP = 1;
+
 export interface Rhythm {
   /** Debounced touchdowns of all feet. */
   touchdowns: number;
@@ -126,7 +129,7 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
     episode.step();
     step++;
     const t = step * dt;
-    const measured = t > 1; // the footfall leaves out the start-up, as the rhythm's gap does
+    const measured = t > START_UP;
     let airborne = measured;
     if (measured) counted++;
     for (let f = 0; f < feet; f++) {
@@ -147,7 +150,7 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
   }
   const { terms, fitness } = episode.result();
   const share = (n: number): number => (counted ? n / counted : NaN);
-  const footfall = { dutyFactors: Array.from(stance, share), phases: relativePhases(touchdowns.map((ts) => ts.filter((t) => t > 1))), flight: share(flight) };
+  const footfall = { dutyFactors: Array.from(stance, share), phases: relativePhases(touchdowns.map((ts) => ts.filter((t) => t > START_UP))), flight: share(flight) };
   return { terms, fitness, rhythm: rhythmOf(touchdowns, terms.duration), footfall, noPenalty: penaltyFree(terms) };
 }
 
@@ -208,7 +211,7 @@ export function rhythmOf(touchdowns: number[][], duration: number): Rhythm {
   const intervals = touchdowns.flatMap((ts) => ts.slice(1).map((t, i) => t - ts[i])).sort((a, b) => a - b);
   const period = intervals.length ? intervals[Math.floor(intervals.length / 2)] : NaN;
   let maxGap = 0;
-  let last = 1; // the first second is the start-up
+  let last = START_UP;
   for (const t of all) {
     if (t > last) maxGap = Math.max(maxGap, t - last);
     last = Math.max(last, t);
