@@ -17,7 +17,12 @@ export interface InitOptions {
   targetPeriod: number;
   /** Largest |input weight| at the start: small, so the sensors modulate rather than stop the rhythm. */
   inputWeightScale?: number;
-  /** Attempts per genome before giving up. */
+  /**
+   * Attempts per genome before giving up. A tied swap-mirrored biped CPG whose legs alternate
+   * takes about 30 (1 in 30 draws passes), so at 200 one genome in about 800 ran out and a run
+   * of three starts (300 genomes) failed at its start about one time in four (session 36).
+   * An attempt costs about 2 ms, so the default gives up only on a CPG that cannot be found.
+   */
   maxAttempts?: number;
   dt?: number;
   /** Ties the genes of a drawn genome in place (a mirror-symmetric controller, mirror.ts) before it is tested. */
@@ -33,7 +38,7 @@ const uniform = (rng: Uniform, lo: number, hi: number) => lo + (hi - lo) * rng.n
  * small random reflex weights. Throws when no oscillating CPG is found in `maxAttempts`.
  */
 export function centerCrossingGenome(shape: NetworkShape, rng: Uniform, options: InitOptions): Float32Array {
-  const { targetPeriod, inputWeightScale = 0.5, maxAttempts = 200, dt = 0.005, tie, accept } = options;
+  const { targetPeriod, inputWeightScale = 0.5, maxAttempts = 10_000, dt = 0.005, tie, accept } = options;
   const layout = geneLayout(shape);
   const n = shape.neurons;
   const wMax = 10;
