@@ -114,6 +114,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // turn the mirror image of their left turn (robust from 63 and 65 %, though 2 and 1 of their 5
 // assessment starts) (EXPERIMENTS.md, "Session 35"). Evolving a right turn is the mirror image
 // of evolving a left one, its disturbances drawn from the same, mirror-symmetric distribution.
+// Three starts and five trials made 2 of 5 left and 1 of 5 right, robust from 55–73 %; at 400
+// generations 3 of the 3 seeds continued turned left and 1 right (EXPERIMENTS.md, "Session 36").
+// Neither is 4 of 5, so the preset keeps its recipe.
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: { 'turn-input': true }, right: { 'turn-input': true } },
 };
