@@ -115,8 +115,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // assessment starts) (EXPERIMENTS.md, "Session 35"). Evolving a right turn is the mirror image
 // of evolving a left one, its disturbances drawn from the same, mirror-symmetric distribution.
 // Three starts and five trials made 2 of 5 left and 1 of 5 right, robust from 55–73 %; at 400
-// generations 3 of the 3 seeds continued turned left and 1 right (EXPERIMENTS.md, "Session 36").
-// Neither is 4 of 5, so the preset keeps its recipe.
+// generations 4 of 5 left and, the same genomes, 2 of 5 right (EXPERIMENTS.md, "Session 36"),
+// in 43–52 minutes on 1 worker. Right turns evolved as such on it are not yet measured, so the
+// preset keeps its recipe for now.
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: { 'turn-input': true }, right: { 'turn-input': true } },
 };
