@@ -2,27 +2,14 @@ import { describe, expect, it } from 'vitest';
 import { PRESETS, applyPreset } from '../../src/characters/presets.ts';
 import { characterIds } from '../../src/characters/registry.ts';
 import { COMMANDS } from '../../src/core/fitness.ts';
-import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, getSetting, validateSettings, type Settings } from '../../src/core/settings.ts';
-
-/** The default settings for a character × command, before any preset. */
-function fresh(id: string, command: (typeof COMMANDS)[number]): Settings {
-  const base = cloneSettings(DEFAULT_SETTINGS);
-  base.character = id;
-  base.fitness.command = command;
-  return base;
-}
-
-function applied(s: Settings): Settings {
-  const r = applyPreset(s);
-  if (!r.ok) throw new Error(r.error);
-  return r.value;
-}
+import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, getSetting, validateSettings } from '../../src/core/settings.ts';
+import { bareSettings, withPreset } from '../fixtures/settings.ts';
 
 describe('presets', () => {
   for (const id of characterIds) {
     for (const command of COMMANDS) {
       it(`${id} × ${command} names real settings with values in range`, () => {
-        const value = applied(fresh(id, command));
+        const value = withPreset(bareSettings(id, command));
         expect(validateSettings(value, characterIds).ok).toBe(true);
         for (const [name, preset] of Object.entries(PRESETS[id][command])) {
           expect(SETTINGS_SCHEMA[name], name).toBeDefined();
@@ -38,21 +25,21 @@ describe('presets', () => {
     for (const a of characterIds)
       for (const b of characterIds)
         for (const command of COMMANDS) {
-          const over = applied(fresh(a, 'forward'));
+          const over = withPreset(bareSettings(a, 'forward'));
           over.character = b;
           over.fitness.command = command;
-          expect(applied(over), `${a} → ${b} × ${command}`).toEqual(applied(fresh(b, command)));
+          expect(withPreset(over), `${a} → ${b} × ${command}`).toEqual(withPreset(bareSettings(b, command)));
         }
   });
 
   it('tells a mirrored controller that must turn which way, by the turn input', () => {
     for (const id of characterIds)
       for (const command of ['left', 'right'] as const) {
-        const { controller } = applied(fresh(id, command));
+        const { controller } = withPreset(bareSettings(id, command));
         expect(controller.turnInput, `${id} × ${command}`).toBe(controller.mirror !== 'none');
       }
-    expect(applied(fresh('biped', 'left')).controller).toMatchObject({ mirror: 'swap', neurons: 4, turnInput: true });
-    expect(applied(fresh('biped', 'forward')).controller).toMatchObject({ mirror: 'swap', turnInput: false });
+    expect(withPreset(bareSettings('biped', 'left')).controller).toMatchObject({ mirror: 'swap', neurons: 4, turnInput: true });
+    expect(withPreset(bareSettings('biped', 'forward')).controller).toMatchObject({ mirror: 'swap', turnInput: false });
   });
 
   it('applies only the names asked for', () => {

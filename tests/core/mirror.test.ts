@@ -2,14 +2,13 @@ import { describe, expect, it } from 'vitest';
 import { getCharacter } from '../../src/characters/registry.ts';
 import { alternates, geneMirror, isFree, mirrorGenome, neuronPartner, type GeneMirror, type IoMirror, type MirrorKind } from '../../src/core/mirror.ts';
 import { geneBounds, geneLayout, Network, type CpgSize, type NetworkShape } from '../../src/core/network.ts';
-import { DEFAULT_SETTINGS, validateSettings } from '../../src/core/settings.ts';
-import { applyPreset } from '../../src/characters/presets.ts';
+import { validateSettings } from '../../src/core/settings.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
 import { esConfigFor, initialPopulation, mirrorFor } from '../../src/evaluate/evolution.ts';
 import { characterShape, controllerShape, inputNames, ioMirror } from '../../src/sim/sensors.ts';
 import { evolvedAlike } from '../fixtures/evolved-alike.ts';
-import { testSettings } from '../fixtures/settings.ts';
+import { bareSettings, testSettings, withPreset } from '../fixtures/settings.ts';
 
 const biped = getCharacter('biped');
 const io = ioMirror(biped);
@@ -202,14 +201,8 @@ describe('a mirror-symmetric controller', () => {
     expect(mirrorFor(s, biped, shape)).toBeUndefined();
   }, 120_000);
 
-  it("builds every start's initial population of the biped's turn preset (seed 1's third start ran out of attempts at 200)", () => {
-    const base = structuredClone(DEFAULT_SETTINGS);
-    base.character = 'biped';
-    base.fitness.command = 'left';
-    base.seed = 1;
-    const preset = applyPreset(base);
-    if (!preset.ok) throw new Error(preset.error);
-    const s = preset.value;
+  it("builds the initial population of the biped turn preset's third start (seed 1's ran out of attempts at 200)", () => {
+    const s = withPreset(bareSettings('biped', 'left', 1));
     const shape = controllerShape(biped, s.controller);
     const mirror = mirrorFor(s, biped, shape)!;
     const initial = initialPopulation(s, shape, esConfigFor(s, biped, shape, mirror), 2, mirror);
