@@ -13,12 +13,14 @@ import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, checkSetting,
 /**
  * 2 added the episode settings whose schema entry has `since: 2`; 3 those with `since: 3` and
  * the model's fingerprint; 4 those with `since: 4` (the reflex gate); 9 those with `since: 9`
- * (the symmetry weight); 10 the turn input. The format follows the settings' versions, and 5–8
+ * (the symmetry weight); 10 the turn input; 11 the mirror, a setting since version 8 that
+ * changes an episode since the mirrored start of a right turn depends on its kind (episode.ts).
+ * The format follows the settings' versions (a setting's `link` where it differs), and 5–8
  * added no episode setting, so no link has them. Older links still read, a setting they lack
  * taking its default.
  */
-export const GENOME_URL_VERSION = 10;
-const URL_VERSIONS: readonly number[] = [1, 2, 3, 4, 9, 10];
+export const GENOME_URL_VERSION = 11;
+const URL_VERSIONS: readonly number[] = [1, 2, 3, 4, 9, 10, 11];
 /** Far above any of our genomes (a few hundred genes), far below what would hang a decoder. */
 export const MAX_FRAGMENT_LENGTH = 32_768;
 const MAX_GENES = 4096;
@@ -33,7 +35,7 @@ export interface SharedGenome {
 
 /** The episode settings a link of format `version` carries, in order (a newer setting: its default in older links). */
 function episodeSettingsOf(version: number): string[] {
-  return EPISODE_SETTING_NAMES.filter((name) => (SETTINGS_SCHEMA[name].since ?? 1) <= version);
+  return EPISODE_SETTING_NAMES.filter((name) => (SETTINGS_SCHEMA[name].link ?? SETTINGS_SCHEMA[name].since ?? 1) <= version);
 }
 
 /** `genome=…` for `location.hash` (without the `#`); `model`: the fingerprint of the model it was evolved on. */

@@ -25,6 +25,7 @@
  */
 
 import * as dm from './detmath.ts';
+import type { MirrorKind } from './mirror.ts';
 
 export type CpgSize = 0 | 2 | 3 | 4;
 export const CPG_SIZES: readonly CpgSize[] = [0, 2, 3, 4];
@@ -176,14 +177,16 @@ export class Network {
 
   /**
    * Initial neuron states: small, distinct values, so that a CPG whose equilibrium sits at
-   * y = 0 (as center-crossing puts it) is not started exactly there. `mirrored`: the same values
-   * with the neurons swapped in pairs (0 ↔ 1, 2 ↔ 3, an odd last one kept), the swap mirror's
-   * image of that start (core/mirror.ts), so that a tied CPG told to turn right starts as the
-   * mirror image of one told to turn left.
+   * y = 0 (as center-crossing puts it) is not started exactly there. `mirrored`: that start's
+   * image under a mirror (core/mirror.ts), so that a tied CPG told to turn right starts as the
+   * mirror image of one told to turn left. 'swap' swaps the neurons in pairs (0 ↔ 1, 2 ↔ 3, an
+   * odd last one kept); 'antiphase' turns the state over its centre, z → −z with z = y + θ.
    */
-  reset(mirrored = false): void {
-    const n = this.y.length;
-    for (let i = 0; i < n; i++) this.y[i] = 0.1 * ((mirrored && !(i === n - 1 && n % 2 === 1) ? i ^ 1 : i) + 1);
+  reset(mirrored?: MirrorKind): void {
+    const { y, theta } = this;
+    const n = y.length;
+    for (let i = 0; i < n; i++) y[i] = 0.1 * ((mirrored === 'swap' && !(i === n - 1 && n % 2 === 1) ? i ^ 1 : i) + 1);
+    if (mirrored === 'antiphase') for (let i = 0; i < n; i++) y[i] = -y[i] - 2 * theta[i];
     this.refreshNeuronOutputs();
     this.outputs.fill(0);
     this.stance.fill(1);

@@ -189,10 +189,15 @@ export const DEFAULT_SETTINGS: Settings = {
 
 type Section = 'controller' | 'episode' | 'fitness' | 'evolution';
 
-/** `since`: the settings version that added it; older saved settings may lack it and get the default. */
+/**
+ * `since`: the settings version that added it; older saved settings may lack it and get the
+ * default. `link`: the genome-link format that first carries an episode setting, where later
+ * than `since` (core/genome-url.ts).
+ */
 interface NumberSpec {
   kind: 'number';
   since?: number;
+  link?: number;
   section: Section | null;
   key: string;
   min: number;
@@ -205,6 +210,7 @@ interface NumberSpec {
 interface ChoiceSpec {
   kind: 'choice';
   since?: number;
+  link?: number;
   section: Section | null;
   key: string;
   choices: readonly (string | number)[];
@@ -216,6 +222,7 @@ interface ChoiceSpec {
 interface FlagSpec {
   kind: 'flag';
   since?: number;
+  link?: number;
   section: Section;
   key: string;
   episode?: boolean;
@@ -233,7 +240,7 @@ export const SETTINGS_SCHEMA: Readonly<Record<string, SettingSpec>> = {
   reflexes: { kind: 'flag', section: 'controller', key: 'reflexes', episode: true, since: 2, help: 'direct sensor → motor weights beside the CPG (beyond the paper)' },
   'reflex-gate': { kind: 'flag', section: 'controller', key: 'reflexGate', episode: true, since: 4, help: "with reflexes: separate reflex weights for a leg on the ground and in the air, switched by its foot's contact" },
   // Version 8 saved the mirror as a flag, when the swap was the only one.
-  mirror: { kind: 'choice', section: 'controller', key: 'mirror', choices: MIRROR_SETTINGS, since: 8, upgrade: (v) => (typeof v === 'boolean' ? (v ? 'swap' : 'none') : v), help: "a left-right mirror-symmetric controller (the biped): each right-leg weight tied to its left-leg image; 'swap' pairs the CPG's neurons (4 of them, or none), 'antiphase' runs the right leg on the same CPG half a cycle later (any size)" },
+  mirror: { kind: 'choice', section: 'controller', key: 'mirror', choices: MIRROR_SETTINGS, episode: true, since: 8, link: 11, upgrade: (v) => (typeof v === 'boolean' ? (v ? 'swap' : 'none') : v), help: "a left-right mirror-symmetric controller (the biped): each right-leg weight tied to its left-leg image; 'swap' pairs the CPG's neurons (4 of them, or none), 'antiphase' runs the right leg on the same CPG half a cycle later (any size)" },
   'turn-input': { kind: 'flag', section: 'controller', key: 'turnInput', episode: true, since: 10, help: 'an input saying which way to turn (+1 left, -1 right, 0 forward); the mirror negates it, so a mirrored controller turns either way by its sign' },
   'tilt-gain': { kind: 'number', section: 'controller', key: 'tiltGain', min: 1, max: 20, episode: true, since: 3, help: "gain on the head-tilt inputs, the gravity direction's x and y in the head frame (1 = sin of the tilt)" },
   seconds: { kind: 'number', section: 'episode', key: 'seconds', min: 0.5, max: 120, episode: true, help: 'episode length (s)' },

@@ -222,8 +222,9 @@ export class Episode {
     const { settings, sim, map, shape } = runner;
     this.runner = runner;
     this.network = new Network(shape, genome);
-    // Told to turn right, a mirrored controller starts as the mirror image of one told to turn left.
-    if (map.turn < 0) this.network.reset(true);
+    // Told to turn right, a mirrored controller starts as the mirror image of one told to turn
+    // left. An untied one starts at the swap's image too, as it has since the turn input came.
+    if (map.turn < 0) this.network.reset(settings.controller.mirror === 'antiphase' ? 'antiphase' : 'swap');
     this.inputs = new Float64Array(map.inputs);
     this.footForces = new Float64Array(map.touchAdr.length);
     this.ctrlDirection = new Int8Array(map.outputs);

@@ -12,7 +12,7 @@
  */
 import { getCharacter } from '../characters/registry.ts';
 import { score } from '../core/fitness.ts';
-import { EPISODE_SETTING_NAMES, cloneSettings, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
+import { EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, cloneSettings, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
 import { EvolutionRun, conditionsAt, evaluationSettingsAt, type Best, type EvolutionResult, type Progress, type SavedRun } from '../evaluate/evolution.ts';
 import type { Evaluation, Evaluator } from '../evaluate/types.ts';
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
@@ -190,7 +190,8 @@ export class EvolutionSession {
       this.reset();
       return { ok: true, value: 'The CPG size changes the genome: the run was reset.' };
     }
-    if (!EPISODE_SETTING_NAMES.includes(name)) return { ok: true, value: `${name} takes effect when the run is reset.` };
+    // The controller's settings shape the genome or its ties: the run keeps its own until reset.
+    if (!EPISODE_SETTING_NAMES.includes(name) || SETTINGS_SCHEMA[name].section === 'controller') return { ok: true, value: `${name} takes effect when the run is reset.` };
     return { ok: true, value: note + this.applyOrDefer(name) };
   }
 

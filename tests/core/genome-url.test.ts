@@ -97,6 +97,20 @@ describe('genome URL', () => {
     expect(plain.ok && plain.value.settings.controller.turnInput).toBe(false);
   });
 
+  it('carries the mirror (format 11), and still reads a link of format 10', () => {
+    const mirrored = { ...cloneSettings(settings), controller: { ...settings.controller, mirror: 'antiphase' as const } };
+    const r = decodeGenomeFragment(encodeGenomeFragment(mirrored, genome, MODEL), known);
+    if (!r.ok) throw new Error(r.error);
+    expect(r.value.settings.controller.mirror).toBe('antiphase');
+    // Written by the format-10 encoder (before the mirror): biped turning right, 4 neurons, the antiphase mirror (which the link drops), reflexes, turn input, η 0.037, model 00c0ffee, genes 0.5, −1.25, 3.
+    const v10 = 'genome=CgViaXBlZO7_wAADAQEAAQAAAAAAAPA_AAAAAAAAJEAAAAAAAADgPwIAAAAAAADgPzMzMzMzM9M_i2zn-6nxoj8AAAAAAAA0QAAAAAAAAABAAJqZmZmZmbk_mpmZmZmZqT8AAAAAAADgPwAAAAAAAAAAAwAAAAA_AACgvwAAQEBuAwoP';
+    const old = decodeGenomeFragment(v10, known);
+    if (!old.ok) throw new Error(old.error);
+    expect(old.value.settings.controller).toMatchObject({ neurons: 4, reflexes: true, turnInput: true, mirror: 'none' });
+    expect(old.value.settings.fitness).toMatchObject({ eta: 0.037, command: 'right' });
+    expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
+  });
+
   it('carries the fingerprint of the model (format 3), and refuses to write a malformed one', () => {
     const r = decodeGenomeFragment(encodeGenomeFragment(settings, genome, '00c0ffee'), known);
     expect(r.ok && r.value.model).toBe('00c0ffee');
@@ -115,8 +129,8 @@ describe('genome URL', () => {
       ['genome=' + body.slice(0, body.length - 7), /truncated|checksum/],
       ['genome=' + body.slice(0, 3), /truncated/],
       ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
-      ['genome=' + 'BQ' + body.slice(2), /format version 5; this evogait reads versions 1, 2, 3, 4, 9, 10/],
-      ['genome=' + 'Cw' + body.slice(2), /format version 11/],
+      ['genome=' + 'BQ' + body.slice(2), /format version 5; this evogait reads versions 1, 2, 3, 4, 9, 10, 11/],
+      ['genome=' + 'DA' + body.slice(2), /format version 12/],
       ['genome=<script>alert(1)</script>', /characters that base64url does not use/],
       ['x'.repeat(MAX_FRAGMENT_LENGTH + 1), /too long/],
     ];

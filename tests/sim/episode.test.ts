@@ -138,16 +138,20 @@ describe('EpisodeRunner', () => {
     }
   });
 
-  it('with a turn input, a swap-mirrored controller told to turn right walks the mirror image of its left turn', async () => {
+  it.each([
+    ['swap', 4],
+    ['antiphase', 3],
+  ] as const)('with a turn input, a controller under the %s mirror told to turn right walks the mirror image of its left turn', async (kind, neurons) => {
     const traces: Record<string, number[][]> = {};
     let genome: Float32Array | undefined;
     for (const command of ['left', 'right'] as const) {
       const s = testSettings('biped', { seconds: 2 });
-      Object.assign(s.controller, { neurons: 4, mirror: 'swap', reflexes: true, turnInput: true });
+      Object.assign(s.controller, { neurons, mirror: kind, reflexes: true, turnInput: true });
       s.fitness.command = command;
       const r = await runner(s);
       const mirror = mirrorFor(s, biped, r.shape)!;
-      genome ??= centerCrossingGenome(r.shape, createRng(3), { targetPeriod: 0.8, tie: (g) => void mirrorGenome(mirror, g), accept: (g) => alternates(mirror, g) });
+      const accept = kind === 'swap' ? (g: Float32Array) => alternates(mirror, g) : undefined;
+      genome ??= centerCrossingGenome(r.shape, createRng(3), { targetPeriod: 0.8, tie: (g) => void mirrorGenome(mirror, g), accept });
       const head = r.sim.id('body', 'head');
       traces[command] = [];
       r.run(genome, (sim) => traces[command].push(Array.from((sim.data.xpos as Float64Array).subarray(3 * head, 3 * head + 3))));

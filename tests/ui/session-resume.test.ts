@@ -100,6 +100,16 @@ describe('saving and resuming the page run', () => {
     await s.close();
   });
 
+  it('a change of a controller setting during a run waits for the reset, and says so', async () => {
+    const { session: s, store } = await session();
+    await step(s, store, 0);
+    for (const [name, value] of [['mirror', 'antiphase'], ['reflexes', true], ['turn-input', true]] as const) {
+      expect(s.setSetting(name, value)).toEqual({ ok: true, value: `${name} takes effect when the run is reset.` });
+    }
+    expect(s.snapshot()!.settings.controller).toMatchObject({ mirror: 'none', reflexes: false, turnInput: false });
+    await s.close();
+  });
+
   it('with disturbed trials, a change of s_max re-evaluates: the fitness is the trials\' mean, the terms the nominal episode\'s', async () => {
     const { session: s, store } = await session();
     store.set({ settings: { ...settings(), evolution: { ...settings().evolution, trials: 2, trialsFrom: 0 } } });
