@@ -114,12 +114,14 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // turn the mirror image of their left turn (robust from 63 and 65 %, though 2 and 1 of their 5
 // assessment starts) (EXPERIMENTS.md, "Session 35"). Evolving a right turn is the mirror image
 // of evolving a left one, its disturbances drawn from the same, mirror-symmetric distribution.
-// Three starts and five trials made 2 of 5 left and 1 of 5 right, robust from 55–73 %; at 400
-// generations 4 of 5 left and, the same genomes, 2 of 5 right (EXPERIMENTS.md, "Session 36"),
-// in 43–52 minutes on 1 worker. Right turns evolved as such on it are not yet measured, so the
-// preset keeps its recipe for now.
+// Three starts compared at generation 50 and five trials made 2 of 5 left and 1 of 5 right,
+// robust from 55–73 %; at 400 generations 4 of 5 left and, the same genomes, 2 of 5 right
+// (EXPERIMENTS.md, "Session 36"), in 43–52 minutes on 1 worker: the preset since session 37.
+// At 600 generations 3 of 5 each way, robust from 63 and 65 % on average against 59 and 60 %
+// ("Session 37"), half as long again, so the preset stops at 400.
+const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 50, trials: 5, generations: 400 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
-  biped: { left: { 'turn-input': true }, right: { 'turn-input': true } },
+  biped: { left: BIPED_TURN, right: BIPED_TURN },
 };
 
 /**
