@@ -118,7 +118,8 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // robust from 55–73 %; at 400 generations 4 of 5 left and, the same genomes, 2 of 5 right
 // (EXPERIMENTS.md, "Session 36"), in 43–52 minutes on 1 worker: the preset since session 37.
 // At 600 generations 3 of 5 each way, robust from 63 and 65 % on average against 59 and 60 %
-// ("Session 37"), half as long again, so the preset stops at 400.
+// ("Session 37"), half as long again, so the preset stops at 400. Evolved on it to turn right as
+// such, 3 of 5 seeds met every criterion ("Session 38"): 7 of its 10 runs turn as asked.
 const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 50, trials: 5, generations: 400 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: BIPED_TURN, right: BIPED_TURN },
