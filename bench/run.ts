@@ -175,16 +175,18 @@ function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ce
         const applies = w.population === 100 && w.seconds === 10;
         target += `${target ? '; ' : ''}s/gen ${applies ? fmtTarget(w.secondsPerGeneration.median, '≤', TARGETS.bipedGenerationSeconds) : `n/a (μ=${w.population}, ${w.seconds} s)`}`;
       }
-      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.evaluationsPerGeneration), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, c ? fmt(c.speedup) : '–', c ? fmt(w.speedup / c.speedup) : '–', `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
+      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.evaluationsPerGeneration), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, `${(100 * w.utilisation).toFixed(1)} %`, fmt(w.workerSpeed), c ? fmt(c.speedup) : '–', c ? fmt(w.speedup / c.speedup) : '–', `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
     }
   }
   return {
     title: `Generations on NodeWorkerPool: ask + evaluate + tell, ${config.seconds} s episodes, median of ${config.generations} generations after a warm-up and generation 0`,
-    header: ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target'],
+    header: ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'busy', 'worker speed', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target'],
     rows,
     notes: [
       'Every worker count runs the same seed, so the same genomes, each generation on every pool in turn; speedup = 1 worker\'s seconds ÷ these, generation by generation (the same work), median; efficiency = speedup ÷ workers.',
       'evals/s: the children evaluated in the timed generations ÷ their seconds; steps/eval: physics steps per evaluation.',
+      'busy: the workers\' seconds evaluating (their own clocks) ÷ (workers × the generations\' seconds); the rest is the pool\'s (messages, the last batch, ask and tell).',
+      'worker speed: physics steps per busy second of a worker ÷ that of 1 worker: below 1 when the workers slow each other down. speedup ≈ workers × worker speed × busy ÷ 1 worker\'s busy.',
       `machine ceiling: as many threads stepping the model bare at once, for ${config.quick ? 0.2 : 4} s, ÷ one thread (no evogait code, no pool): what the cores themselves give.`,
       'worker WASM / JS heap: the largest over the pool\'s workers after the run (NodeWorkerPool.memory(), after a full GC).',
     ],

@@ -22,6 +22,7 @@ export class BatchRunner {
   ) {}
 
   async run(request: BatchRequest): Promise<BatchResult> {
+    const started = performance.now();
     const runner = await this.runnerFor(request.settings);
     const n = request.ids.length;
     const len = n ? request.genes.length / n : 0;
@@ -34,7 +35,7 @@ export class BatchRunner {
       steps[i] = result.steps;
       terms.push(result.terms);
     }
-    return { ids: request.ids, fitness, terms, steps };
+    return { ids: request.ids, fitness, terms, steps, seconds: (performance.now() - started) / 1000 };
   }
 
   /** Bytes of this thread's WebAssembly heap (0 before the first model is loaded). */

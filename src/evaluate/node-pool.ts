@@ -37,6 +37,11 @@ export class NodeWorkerPool implements Evaluator {
   private readonly options: Required<NodePoolOptions>;
   private closed = false;
   private readonly nominals = new NominalCache();
+  /**
+   * Seconds the workers have spent evaluating, summed over them (the batches that came back):
+   * against workers × wall time, what the pool's scheduling and messages leave idle.
+   */
+  busySeconds = 0;
 
   constructor(options: NodePoolOptions = {}) {
     this.workers = Math.max(1, options.workers ?? os.availableParallelism());
@@ -65,6 +70,7 @@ export class NodeWorkerPool implements Evaluator {
       }),
     );
     const ok = results.filter((r): r is BatchResult => r !== undefined);
+    for (const r of ok) this.busySeconds += r.seconds;
     return collect(individuals, ok, failures);
   }
 

@@ -25,6 +25,8 @@ export interface BatchResult {
   terms: FitnessTerms[];
   /** Physics steps simulated per individual, over all its trials. */
   steps: Float64Array;
+  /** Seconds the worker spent evaluating the batch (its own clock): a pool's busy time, beside its wall time. */
+  seconds: number;
 }
 
 export function packBatch(settings: Settings, individuals: readonly Individual[], { assist = 0, trialSeries = 0 }: Conditions = {}): BatchRequest {

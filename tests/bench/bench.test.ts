@@ -61,9 +61,10 @@ describe('npm run bench --quick', () => {
     const episodes = table(s, ['character', 'episodes/s (default)', 'steps/s (default)', 'steps/ep', 'full-length steps/s', 'replay steps/s', 'full ÷ bare', 'overhead µs/step', 'per core ÷ native']);
     expectRows(episodes, 9);
     for (const r of episodes) expect(r[6]).toMatch(/[✓✗] \(≥ 0\.95\) \[.+–.+\]$/);
-    const workers = table(s, ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target']);
+    const workers = table(s, ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'busy', 'worker speed', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target']);
     const counts = new Set(workers.map((r) => r[1]));
-    expectRows(workers, 12, counts.size);
+    expectRows(workers, 14, counts.size);
+    for (const r of workers) expect(r[8]).toMatch(/^\d+\.\d %$/);
     const memory = table(s, ['character', 'WASM heap', 'V8 heap (peak)', 'V8 external', 'RSS, 1st worker', 'RSS, 2nd worker']);
     expectRows(memory, 6);
     for (const r of memory) for (const cell of r.slice(1)) expect(cell).toMatch(/MiB$/);
@@ -114,7 +115,9 @@ describe('npm run bench --quick', () => {
       }
       expect(c.workers.map((w: { workers: number }) => w.workers)).toEqual(node.config.workers);
       for (const w of c.workers) {
-        for (const key of ['population', 'seconds', 'generations', 'evaluationsPerSecond', 'stepsPerGeneration', 'speedup', 'efficiency', 'workerWasmHeapBytes', 'workerJsHeapUsedBytes']) expect(w[key]).toBeGreaterThan(0);
+        for (const key of ['population', 'seconds', 'generations', 'evaluationsPerSecond', 'stepsPerGeneration', 'speedup', 'efficiency', 'utilisation', 'workerStepsPerSecond', 'workerSpeed', 'workerWasmHeapBytes', 'workerJsHeapUsedBytes']) expect(w[key]).toBeGreaterThan(0);
+        // The workers' busy time lies within the generations' wall time.
+        expect(w.utilisation).toBeLessThanOrEqual(1);
         expect(w.secondsPerGeneration.n).toBe(node.config.generations);
       }
       expect(c.ceiling.map((r: { threads: number }) => r.threads)).toEqual(node.config.workers);
