@@ -1,10 +1,12 @@
 #!/usr/bin/env node
 /**
- * `evogait`, the headless command line: evolve a gait, replay a genome.
+ * `evogait`, the headless command line: evolve a gait, replay a genome, export its motion, run the bench.
  * From a checkout: `npm run evogait -- <command> …`, or `npm run evolve -- …`.
  */
+import { spawnSync } from 'node:child_process';
 import { readFileSync, renameSync, writeFileSync } from 'node:fs';
 import os from 'node:os';
+import { fileURLToPath } from 'node:url';
 import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter, modelChangeOf } from '../characters/registry.ts';
 import { applyPreset } from '../characters/presets.ts';
@@ -149,39 +151,64 @@ program
   .option('--trajectory <file>', 'also write {timestep, model, qpos, ctrl} per step to this JSON file')
   .option('--export <file>', 'also write the motion for animation software: .glb (glTF 2.0, meshes + animation) or .bvh (skeleton)')
   .option('--fps <n>', 'frames per second of --export (the nearest whole number of physics steps per frame)', Number, DEFAULT_MOTION_FPS)
-  .action(async (source: string, opts: { trajectory?: string; export?: string; fps: number }) => {
-    const format = opts.export === undefined ? undefined : motionFormatOf(opts.export);
-    if (format && !format.ok) fail(format.error);
-    if (!(opts.fps > 0)) fail(`--fps must be a positive number; got ${opts.fps}`);
-    const input = readGenomeSource(source);
-    if (!input.ok) fail(input.error);
-    const { settings, genome } = input.value;
-    let replayed;
-    try {
-      replayed = await replay(settings, genome, Boolean(opts.trajectory));
-    } catch (err) {
-      fail(`cannot replay this genome: ${err instanceof Error ? err.message : String(err)}`);
-    }
-    console.log(`${settings.character} · ${settings.fitness.command} · ${settings.controller.neurons} CPG neurons · ${genome.length} genes`);
-    console.log(formatTerms(replayed.result));
-    const changed = modelChangeOf(settings.character, input.value.model);
-    if (changed) console.warn(`warning: ${changed}`);
-    const mismatch = replayMismatch(replayed.result.terms, input.value.recorded);
-    if (mismatch) console.warn(`warning: ${mismatch}`);
-    if (opts.trajectory && replayed.trajectory) {
-      writeTrajectory(opts.trajectory, replayed.trajectory);
-      console.log(`wrote ${opts.trajectory} (${replayed.trajectory.qpos.length} steps)`);
-    }
-    if (opts.export && format?.ok) {
-      let written;
-      try {
-        written = await exportMotion(settings, genome, format.value, opts.export, opts.fps);
-      } catch (err) {
-        fail(`cannot export the motion to ${opts.export}: ${err instanceof Error ? err.message : String(err)}`);
-      }
-      console.log(`wrote ${opts.export} (${written.frames} frames at ${Number(written.fps.toFixed(3))} fps, ${written.bytes} bytes)`);
-    }
+  .action((source: string, opts: { trajectory?: string; export?: string; fps: number }) => replayCommand(source, opts));
+
+program
+  .command('export')
+  .description('replay a genome and write its motion for animation software (as replay --export)')
+  .argument('<source>', 'a run.json file, a genome URL, or a #genome=… fragment')
+  .argument('<file>', 'where to write it: .glb (glTF 2.0, meshes + animation) or .bvh (skeleton)')
+  .option('--fps <n>', 'frames per second (the nearest whole number of physics steps per frame)', Number, DEFAULT_MOTION_FPS)
+  .action((source: string, file: string, opts: { fps: number }) => replayCommand(source, { export: file, fps: opts.fps }));
+
+program
+  .command('bench')
+  .description('run the benchmark (npm run bench; --help lists its options)')
+  .allowUnknownOption()
+  .helpOption(false)
+  .argument('[options...]', 'passed on to bench/run.ts')
+  .action((args: string[]) => {
+    // A program of its own (it measures this machine from a fresh process), so run, not imported.
+    const bench = fileURLToPath(new URL('../../bench/run.ts', import.meta.url));
+    const child = spawnSync(process.execPath, ['--import', 'tsx', bench, ...args], { stdio: 'inherit' });
+    if (child.error) fail(`cannot start the bench: ${child.error.message}`);
+    process.exit(child.status ?? 1);
   });
+
+/** `replay` and `export`: the fitness terms, then the trajectory and the motion where asked for. */
+async function replayCommand(source: string, opts: { trajectory?: string; export?: string; fps: number }): Promise<void> {
+  const format = opts.export === undefined ? undefined : motionFormatOf(opts.export);
+  if (format && !format.ok) fail(format.error);
+  if (!(opts.fps > 0)) fail(`--fps must be a positive number; got ${opts.fps}`);
+  const input = readGenomeSource(source);
+  if (!input.ok) fail(input.error);
+  const { settings, genome } = input.value;
+  let replayed;
+  try {
+    replayed = await replay(settings, genome, Boolean(opts.trajectory));
+  } catch (err) {
+    fail(`cannot replay this genome: ${err instanceof Error ? err.message : String(err)}`);
+  }
+  console.log(`${settings.character} · ${settings.fitness.command} · ${settings.controller.neurons} CPG neurons · ${genome.length} genes`);
+  console.log(formatTerms(replayed.result));
+  const changed = modelChangeOf(settings.character, input.value.model);
+  if (changed) console.warn(`warning: ${changed}`);
+  const mismatch = replayMismatch(replayed.result.terms, input.value.recorded);
+  if (mismatch) console.warn(`warning: ${mismatch}`);
+  if (opts.trajectory && replayed.trajectory) {
+    writeTrajectory(opts.trajectory, replayed.trajectory);
+    console.log(`wrote ${opts.trajectory} (${replayed.trajectory.qpos.length} steps)`);
+  }
+  if (opts.export && format?.ok) {
+    let written;
+    try {
+      written = await exportMotion(settings, genome, format.value, opts.export, opts.fps);
+    } catch (err) {
+      fail(`cannot export the motion to ${opts.export}: ${err instanceof Error ? err.message : String(err)}`);
+    }
+    console.log(`wrote ${opts.export} (${written.frames} frames at ${Number(written.fps.toFixed(3))} fps, ${written.bytes} bytes)`);
+  }
+}
 
 /** Flags → settings, each value checked against the schema; errors name the flag and its range. */
 function settingsFromFlags(opts: Record<string, unknown>, cmd: Command): Settings {

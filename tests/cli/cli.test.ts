@@ -122,6 +122,15 @@ describe('evogait CLI', () => {
     expect(choice.err).toMatch(/Allowed choices are monoped, biped, quadruped/);
   });
 
+  it('hands bench its options: its usage for --help, its refusal for an unknown one', () => {
+    const help = evogait('bench', '--help');
+    expect(help.code, help.err).toBe(0);
+    expect(help.out + help.err).toMatch(/^usage: .*bench\/run\.ts \[--quick\]/m);
+    const unknown = evogait('bench', '--bogus');
+    expect(unknown.code).toBe(2);
+    expect(unknown.err).toMatch(/^unknown option --bogus/);
+  });
+
   it('resumes a saved run to the same result as an uninterrupted one', () => {
     // One start: a run that ends while its starts compete cannot be resumed (below).
     const common = ['--character', 'monoped', '--population', '8', '--seconds', '1', '--workers', '1', '--seed', '9', '--quiet', '--starts', '1'];

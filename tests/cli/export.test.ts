@@ -1,6 +1,7 @@
 /**
- * `evogait replay … --export`: the command writes the motion in the format its extension names,
- * and refuses another extension or frame rate with a one-line reason and exit code 2.
+ * `evogait replay … --export` and `evogait export`: the command writes the motion in the format
+ * its extension names, and refuses another extension or frame rate with a one-line reason and
+ * exit code 2.
  */
 import { spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
@@ -51,5 +52,28 @@ describe('evogait replay --export', () => {
       expect(r.out).toBe('');
     }
     expect(existsSync(join(dir, 'motion.fbx'))).toBe(false);
+  });
+});
+
+describe('evogait export', () => {
+  it('writes the motion replay --export writes, byte for byte', () => {
+    const viaReplay = join(dir, 'replay.bvh');
+    const viaExport = join(dir, 'export.bvh');
+    expect(evogait('replay', run, '--export', viaReplay, '--fps', '25').code).toBe(0);
+    const r = evogait('export', run, viaExport, '--fps', '25');
+    expect(r.code, r.err).toBe(0);
+    expect(r.out).toMatch(/wrote .*export\.bvh \(26 frames at 25 fps/);
+    expect(readFileSync(viaExport, 'utf8')).toBe(readFileSync(viaReplay, 'utf8'));
+  });
+
+  it('refuses a file of another kind, or none, with one line and exit code 2', () => {
+    const fbx = evogait('export', run, join(dir, 'export.fbx'));
+    expect(fbx.code).toBe(2);
+    expect(fbx.err.trim().split('\n')).toHaveLength(1);
+    expect(fbx.err).toContain('give a file ending in .glb or .bvh');
+    expect(existsSync(join(dir, 'export.fbx'))).toBe(false);
+    const none = evogait('export', run);
+    expect(none.code).not.toBe(0);
+    expect(none.err).toContain("missing required argument 'file'");
   });
 });
