@@ -186,7 +186,7 @@ function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ce
       'Every worker count runs the same seed, so the same genomes, each generation on every pool in turn; speedup = 1 worker\'s seconds ÷ these, generation by generation (the same work), median; efficiency = speedup ÷ workers.',
       'evals/s: the children evaluated in the timed generations ÷ their seconds; steps/eval: physics steps per evaluation.',
       'busy: the workers\' seconds evaluating (their own clocks) ÷ (workers × the generations\' seconds); the rest is the pool\'s (messages, the last batch, ask and tell).',
-      'worker speed: physics steps per busy second of a worker ÷ that of 1 worker: below 1 when the workers slow each other down. speedup ≈ workers × worker speed × busy ÷ 1 worker\'s busy.',
+      'worker speed: a worker\'s physics steps per busy second ÷ those of 1 worker, generation by generation, median: below 1 when the workers slow each other down. In each generation, speedup = workers × worker speed × busy ÷ 1 worker\'s busy.',
       `machine ceiling: as many threads stepping the model bare at once, for ${config.quick ? 0.2 : 4} s, ÷ one thread (no evogait code, no pool): what the cores themselves give.`,
       'worker WASM / JS heap: the largest over the pool\'s workers after the run (NodeWorkerPool.memory(), after a full GC).',
     ],

@@ -46,10 +46,14 @@ export interface WorkerRow {
   utilisation: number;
   /** Physics steps per busy second of one worker: how fast a worker steps while it works. */
   workerStepsPerSecond: number;
+  /** Each timed generation's busy seconds, summed over the workers, in order. */
+  busySeconds: number[];
   /**
-   * workerStepsPerSecond ÷ the first row's: below 1 when the workers slow each other down
-   * (shared caches, memory bandwidth, the turbo budget). speedup ≈ workers × this × utilisation
-   * ÷ the first row's utilisation, so the two split a shortfall between the cores and the pool.
+   * A worker's steps per busy second ÷ the first row's, generation by generation (the same
+   * work: the first row's busy seconds ÷ these), median, like the speedup: below 1 when the
+   * workers slow each other down (shared caches, memory bandwidth, the turbo budget). In each
+   * generation, speedup = workers × this × utilisation ÷ the first row's utilisation, so the
+   * two split a shortfall between the cores and the pool.
    */
   workerSpeed: number;
   /** After the run, asked of every worker (after a full GC there): the largest WASM heap and JS heap, bytes. */
@@ -84,13 +88,13 @@ export async function measureWorkers(
   // of them rather than on one worker count's whole series. (An idle pool costs no CPU.) The
   // order alternates, forward then backward: in a fixed order two identical 2-worker lanes
   // differed by 10 % (session 16), the position in the turn biasing each lane's times.
-  const lanes: { workers: number; pool: NodeWorkerPool; run?: EvolutionRun; times: number[]; steps: number; evaluations: number; busy: number }[] = [];
+  const lanes: { workers: number; pool: NodeWorkerPool; run?: EvolutionRun; times: number[]; steps: number; evaluations: number; busy: number[] }[] = [];
   const rows: WorkerRow[] = [];
   try {
     for (const workers of workerCounts) {
       onProgress?.(`${spec.id}: ${workers} worker${workers > 1 ? 's' : ''}: warm-up and generation 0`);
       const pool = new NodeWorkerPool({ workers });
-      const lane: (typeof lanes)[number] = { workers, pool, times: [], steps: 0, evaluations: 0, busy: 0 };
+      const lane: (typeof lanes)[number] = { workers, pool, times: [], steps: 0, evaluations: 0, busy: [] };
       lanes.push(lane);
       await pool.evaluate(warmSettings, Array.from({ length: warmupEpisodes * workers }, (_, id) => ({ id, genome: warmGenomes[id % warmGenomes.length] })));
       lane.run = await EvolutionRun.start(settings, spec, pool);
@@ -104,15 +108,15 @@ export async function measureWorkers(
         const t = performance.now();
         await run.next();
         lane.times.push((performance.now() - t) / 1000);
-        lane.busy += lane.pool.busySeconds - busy;
+        lane.busy.push(lane.pool.busySeconds - busy);
         lane.steps += run.stats.physicsSteps - before.physicsSteps;
         lane.evaluations += run.stats.evaluations - before.evaluations;
       }
     }
     for (const lane of lanes) {
       const { workers, times, steps, evaluations, busy } = lane;
-      const total = times.reduce((a, b) => a + b, 0);
-      const workerStepsPerSecond = steps / busy;
+      const sum = (xs: number[]) => xs.reduce((a, b) => a + b, 0);
+      const total = sum(times);
       // As many requests as workers, sent together: each idle worker takes one.
       const memory = await Promise.all(Array.from({ length: workers }, () => lane.pool.memory()));
       const speedup = rows.length ? summarise(times.map((t, g) => rows[0].generationSeconds[g] / t)).median : 1;
@@ -128,9 +132,10 @@ export async function measureWorkers(
         stepsPerGeneration: steps / generations,
         speedup,
         efficiency: speedup / (workers / (rows[0]?.workers ?? workers)),
-        utilisation: busy / (workers * total),
-        workerStepsPerSecond,
-        workerSpeed: rows.length ? workerStepsPerSecond / rows[0].workerStepsPerSecond : 1,
+        utilisation: sum(busy) / (workers * total),
+        workerStepsPerSecond: steps / sum(busy),
+        busySeconds: busy,
+        workerSpeed: rows.length ? summarise(busy.map((b, g) => rows[0].busySeconds[g] / b)).median : 1,
         workerWasmHeapBytes: Math.max(...memory.map((m) => m.wasmHeapBytes)),
         workerJsHeapUsedBytes: Math.max(...memory.map((m) => m.jsHeapUsed)),
       });
