@@ -119,7 +119,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // (EXPERIMENTS.md, "Session 36"), in 43–52 minutes on 1 worker: the preset since session 37.
 // At 600 generations 3 of 5 each way, robust from 63 and 65 % on average against 59 and 60 %
 // ("Session 37"), half as long again, so the preset stops at 400. Evolved on it to turn right as
-// such, 3 of 5 seeds met every criterion ("Session 38"): 7 of its 10 runs turn as asked.
+// such, 3 of 5 seeds met every criterion ("Session 38"): 7 of its 10 runs turn as asked. With
+// nine trials instead of five, seeds 3 and 4 met every criterion both ways, robust from 85–93 %,
+// at twice the time (a pilot; the other seeds are not yet run: "Session 39").
 const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 50, trials: 5, generations: 400 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: BIPED_TURN, right: BIPED_TURN },
