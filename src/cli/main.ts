@@ -170,7 +170,8 @@ program
   .action((args: string[]) => {
     // A program of its own (it measures this machine from a fresh process), so run, not imported.
     const bench = fileURLToPath(new URL('../../bench/run.ts', import.meta.url));
-    const child = spawnSync(process.execPath, ['--import', 'tsx', bench, ...args], { stdio: 'inherit' });
+    // tsx by its resolved path, so that it is found from any working directory.
+    const child = spawnSync(process.execPath, ['--import', import.meta.resolve('tsx'), bench, ...args], { stdio: 'inherit' });
     if (child.error) fail(`cannot start the bench: ${child.error.message}`);
     process.exit(child.status ?? 1);
   });
