@@ -115,7 +115,6 @@ export async function measureWorkers(
     }
     for (const lane of lanes) {
       const { workers, times, steps, evaluations, busy } = lane;
-      const sum = (xs: number[]) => xs.reduce((a, b) => a + b, 0);
       const total = sum(times);
       // As many requests as workers, sent together: each idle worker takes one.
       const memory = await Promise.all(Array.from({ length: workers }, () => lane.pool.memory()));
@@ -144,4 +143,8 @@ export async function measureWorkers(
     await Promise.all(lanes.map((lane) => lane.pool.close()));
   }
   return rows;
+}
+
+function sum(xs: readonly number[]): number {
+  return xs.reduce((a, b) => a + b, 0);
 }
