@@ -66,7 +66,7 @@ describe('evogait export', () => {
     expect(readFileSync(viaExport, 'utf8')).toBe(readFileSync(viaReplay, 'utf8'));
   });
 
-  it('refuses a file of another kind, or none, with one line and exit code 2', () => {
+  it('refuses a file of another kind with one line and exit code 2, and a missing file name as a usage error', () => {
     const fbx = evogait('export', run, join(dir, 'export.fbx'));
     expect(fbx.code).toBe(2);
     expect(fbx.err.trim().split('\n')).toHaveLength(1);
