@@ -78,7 +78,7 @@ describe('evogait CLI', () => {
 
   it('warns when a run file no longer replays to the terms it recorded, and only then', () => {
     expect(evogait('replay', out).err).not.toMatch(/warning/);
-    // The committed fixture too: its record is today's code's, to the bit.
+    // The committed fixture too: it replays to its record (distance, ΣZ and steps, to the bit).
     expect(evogait('replay', join(root, 'tests/fixtures/run-monoped.json')).err).toBe('');
     const run = JSON.parse(readFileSync(out, 'utf8'));
     run.best.terms.distance += 0.25; // as if the model had changed since the run
