@@ -122,8 +122,10 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // such, 3 of 5 seeds met every criterion ("Session 38"): 7 of its 10 runs turn as asked. With
 // nine trials instead of five, seeds 3 and 4 met every criterion both ways, robust from 85–93 %,
 // at twice the time ("Session 39"), and so did seeds 1 and 2, robust from 80–88 % ("Session
-// 40"); seed 1 turning left stays too straight on nine trials as on five. Seed 5 right and
-// seeds 2–5 left are not yet run.
+// 40"). Seed 5 right fails on nine trials as on five (4 of 5 right), and seeds 1 and 3 left
+// fail, so nine trials reach at most 3 of 5 turning left; over the eight seeds run both ways they
+// passed 10 of 16 verdicts against five trials' 9, for twice the time ("Session 41"). The preset
+// keeps five.
 const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 50, trials: 5, generations: 400 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: BIPED_TURN, right: BIPED_TURN },
