@@ -9,20 +9,13 @@ import { fileURLToPath } from 'node:url';
 import workerpool from 'workerpool';
 import type { Settings } from '../core/settings.ts';
 import { NominalCache } from './nominal-cache.ts';
-import { packBatch, splitBatches, type BatchResult } from './protocol.ts';
+import { guidedBatches, packBatch, type BatchResult } from './protocol.ts';
 import { collect } from './results.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 
 export interface NodePoolOptions {
   /** Worker threads; default: the core count. */
   workers?: number;
-  /**
-   * Batches per worker per call: more balance load, fewer cut message overhead. 32, not 8: a
-   * monoped generation (100 episodes, a tenth of them hopping the whole 10 s, the rest falling
-   * within a second) in 16 batches left one worker idle for the last batch, so 2 workers gave
-   * 1.49–1.64× one; in 64 batches 1.78–1.82× (a message costs about 0.1 ms).
-   */
-  batchesPerWorker?: number;
   /** A batch running longer than this (ms) is abandoned and its worker replaced. 0 = none. */
   deadlineMs?: number;
   /** Attempts per batch beyond the first. */
@@ -46,7 +39,7 @@ export class NodeWorkerPool implements Evaluator {
   constructor(options: NodePoolOptions = {}) {
     this.workers = Math.max(1, options.workers ?? os.availableParallelism());
     const script = options.script ?? fileURLToPath(new URL('./node-worker-entry.mjs', import.meta.url));
-    this.options = { workers: this.workers, batchesPerWorker: 32, deadlineMs: 0, retries: 2, ...options, script };
+    this.options = { workers: this.workers, deadlineMs: 0, retries: 2, ...options, script };
     this.pool = workerpool.pool(script, {
       maxWorkers: this.workers,
       minWorkers: this.workers,
@@ -60,7 +53,9 @@ export class NodeWorkerPool implements Evaluator {
   }
 
   private async evaluateInBatches(settings: Settings, individuals: readonly Individual[], conditions: Conditions): Promise<Evaluation[]> {
-    const batches = splitBatches(individuals, this.workers * this.options.batchesPerWorker);
+    // Shrinking batches: in 32 equal ones per worker (1–2 individuals each), 2 workers sat idle
+    // for 4 % of a monoped generation, mostly between batches; in these, 2.4 % (session 42).
+    const batches = guidedBatches(individuals, this.workers);
     const failures = new Map<number, string>();
     const results = await Promise.all(
       batches.map(async (batch) => {

@@ -53,3 +53,29 @@ export function splitBatches<T>(items: readonly T[], count: number): T[][] {
   items.forEach((item, i) => batches[i % n].push(item));
   return batches.filter((b) => b.length > 0);
 }
+
+/**
+ * Splits `items` into batches that shrink as the queue drains (guided self-scheduling,
+ * Polychronopoulos and Kuck 1987): each takes ⌈remaining ÷ (2 × workers)⌉ items, so the
+ * first batches are big, and a generation costs few messages (a message and its reply cost a
+ * worker about 1 ms: 100 individuals go to 2 workers in 15 batches, not 64), and the last are
+ * single individuals, so the workers finish nearly together. Siblings of one parent cost alike
+ * (all fall early, or all walk the whole episode), and a population holds them side by side:
+ * each batch takes items spread over the whole population.
+ */
+export function guidedBatches<T>(items: readonly T[], workers: number): T[][] {
+  const order = spreadOrder(items.length);
+  const batches: T[][] = [];
+  for (let at = 0; at < order.length; ) {
+    const size = Math.ceil((order.length - at) / (2 * Math.max(1, workers)));
+    batches.push(order.slice(at, at + size).map((i) => items[i]));
+    at += size;
+  }
+  return batches;
+}
+
+/** The indices 0 … n − 1 by the fractional part of i ÷ φ: any run of them is spread evenly over 0 … n − 1. */
+function spreadOrder(n: number): number[] {
+  const frac = (i: number) => (i * 0.6180339887498949) % 1;
+  return Array.from({ length: n }, (_, i) => i).sort((a, b) => frac(a) - frac(b));
+}

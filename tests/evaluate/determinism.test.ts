@@ -16,7 +16,7 @@ afterAll(async () => {
 });
 
 async function runWith(workers: number): Promise<EvolutionResult> {
-  const evaluator = workers === 0 ? new InlineEvaluator(await loadMujoco(), nodeCharacterSource) : new NodeWorkerPool({ workers, batchesPerWorker: 3 });
+  const evaluator = workers === 0 ? new InlineEvaluator(await loadMujoco(), nodeCharacterSource) : new NodeWorkerPool({ workers });
   evaluators.push(evaluator);
   return evolve(settings, getCharacter('monoped'), evaluator);
 }
