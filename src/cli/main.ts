@@ -56,7 +56,7 @@ const evolveCommand = program
   .option('--out <file>', 'where to write the run (rewritten after every generation, so it can be resumed)')
   .option('--resume <file>', 'continue the run saved in this file (its settings; --generations may raise the cap)')
   .option('--max-minutes <m>', 'stop once the run has taken this much wall time in all (a resumed run\'s earlier time counts), after the generation in flight (the run file records the generations it reached)', positiveNumber('--max-minutes'))
-  .option('--deadline <ms>', 'abandon and retry a batch that runs longer than this (0 = never)', integer('--deadline', 0), 0)
+  .option('--deadline <ms>', "abandon and retry a batch that runs longer than this (0 = never); a generation's first batch holds 1 ÷ (2 × workers) of its individuals", integer('--deadline', 0), 0)
   .option('--serve <port>', 'serve the run live to browser views at ws://127.0.0.1:PORT (the app\'s view.html?serve=ws://127.0.0.1:PORT); after the run it goes on serving until Ctrl-C', port('--serve'))
   .option('--quiet', 'no progress output')
   .option('--no-preset', "start from the bare defaults, not the character × command preset");
