@@ -125,7 +125,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // 40"). Seed 5 right fails on nine trials as on five (4 of 5 right), and seeds 1 and 3 left
 // fail, so nine trials reach at most 3 of 5 turning left; over the eight seeds run both ways they
 // passed 10 of 16 verdicts against five trials' 9, for twice the time ("Session 41"). The preset
-// keeps five.
+// keeps five. Compared at generation 120 (after the trials begin) rather than 50, right seed 5
+// keeps another start and succeeds both ways, and the passing right runs keep theirs; the left
+// runs are not all checked, so the comparison stays at 50 for now ("Session 42").
 const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 50, trials: 5, generations: 400 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: BIPED_TURN, right: BIPED_TURN },
