@@ -58,7 +58,7 @@ export function splitBatches<T>(items: readonly T[], count: number): T[][] {
  * Splits `items` into batches that shrink as the queue drains (guided self-scheduling,
  * Polychronopoulos and Kuck 1987): each takes ⌈remaining ÷ (2 × workers)⌉ items, so the
  * first batches are big, and a generation costs few messages (a message and its reply cost a
- * worker about 1 ms: 100 individuals go to 2 workers in 15 batches, not 64), and the last are
+ * worker about 1 ms: 100 individuals go to 2 workers in 14 batches, not 64), and the last are
  * single individuals, so the workers finish nearly together. Siblings of one parent cost alike
  * (all fall early, or all walk the whole episode), and a population holds them side by side:
  * each batch takes items spread over the whole population.
