@@ -60,6 +60,24 @@ describe('independent starts', () => {
     await inline.close();
   }, 240_000);
 
+  it('goes on from the kept start as that start alone would: when the starts are compared changes only which is kept', async () => {
+    // The biped's turn preset compares at generation 120, not 50: its runs that keep the same
+    // start at both are the earlier runs, bit for bit (EXPERIMENTS.md, sessions 42–43).
+    const spec = getCharacter('monoped');
+    const inline = new InlineEvaluator(await loadMujoco(), nodeCharacterSource);
+    for (const until of [1, 2, 3]) {
+      const s = multiStart(4);
+      s.evolution.startsGenerations = until;
+      const run = await evolve(s, spec, inline);
+      const alone = await EvolutionRun.begin(s, spec, inline, run.starts!.chosen);
+      while (alone.state.generation < 4) await alone.next();
+      expect(run.state).toEqual(alone.state);
+      expect(run.best).toEqual(alone.best);
+      expect(run.history).toEqual(alone.history);
+    }
+    await inline.close();
+  }, 240_000);
+
   it('saves the starts in the run file, and a resumed run goes on as the straight one', async () => {
     const spec = getCharacter('monoped');
     const inline = new InlineEvaluator(await loadMujoco(), nodeCharacterSource);
