@@ -125,10 +125,14 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // 40"). Seed 5 right fails on nine trials as on five (4 of 5 right), and seeds 1 and 3 left
 // fail, so nine trials reach at most 3 of 5 turning left; over the eight seeds run both ways they
 // passed 10 of 16 verdicts against five trials' 9, for twice the time ("Session 41"). The preset
-// keeps five. Compared at generation 120 (after the trials begin) rather than 50, right seed 5
-// keeps another start and succeeds both ways, and the passing right runs keep theirs; the left
-// runs are not all checked, so the comparison stays at 50 for now ("Session 42").
-const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 50, trials: 5, generations: 400 };
+// keeps five. At generation 50 the trials (from 80) have not begun, so the comparison cannot
+// see which start copes with disturbed starts; compared at 120 instead, 4 of 5 seeds meet every
+// criterion each way (left 1, 2, 3, 5; right 1, 2, 4, 5), robust from 55–95 % of 40 starts:
+// seven runs keep the start they kept at 50, and so end bit for bit as they did, left seeds 1
+// and 4 and right seed 5 keep another, and left seed 4's then fails ("Sessions 42–43"). It costs
+// 28 % more evaluations and 10–41 % more physics steps: 76–82 minutes of evaluation on 1
+// worker, with other runs sharing the machine.
+const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 120, trials: 5, generations: 400 };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: BIPED_TURN, right: BIPED_TURN },
 };
