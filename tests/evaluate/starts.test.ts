@@ -68,6 +68,8 @@ describe('independent starts', () => {
     for (const until of [1, 2, 3]) {
       const s = multiStart(4);
       s.evolution.startsGenerations = until;
+      // Disturbed trials from generation 2, a fresh series every 2: as the preset's from 80, every 5.
+      Object.assign(s.evolution, { trials: 2, trialsFrom: 2, trialsResample: 2 });
       const run = await evolve(s, spec, inline);
       const alone = await EvolutionRun.begin(s, spec, inline, run.starts!.chosen);
       while (alone.state.generation < 4) await alone.next();
