@@ -71,8 +71,7 @@ describe('independent starts', () => {
       // Disturbed trials from generation 2, a fresh series every 2: as the preset's from 80, every 5.
       Object.assign(s.evolution, { trials: 2, trialsFrom: 2, trialsResample: 2 });
       const run = await evolve(s, spec, inline);
-      const alone = await EvolutionRun.begin(s, spec, inline, run.starts!.chosen);
-      while (alone.state.generation < 4) await alone.next();
+      const alone = await continueRun(await EvolutionRun.begin(s, spec, inline, run.starts!.chosen));
       expect(run.state).toEqual(alone.state);
       expect(run.best).toEqual(alone.best);
       expect(run.history).toEqual(alone.history);
