@@ -27,6 +27,13 @@ const reports = await Promise.all(
 // maxRSS is in KiB: the peak over the process's life, reached while the workers ran.
 const rssPeak = process.resourceUsage().maxRSS * 1024;
 await Promise.all(workers.map((w) => w.terminate()));
-const largest = (key: 'wasmHeapBytes' | 'v8HeapPeakBytes' | 'externalBytes') => Math.max(...reports.map((r) => r[key]));
-const report: MemoryReport = { wasmHeapBytes: largest('wasmHeapBytes'), v8HeapPeakBytes: largest('v8HeapPeakBytes'), externalBytes: largest('externalBytes'), rssBytes: rssPeak - rssBefore };
+const largest = (key: 'wasmHeapBytes' | 'v8HeapPeakBytes' | 'externalBytes' | 'allocatedBytesPerStep' | 'allocatedBytesPerEpisode') => Math.max(...reports.map((r) => r[key]));
+const report: MemoryReport = {
+  wasmHeapBytes: largest('wasmHeapBytes'),
+  v8HeapPeakBytes: largest('v8HeapPeakBytes'),
+  externalBytes: largest('externalBytes'),
+  rssBytes: rssPeak - rssBefore,
+  allocatedBytesPerStep: largest('allocatedBytesPerStep'),
+  allocatedBytesPerEpisode: largest('allocatedBytesPerEpisode'),
+};
 process.stdout.write(JSON.stringify(report));

@@ -180,10 +180,10 @@ export async function measureNodeAndNative(
  * Runs episodes in one worker thread of a fresh Node process, then in two at once in another,
  * and reports the heaps and the RSS of the first worker and what a second one adds.
  */
-export function measureMemory(workload: Workload): MemoryReport {
+export function measureMemory(workload: Workload, warmupSeconds: number): MemoryReport {
   const script = fileURLToPath(new URL('./mem-child.ts', import.meta.url));
   const probe = (workers: number): MemoryReport => {
-    const request: MemoryRequest & { workers: number } = { character: workload.character, settings: workload.settings, genomes: workload.genomes, workers };
+    const request: MemoryRequest & { workers: number } = { character: workload.character, settings: workload.settings, genomes: workload.genomes, warmupSeconds, workers };
     const r = spawnSync(process.execPath, ['--import', 'tsx', script], { input: JSON.stringify(request), encoding: 'utf8', timeout: 300_000 });
     if (r.status !== 0) throw new Error(`memory probe failed: ${(r.stderr || r.error?.message || '').trim().split('\n').pop()}`);
     return JSON.parse(r.stdout) as MemoryReport;

@@ -54,7 +54,7 @@ async function main(): Promise<void> {
   const memory = new Map<string, MemoryReport>();
   for (const { workload } of node) {
     log(`${workload.character}: memory of one worker`);
-    memory.set(workload.character, measureMemory(workload));
+    memory.set(workload.character, measureMemory(workload, config.warmupSeconds));
   }
   const scaling = new Map<string, WorkerRow[]>();
   const ceiling = new Map<string, CeilingRow[]>();
@@ -196,16 +196,20 @@ function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ce
 function memoryTable(node: NodeCharacter[], memory: Map<string, MemoryReport>): Table {
   return {
     title: 'Peak memory per worker thread (worker threads in a fresh process, running the episodes above)',
-    header: ['character', 'WASM heap', 'V8 heap (peak)', 'V8 external', 'RSS, 1st worker', 'RSS, 2nd worker'],
+    header: ['character', 'WASM heap', 'V8 heap (peak)', 'V8 external', 'RSS, 1st worker', 'RSS, 2nd worker', 'allocated, full-length', 'allocated, default episode'],
     rows: node.map(({ measure: r }) => {
       const mem = memory.get(r.character);
       const mib = (b: number | undefined) => (b === undefined ? '–' : `${fmt(b / MiB)} MiB`);
-      return [r.character, mib(mem?.wasmHeapBytes), mib(mem?.v8HeapPeakBytes), mib(mem?.externalBytes), mib(mem?.rssBytes), mib(mem?.rssSecondWorkerBytes)];
+      const bytes = (b: number | undefined, unit: string) => (b === undefined ? '–' : `${fmt(b)} ${unit}`);
+      return [r.character, mib(mem?.wasmHeapBytes), mib(mem?.v8HeapPeakBytes), mib(mem?.externalBytes), mib(mem?.rssBytes), mib(mem?.rssSecondWorkerBytes), bytes(mem?.allocatedBytesPerStep, 'B/step'), bytes(mem && mem.allocatedBytesPerEpisode / 1024, 'kB')];
     }),
     notes: [
       "WASM heap: the worker's WebAssembly memory (heapBytes); V8 heap: its JavaScript heap; external includes the WASM heap;",
       'RSS, 1st worker: rise of a fresh process\'s peak RSS once one worker ran (the thread, its tsx loader, MuJoCo compiled, the model);',
       'RSS, 2nd worker: what a second worker running beside it adds (another fresh process with two).',
+      "allocated: the worker's JavaScript heap allocation (its young generation's growth) over a full-length episode, per physics step,",
+      '  and over a default episode (a fall ends it), once the code is optimised; median over the genomes. Per step, it includes',
+      '  what an episode allocates once (the network, the fitness, the result) and the reads of MuJoCo\'s warning counters (every 1000 steps).',
     ],
   };
 }

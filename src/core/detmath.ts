@@ -68,6 +68,64 @@ function expOutside(x: number): number {
   return y * pow2(k + 1000) * pow2(-1000); // subnormal result
 }
 
+/**
+ * e^x[i] into out[i] for i < n (out may be x): `exp`'s operations, so its bits. The controller's
+ * kernels work on arrays because a double that crosses a call V8 did not inline is boxed, 16
+ * bytes allocated per call, and in a controller step V8's inlining budget runs out before every
+ * call is inlined (the biped's network allocated 114 bytes a step so). An array crosses a call
+ * as it is, and this body calls nothing in the common range, inlined or not.
+ */
+export function expArray(x: Float64Array, out: Float64Array, n: number): void {
+  for (let i = 0; i < n; i++) {
+    const v = x[i];
+    if (!(v > -708 && v < 709) || (v > -3.725290298461914e-9 && v < 3.725290298461914e-9)) {
+      out[i] = exp(v);
+      continue;
+    }
+    const k = Math.round(v * INV_LN2);
+    // expReduced, inline.
+    const hi = v - k * LN2_HI;
+    const lo = k * LN2_LO;
+    const r = hi - lo;
+    const t = r * r;
+    const c = r - t * (P1 + t * (P2 + t * (P3 + t * (P4 + t * P5))));
+    out[i] = (1 - (lo - (r * c) / (2 - c) - hi)) * POW2[k + 1022];
+  }
+}
+
+/** σ(x[i]) into out[i] for i < n (out may be x): `sigmoid`, bit for bit, without boxing (`expArray`). */
+export function sigmoidArray(x: Float64Array, out: Float64Array, n: number): void {
+  for (let i = 0; i < n; i++) out[i] = -x[i];
+  expArray(out, out, n);
+  for (let i = 0; i < n; i++) out[i] = 1 / (1 + out[i]);
+}
+
+/** e^2|x| for `tanhArray`, grown on demand. */
+let tanhScratch = new Float64Array(16);
+
+/** tanh x[i] into out[i] for i < n (out may be x): `tanh`, bit for bit, without boxing (`expArray`). */
+export function tanhArray(x: Float64Array, out: Float64Array, n: number): void {
+  if (tanhScratch.length < n) tanhScratch = new Float64Array(n);
+  const e = tanhScratch;
+  for (let i = 0; i < n; i++) {
+    const v = x[i];
+    e[i] = 2 * (v < 0 ? -v : v);
+  }
+  expArray(e, e, n);
+  for (let i = 0; i < n; i++) {
+    const v = x[i];
+    const a = v < 0 ? -v : v;
+    if (v !== v) out[i] = NaN;
+    else if (a > 22) out[i] = v < 0 ? -1 : 1;
+    else if (a < 1e-8) out[i] = v;
+    else {
+      const em1 = e[i] - 1;
+      const t = em1 / (em1 + 2);
+      out[i] = v < 0 ? -t : t;
+    }
+  }
+}
+
 const LG1 = 6.666666666666735130e-1;
 const LG2 = 3.999999999940941908e-1;
 const LG3 = 2.857142874366239149e-1;

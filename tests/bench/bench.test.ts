@@ -65,9 +65,13 @@ describe('npm run bench --quick', () => {
     const counts = new Set(workers.map((r) => r[1]));
     expectRows(workers, 14, counts.size);
     for (const r of workers) expect(r[8]).toMatch(/^\d+\.\d %$/);
-    const memory = table(s, ['character', 'WASM heap', 'V8 heap (peak)', 'V8 external', 'RSS, 1st worker', 'RSS, 2nd worker']);
-    expectRows(memory, 6);
-    for (const r of memory) for (const cell of r.slice(1)) expect(cell).toMatch(/MiB$/);
+    const memory = table(s, ['character', 'WASM heap', 'V8 heap (peak)', 'V8 external', 'RSS, 1st worker', 'RSS, 2nd worker', 'allocated, full-length', 'allocated, default episode']);
+    expectRows(memory, 8);
+    for (const r of memory) {
+      for (const cell of r.slice(1, 6)) expect(cell).toMatch(/MiB$/);
+      expect(r[6]).toMatch(/^[\d.]+k? B\/step$/);
+      expect(r[7]).toMatch(/^[\d.]+k? kB$/);
+    }
     // Native: figures, or the reason it was skipped.
     expect(s).toMatch(/native: Python mujoco \d|native comparison skipped: /);
   });
@@ -105,6 +109,7 @@ describe('npm run bench --quick', () => {
       expect(c.wasmHeapBytes).toBeGreaterThan(0);
       for (const key of ['wasmHeapBytes', 'v8HeapPeakBytes', 'externalBytes', 'rssBytes']) expect(c.memory[key]).toBeGreaterThan(0);
       expect(Number.isFinite(c.memory.rssSecondWorkerBytes)).toBe(true);
+      for (const key of ['allocatedBytesPerStep', 'allocatedBytesPerEpisode']) expect(c.memory[key]).toBeGreaterThanOrEqual(0);
       if (node.native.ok) {
         rate(c.native.bare);
         rate(c.native.episodes);
