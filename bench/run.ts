@@ -164,6 +164,14 @@ function episodeTable(config: BenchConfig, node: NodeCharacter[], native: Native
   };
 }
 
+/**
+ * A ceiling of at most 1.03 × its threads. More is no core's doing: the host slowed while one
+ * thread was timed. (Less may be the machine's own, shared caches or a neighbour: not flagged.)
+ */
+function steadyCeiling(c: CeilingRow): boolean {
+  return c.speedup <= 1.03 * c.threads;
+}
+
 function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ceiling: Map<string, CeilingRow[]>): Table {
   const rows: string[][] = [];
   for (const [id, list] of scaling) {
@@ -175,7 +183,7 @@ function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ce
         const applies = w.population === 100 && w.seconds === 10;
         target += `${target ? '; ' : ''}s/gen ${applies ? fmtTarget(w.secondsPerGeneration.median, '≤', TARGETS.bipedGenerationSeconds) : `n/a (μ=${w.population}, ${w.seconds} s)`}`;
       }
-      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.evaluationsPerGeneration), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, `${(100 * w.utilisation).toFixed(1)} %`, fmt(w.workerSpeed), c ? fmt(c.speedup) : '–', c ? fmt(w.speedup / c.speedup) : '–', `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
+      rows.push([id, String(w.workers), String(w.population), fmtSummary(w.secondsPerGeneration), fmt(w.evaluationsPerSecond), fmt(w.stepsPerGeneration / w.evaluationsPerGeneration), fmt(w.speedup), `${(100 * w.efficiency).toFixed(0)} %`, `${(100 * w.utilisation).toFixed(1)} %`, fmt(w.workerSpeed), c ? `${fmt(c.speedup)}${steadyCeiling(c) ? '' : ' ⚠'}` : '–', c ? fmt(w.speedup / c.speedup) : '–', `${fmt(w.workerWasmHeapBytes / MiB)} / ${fmt(w.workerJsHeapUsedBytes / MiB)} MiB`, target || '–']);
     }
   }
   return {
@@ -188,6 +196,8 @@ function scalingTable(config: BenchConfig, scaling: Map<string, WorkerRow[]>, ce
       'busy: the workers\' seconds evaluating (their own clocks) ÷ (workers × the generations\' seconds); the rest is the pool\'s (messages, the last batch, ask and tell).',
       'worker speed: a worker\'s physics steps per busy second ÷ those of 1 worker, generation by generation, median: below 1 when the workers slow each other down. In each generation, speedup = workers × worker speed × busy ÷ 1 worker\'s busy.',
       `machine ceiling: as many threads stepping the model bare at once, for ${config.quick ? 0.2 : 4} s, ÷ one thread (no evogait code, no pool): what the cores themselves give.`,
+      '  ⚠: a ceiling above 1.03 × the threads, which no cores give: the host slowed while one thread was timed, so that',
+      '  character\'s scaling was measured on a host whose speed moved, and its speedup says more of the host than of the pool.',
       'worker WASM / JS heap: the largest over the pool\'s workers after the run (NodeWorkerPool.memory(), after a full GC).',
     ],
   };
