@@ -67,15 +67,16 @@ function allocation(genomes: readonly Float32Array[], run: (genome: Float32Array
 
 const request = workerData as MemoryRequest;
 const mj = await loadMujoco();
-const sim = createCharacterSim(mj, getCharacter(request.character));
-const runner = new EpisodeRunner(sim, getCharacter(request.character), request.settings);
+const spec = getCharacter(request.character);
+const sim = createCharacterSim(mj, spec);
+const runner = new EpisodeRunner(sim, spec, request.settings);
 const genomes = request.genomes.map((g) => Float32Array.from(g));
 let v8Peak = process.memoryUsage().heapUsed;
 for (const genome of genomes) {
   runner.run(genome);
   v8Peak = Math.max(v8Peak, process.memoryUsage().heapUsed);
 }
-const full = new EpisodeRunner(sim, getCharacter(request.character), fullLengthSettings(request.settings));
+const full = new EpisodeRunner(sim, spec, fullLengthSettings(request.settings));
 const runFull = (genome: Float32Array) => full.run(genome).terms.physicsSteps;
 const runDefault = (genome: Float32Array) => runner.run(genome).terms.physicsSteps;
 // Optimised code first: unoptimised code boxes every number it stores.

@@ -397,8 +397,9 @@ function freeRunN(n: number, w: Float64Array, theta: Float64Array, rate: Float64
 }
 
 /**
- * Three neurons with the weights and the state in locals (registers): 1.0–1.35× the general
- * kernel's speed (93–125 against 125 ns a step), the same operations in the same order.
+ * Three neurons with the weights and the states y in locals (registers), the outputs σ in one
+ * small array for `sigmoidArray`: 1.0–1.35× the general kernel's speed (93–125 against 125 ns
+ * a step), the same operations in the same order.
  */
 function freeRun3(w: Float64Array, theta: Float64Array, rate: Float64Array, steps: number, trace: Float64Array): void {
   const w00 = w[0], w01 = w[1], w02 = w[2], w10 = w[3], w11 = w[4], w12 = w[5], w20 = w[6], w21 = w[7], w22 = w[8];
