@@ -53,9 +53,11 @@ export interface CharacterMeasure {
   replay: { stepsPerSecond: Summary; usPerStep: number; bitExact: boolean };
   /**
    * Controller + sensors + fitness per physics step (µs), the median over repetitions of
-   * full-episode µs/step − replay µs/step (and − fixed-sequence µs/step), each pair measured together.
+   * full-episode µs/step − replay µs/step (and − fixed-sequence µs/step), each pair measured together;
+   * and the part of it that is the eligibility test (the CPG's free run, once per genome): full-episode
+   * µs/step − that of the same episodes told their genome is eligible (the same physics, the test skipped).
    */
-  overhead: { usPerStepVsReplay: number; usPerStepVsBare: number };
+  overhead: { usPerStepVsReplay: number; usPerStepVsBare: number; eligibilityUsPerStep: number };
   /** full ÷ replay steps per second, the median of the repetitions' ratios: the issue's "full-episode throughput ÷ bare stepping". */
   fullOverBare: number;
   fullOverBareRange: Summary;
@@ -188,6 +190,7 @@ export function measureCharacter(
   const pairedRatios: number[] = [];
   const pairedOverheads: number[] = [];
   const bareOverheads: number[] = [];
+  const eligibilityCosts: number[] = [];
   // Interleaved finely (a bare pass, a full episode, its replay, the next…), so that a shared
   // machine's load hits the measurements that are compared alike.
   for (let r = 0; r < o.reps; r++) {
@@ -198,6 +201,8 @@ export function measureCharacter(
     let fullN = 0;
     let replayT = 0;
     let replayN = 0;
+    let skipT = 0;
+    let skipN = 0;
     const passes = Math.max(o.bareRunsPerRep, genomes.length);
     for (let k = 0; k < passes; k++) {
       if (k < o.bareRunsPerRep) {
@@ -207,12 +212,20 @@ export function measureCharacter(
         if (k === 0) bareFinal = Array.from(sim.views.qpos);
       }
       if (k < genomes.length) {
+        // The episode with the test skipped goes before the pair or after it, by turns.
+        const skipped = () => {
+          const t = now();
+          skipN += fullRunner.run(genomes[k], undefined, undefined, true).terms.physicsSteps;
+          skipT += now() - t;
+        };
+        if (k % 2 === 1) skipped();
         let t = now();
         fullN += fullRunner.run(genomes[k]).terms.physicsSteps;
         fullT += now() - t;
         t = now();
         replayN += stepSequence(sim, recorded.ctrl[k], recorded.steps[k], w.nu);
         replayT += now() - t;
+        if (k % 2 === 0) skipped();
       }
     }
     bareRates.push(bareSteps / (bareT / 1000));
@@ -222,6 +235,7 @@ export function measureCharacter(
     pairedRatios.push(replayT / replayN / (fullT / fullN));
     pairedOverheads.push((1000 * fullT) / fullN - (1000 * replayT) / replayN);
     bareOverheads.push((1000 * fullT) / fullN - (1000 * bareT) / bareSteps);
+    eligibilityCosts.push((1000 * fullT) / fullN - (1000 * skipT) / skipN);
     fullSteps = fullN;
 
     const t = now();
@@ -256,7 +270,11 @@ export function measureCharacter(
     },
     full: { episodesPerSecond: summarise(fullEpisodeRates), stepsPerSecond: full, usPerStep: us(full.median), meanSteps: fullSteps / genomes.length, count: genomes.length },
     replay: { stepsPerSecond: replay, usPerStep: us(replay.median), bitExact },
-    overhead: { usPerStepVsReplay: summarise(pairedOverheads).median, usPerStepVsBare: summarise(bareOverheads).median },
+    overhead: {
+      usPerStepVsReplay: summarise(pairedOverheads).median,
+      usPerStepVsBare: summarise(bareOverheads).median,
+      eligibilityUsPerStep: summarise(eligibilityCosts).median,
+    },
     fullOverBare: summarise(pairedRatios).median,
     fullOverBareRange: summarise(pairedRatios),
     perRep: { bare: bareRates, full: fullRates, replay: replayRates },

@@ -138,7 +138,7 @@ function pairsTable(config: BenchConfig, pairs: Map<string, PairsMeasure>): Tabl
 function episodeTable(config: BenchConfig, node: NodeCharacter[], native: NativeOutcome): Table {
   return {
     title: `Episodes, one thread: ${config.genomes} center-crossing genomes per repetition, ${config.seconds} s episodes`,
-    header: ['character', 'episodes/s (default)', 'steps/s (default)', 'steps/ep', 'full-length steps/s', 'replay steps/s', 'full ÷ bare', 'overhead µs/step', 'per core ÷ native'],
+    header: ['character', 'episodes/s (default)', 'steps/s (default)', 'steps/ep', 'full-length steps/s', 'replay steps/s', 'full ÷ bare', 'overhead µs/step', 'of it, eligibility test', 'per core ÷ native'],
     rows: node.map(({ measure: r }) => {
       const n = native.ok ? native.characters[r.character] : undefined;
       return [
@@ -150,6 +150,7 @@ function episodeTable(config: BenchConfig, node: NodeCharacter[], native: Native
         fmtSummary(r.replay.stepsPerSecond),
         `${fmtTarget(r.fullOverBare, '≥', TARGETS.fullOverBare)} [${fmt(r.fullOverBareRange.min)}–${fmt(r.fullOverBareRange.max)}]`,
         `${fmt(r.overhead.usPerStepVsReplay)} (${fmt(r.overhead.usPerStepVsBare)})`,
+        fmt(r.overhead.eligibilityUsPerStep),
         n ? fmtTarget(n.fullOverNative, '≥', TARGETS.perCoreOverNativeNode) : '– (no native)',
       ];
     }),
@@ -159,6 +160,7 @@ function episodeTable(config: BenchConfig, node: NodeCharacter[], native: Native
       '  those episodes wrote (the same physics, bit for bit' + (node.every((c) => c.measure.replay.bitExact) ? ', checked' : ' — NOT reproduced on some character') + '), each episode timed next to its replay;',
       '  full ÷ bare = full-length ÷ replay steps/s, median [min–max] of the repetitions\' ratios.',
       'overhead: controller + sensors + fitness per step = full-length − replay µs/step (in brackets: − the fixed-sequence bare µs/step), median of repetitions.',
+      '  of it, eligibility test: full-length − the same episodes told their genome is eligible (the CPG\'s free run skipped, the same physics) µs/step.',
       'per core ÷ native: full-length episode steps/s in one thread ÷ native C steps/s on the same controls (median of the repetitions\' ratios).',
     ],
   };

@@ -147,13 +147,14 @@ function ratioTable(config: BenchConfig, pairs: Pair[]): Table {
 function targetTable(pairs: Pair[], native: NativeOutcome): Table {
   return {
     title: 'Chromium Web Worker against bare stepping and native C',
-    header: ['character', 'full ÷ bare', 'overhead µs/step', 'bare WASM/native', 'per core ÷ native', 'WASM heap'],
+    header: ['character', 'full ÷ bare', 'overhead µs/step', 'of it, eligibility test', 'bare WASM/native', 'per core ÷ native', 'WASM heap'],
     rows: pairs.map(({ node, chromium: c }) => {
       const n = native.ok ? native.characters[node.measure.character] : undefined;
       return [
         c.character,
         `${fmtTarget(c.fullOverBare, '≥', TARGETS.fullOverBare)} [${fmt(c.fullOverBareRange.min)}–${fmt(c.fullOverBareRange.max)}]`,
         `${fmt(c.overhead.usPerStepVsReplay)} (${fmt(c.overhead.usPerStepVsBare)})`,
+        fmt(c.overhead.eligibilityUsPerStep),
         n ? fmt(c.bare.stepsPerSecond.median / n.bare.median) : '–',
         n ? fmtTarget(c.full.stepsPerSecond.median / n.episodes.median, '≥', TARGETS.perCoreOverNativeChromium) : '– (no native)',
         `${fmt(c.wasmHeapBytes / MiB)} MiB`,
@@ -161,7 +162,8 @@ function targetTable(pairs: Pair[], native: NativeOutcome): Table {
     }),
     notes: [
       native.ok ? `native: Python mujoco ${native.mujoco} (mujoco.rollout, one thread) in ${native.venv}, run after each Node repetition; Chromium ratios use medians` : `native comparison skipped: ${native.reason}`,
-      'full ÷ bare: full-length episodes ÷ bare replay of their controls; overhead = full-length − replay µs/step (in brackets: − fixed-sequence bare).',
+      'full ÷ bare: full-length episodes ÷ bare replay of their controls; overhead = full-length − replay µs/step (in brackets: − fixed-sequence bare);',
+      '  of it, eligibility test: full-length − the same episodes with the CPG\'s free run skipped µs/step.',
       'per core ÷ native: full-length episode steps/s in the Web Worker ÷ native C steps/s on the same controls.',
       `replay bit-exact in Chromium: ${pairs.every((p) => p.chromium.replay.bitExact) ? 'yes' : 'NO'}.`,
     ],

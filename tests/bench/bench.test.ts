@@ -58,8 +58,8 @@ describe('npm run bench --quick', () => {
     const pairs = table(s, ['character', 'broad phase (earlier model)', 'explicit pairs (model now)', 'pairs ÷ broad phase', 'same end state']);
     expectRows(pairs, 5);
     for (const r of pairs) expect(r[4]).toBe('yes, bit for bit');
-    const episodes = table(s, ['character', 'episodes/s (default)', 'steps/s (default)', 'steps/ep', 'full-length steps/s', 'replay steps/s', 'full ÷ bare', 'overhead µs/step', 'per core ÷ native']);
-    expectRows(episodes, 9);
+    const episodes = table(s, ['character', 'episodes/s (default)', 'steps/s (default)', 'steps/ep', 'full-length steps/s', 'replay steps/s', 'full ÷ bare', 'overhead µs/step', 'of it, eligibility test', 'per core ÷ native']);
+    expectRows(episodes, 10);
     for (const r of episodes) expect(r[6]).toMatch(/[✓✗] \(≥ 0\.95\) \[.+–.+\]$/);
     const workers = table(s, ['character', 'workers', 'μ', 's/generation', 'evals/s', 'steps/eval', 'speedup', 'efficiency', 'busy', 'worker speed', 'machine ceiling', 'speedup ÷ ceiling', 'worker WASM / JS heap', 'target']);
     const counts = new Set(workers.map((r) => r[1]));
@@ -103,7 +103,7 @@ describe('npm run bench --quick', () => {
       rate(c.pairs.pairs);
       expect(c.pairs.speedup).toBeGreaterThan(0);
       expect(c.pairs.bitExact).toBe(true);
-      for (const v of [c.overhead.usPerStepVsReplay, c.overhead.usPerStepVsBare, c.fullOverBare, c.bare.usPerStep, c.full.usPerStep, c.replay.usPerStep]) expect(Number.isFinite(v)).toBe(true);
+      for (const v of [c.overhead.usPerStepVsReplay, c.overhead.usPerStepVsBare, c.overhead.eligibilityUsPerStep, c.fullOverBare, c.bare.usPerStep, c.full.usPerStep, c.replay.usPerStep]) expect(Number.isFinite(v)).toBe(true);
       expect(c.full.meanSteps).toBeGreaterThan(0);
       expect(c.full.meanSteps).toBeLessThanOrEqual(Math.round(node.config.seconds / c.timestep));
       expect(c.wasmHeapBytes).toBeGreaterThan(0);
