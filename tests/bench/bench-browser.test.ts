@@ -9,6 +9,7 @@ import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { table } from './table-text.ts';
 
 const root = new URL('../..', import.meta.url).pathname;
 const out = join(mkdtempSync(join(tmpdir(), 'evogait-bench-browser-')), 'results.json');
@@ -23,13 +24,11 @@ beforeAll(() => {
   });
 }, 200_000);
 
-/** The cells of the one row under the header that starts with `header[0]` and holds every name. */
+/** The one row (the character's) of the table with this header, every cell filled. */
 function row(stdout: string, header: string[]): string[] {
-  const lines = stdout.split('\n');
-  const at = lines.findIndex((l) => l.startsWith(header[0]) && header.every((h) => l.includes(h)));
-  expect(at, `a table with the columns ${header.join(' | ')}`).toBeGreaterThanOrEqual(0);
-  expect(lines[at].trim().split(/\s{2,}/)).toEqual(header);
-  const cells = lines[at + 2].trim().split(/\s{2,}/);
+  const rows = table(stdout, header);
+  expect(rows).toHaveLength(1);
+  const cells = rows[0];
   expect(cells, cells.join(' | ')).toHaveLength(header.length);
   expect(cells[0]).toBe(character);
   for (const cell of cells) expect(cell).not.toBe('');

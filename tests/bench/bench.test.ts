@@ -11,6 +11,7 @@ import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { beforeAll, describe, expect, it } from 'vitest';
+import { table } from './table-text.ts';
 
 const root = new URL('../..', import.meta.url).pathname;
 const out = join(mkdtempSync(join(tmpdir(), 'evogait-bench-')), 'results.json');
@@ -24,17 +25,6 @@ beforeAll(() => {
     timeout: 180_000,
   });
 }, 200_000);
-
-/** The cells of the rows of the table with this header, split on runs of 2+ spaces. */
-function table(stdout: string, header: string[]): string[][] {
-  const lines = stdout.split('\n');
-  const at = lines.findIndex((l) => l.startsWith(header[0]) && header.every((h) => l.includes(h)));
-  expect(at, `a table with the columns ${header.join(' | ')}`).toBeGreaterThanOrEqual(0);
-  expect(lines[at].trim().split(/\s{2,}/)).toEqual(header);
-  const rows: string[][] = [];
-  for (let i = at + 2; i < lines.length && lines[i].trim() !== '' && !lines[i].startsWith('  '); i++) rows.push(lines[i].trim().split(/\s{2,}/));
-  return rows;
-}
 
 function expectRows(rows: string[][], width: number, perCharacter = 1) {
   expect(rows.map((r) => r[0])).toEqual(characters.flatMap((c) => Array(perCharacter).fill(c)));
