@@ -29,6 +29,12 @@ export const quadruped: CharacterSpec = {
   joints: jointNames.map((name) => ({ sensor: `q_${name}`, range: jointRange(name) })),
   feet: legs.map((leg) => ({ name: `${leg}_foot`, touchSensor: `touch_${leg}_foot`, leg: legJoints.map((j) => `${leg}_${j}`) })),
   actuators: jointNames,
+  // quadruped.xml mirrors each right leg's joints onto the left's: the pitch hinges and the
+  // knees turn about ±y on both sides, the hip rolls about +x on the left and −x on the right,
+  // so an angle mirrors onto the other leg's unchanged; the spine pitches, its own image
+  // (tests/sim/mirror-physics.test.ts steps a mirrored state beside the state).
+  mirrorPairs: (['fl', 'rl'] as const).flatMap((left) => legJoints.map((j) => [`${left}_${j}`, `${left[0]}r_${j}`] as const)),
+  mirrorMidline: ['spine'],
   floorContactSensors: [
     'floor_chest',
     'floor_head',

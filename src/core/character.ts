@@ -60,6 +60,12 @@ export interface CharacterSpec {
    */
   mirrorPairs?: ReadonlyArray<readonly [string, string]>;
   /**
+   * Actuators on the plane of symmetry, each its own mirror image: a hinge whose axis is normal
+   * to that plane (the quadruped's spine pitches), whose angle the mirror leaves as it is. With
+   * `mirrorPairs`, every actuator is in a pair or here.
+   */
+  mirrorMidline?: readonly string[];
+  /**
    * `contact` sensors (data="found") between a non-foot body and the floor: any reading > 0
    * is the penalty state "a body other than a foot touches the floor".
    */

@@ -151,17 +151,17 @@ export function inputOffsets(spec: CharacterSpec): { angles: 0; contacts: number
 
 /**
  * How a character's inputs and outputs mirror left onto right (core/mirror.ts), from its
- * `mirrorPairs`; throws for a character without them (the monoped; the quadruped has none
- * yet: its hip roll joints' signs are to be checked first), or whose pairs leave a joint or a
- * foot without its image.
+ * `mirrorPairs` and `mirrorMidline`; throws for a character without pairs (the monoped), or
+ * whose pairs leave an actuator, a joint or a foot without its image.
  */
 export function ioMirror(spec: CharacterSpec, turnInput = false): IoMirror {
-  if (!spec.mirrorPairs?.length) throw new Error(`a mirrored controller is defined for the biped only; the ${spec.id} has no left–right pairs of actuators`);
+  if (!spec.mirrorPairs?.length) throw new Error(`a mirrored controller needs a left and a right (the biped, the quadruped); the ${spec.id} has no left–right pairs of actuators`);
   const image = new Map<string, string>();
   for (const [a, b] of spec.mirrorPairs) {
     image.set(a, b);
     image.set(b, a);
   }
+  for (const a of spec.mirrorMidline ?? []) image.set(a, a);
   const outputPartner = spec.actuators.map((name) => {
     const k = spec.actuators.indexOf(image.get(name) ?? '');
     if (k < 0) throw new Error(`${spec.id}: actuator '${name}' has no mirror image`);

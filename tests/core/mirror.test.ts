@@ -44,9 +44,30 @@ describe('a mirror-symmetric controller', () => {
     expect(Array.from(neuronPartner(4))).toEqual([1, 0, 3, 2]);
   });
 
+  it("maps the quadruped's left legs onto its right legs, the spine onto itself", () => {
+    const quadruped = getCharacter('quadruped');
+    const q = ioMirror(quadruped);
+    const names = inputNames(quadruped);
+    const image = names.map((n, k) => `${q.inputSign[k] < 0 ? '-' : ''}${names[q.inputPartner[k]]}`);
+    const legs = (order: string[]) => order.flatMap((leg) => ['hip_pitch', 'hip_roll', 'knee'].map((j) => `${leg}_${j}`));
+    expect(image.slice(0, 13)).toEqual([...legs(['fr', 'fl', 'rr', 'rl']), 'spine'].map((j) => `angle ${j}`));
+    expect(image.slice(13, 17)).toEqual(['fr', 'fl', 'rr', 'rl'].map((leg) => `contact ${leg}_foot`));
+    expect(image.slice(17)).toEqual(['head vx', '-head vy', 'head vz', 'gravity x', '-gravity y', 'gravity z']);
+    expect(Array.from(q.outputPartner, (k) => quadruped.actuators[k])).toEqual([...legs(['fr', 'fl', 'rr', 'rl']), 'spine']);
+    // Antiphase: the spine, its own image, cannot follow the CPG (its image is the CPG half a cycle on); it keeps its bias and reflexes.
+    const shape = characterShape(quadruped, 3, true);
+    const mirror = geneMirror(shape, q, 'antiphase');
+    const { outputWeights: V, outputBiases: B } = geneLayout(shape);
+    const spine = quadruped.actuators.indexOf('spine');
+    const g = tiedGenome(mirror, geneLayout(shape).size, 3);
+    expect(Array.from(g.subarray(V.offset + 3 * spine, V.offset + 3 * spine + 3))).toEqual([0, 0, 0]);
+    expect(isFree(mirror, B.offset + spine)).toBe(true);
+  });
+
   it('is refused, with the reason, for a character without a left and a right, and the swap for a CPG of 2 or 3', () => {
-    expect(() => ioMirror(getCharacter('monoped'))).toThrow('a mirrored controller is defined for the biped only; the monoped has no left–right pairs of actuators');
-    expect(() => ioMirror(getCharacter('quadruped'))).toThrow('the quadruped has no left–right pairs');
+    expect(() => ioMirror(getCharacter('monoped'))).toThrow('a mirrored controller needs a left and a right (the biped, the quadruped); the monoped has no left–right pairs of actuators');
+    const spineless = { ...getCharacter('quadruped'), mirrorMidline: [] };
+    expect(() => ioMirror(spineless)).toThrow("quadruped: actuator 'spine' has no mirror image");
     const s = testSettings('biped');
     s.controller.mirror = 'swap';
     expect(() => mirrorFor(s, biped, characterShape(biped, 2))).toThrow('two mirrored neurons cannot oscillate');
