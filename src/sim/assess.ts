@@ -190,15 +190,50 @@ export function bipedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): B
   return 'skip';
 }
 
+export type QuadrupedGait = 'walk' | 'trot' | 'pace' | 'bound' | 'pronk';
+
+/** How far apart two phases lie on the cycle, in [0, ½]. */
+function phaseDistance(a: number, b: number): number {
+  const d = Math.abs(a - b) % 1;
+  return Math.min(d, 1 - d);
+}
+
+/**
+ * A four-footed gait by its footfall (Hildebrand 1965), the feet in the quadruped's order (front
+ * left, front right, rear left, rear right), each phase within an eighth of a cycle of the
+ * pattern's. Symmetrical gaits have each pair's feet half a cycle apart, and the rear left's phase
+ * names them: with the front left's diagonal (a trot), a quarter cycle apart (a four-beat walk), or
+ * with it (a pace). With each pair's feet together, the pairs half a cycle apart bound and
+ * together pronk. Undefined for any other pattern (a gallop's feet land close but not together),
+ * or with a foot held up.
+ */
+export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): QuadrupedGait | undefined {
+  const { dutyFactors, phases } = footfall;
+  if (phases.length !== 4 || !phases.every(Number.isFinite) || dutyFactors.some((d) => d < HELD_UP_DUTY)) return undefined;
+  const [, fr, rl, rr] = phases;
+  const near = (a: number, b: number): boolean => phaseDistance(a, b) <= 0.125;
+  if (near(fr, 0.5) && near(rr, rl + 0.5)) {
+    if (near(rl, 0.5)) return 'trot';
+    if (near(rl, 0)) return 'pace';
+    return 'walk'; // the rear left a quarter cycle from the front left, either way
+  }
+  if (near(fr, 0) && near(rr, rl)) {
+    if (near(rl, 0.5)) return 'bound';
+    if (near(rl, 0)) return 'pronk';
+  }
+  return undefined;
+}
+
 /**
  * A short name for any character's footfall, for the results table: a one-footed gait hops, a
- * two-footed one is named by `bipedGait`, and one of more than two says how many feet it uses.
+ * two-footed one is named by `bipedGait`, a four-footed one by `quadrupedGait`; another says how
+ * many feet it uses.
  */
 export function gaitName(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): string {
   const feet = footfall.dutyFactors.length;
   if (feet === 1) return Number.isFinite(footfall.phases[0]) ? 'hop' : 'none';
   if (feet === 2) return bipedGait(footfall);
-  return `on ${footfall.dutyFactors.filter((d) => d >= HELD_UP_DUTY).length} of ${feet} feet`;
+  return (feet === 4 ? quadrupedGait(footfall) : undefined) ?? `on ${footfall.dutyFactors.filter((d) => d >= HELD_UP_DUTY).length} of ${feet} feet`;
 }
 
 /** Never fallen, never a non-foot body on the floor, never unstable: the criteria's "no penalty". */

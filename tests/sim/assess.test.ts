@@ -3,7 +3,7 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
-import { assessGait, assessmentStart, bipedGait, checkEpisode, gaitName, defaultCriteria, reaches, relativePhases, rhythmOf, robustness } from '../../src/sim/assess.ts';
+import { assessGait, assessmentStart, bipedGait, checkEpisode, gaitName, defaultCriteria, quadrupedGait, reaches, relativePhases, rhythmOf, robustness } from '../../src/sim/assess.ts';
 import { emptyTerms } from '../../src/core/fitness.ts';
 import { keptRun, shippedRun } from '../fixtures/shipped.ts';
 import { PERTURBATION } from '../../src/sim/perturb.ts';
@@ -58,12 +58,29 @@ describe('the footfall', () => {
     expect(bipedGait({ dutyFactors: [0.5], phases: [0] })).toBe('none');
   });
 
-  it("names any gait for the table: a hop on one foot, a biped's by its phase, and how many feet the others use", () => {
+  it('names a four-footed gait by its phases (front left, front right, rear left, rear right)', () => {
+    const gait = (...phases: number[]) => quadrupedGait({ dutyFactors: [0.5, 0.5, 0.5, 0.5], phases });
+    expect(gait(0, 0.5, 0.5, 0)).toBe('trot');
+    expect(gait(0, 0.5, 0.62, 0.12)).toBe('trot'); // the mirrored quadruped's seed 1 (session 46)
+    expect(gait(0, 0.55, 0.02, 0.45)).toBe('pace');
+    expect(gait(0, 0.5, 0.75, 0.25)).toBe('walk');
+    expect(gait(0, 0.45, 0.3, 0.8)).toBe('walk');
+    expect(gait(0.02, 0.98, 0.5, 0.55)).toBe('bound'); // the front left's phase wraps: 0.98 lands with it
+    expect(gait(0, 0.05, 0.95, 0)).toBe('pronk');
+    expect(gait(0, 0.87, 0.74, 0.89)).toBeUndefined(); // the default preset's seed 2: its front feet 0.13 apart
+    expect(gait(0, 0.5, 0.21, 0.21)).toBeUndefined(); // its seed 4: the rear feet together, the front ones apart
+    expect(gait(0, 0.5, 0.5, NaN)).toBeUndefined();
+    expect(quadrupedGait({ dutyFactors: [0.5, 0.5, 0.05, 0.5], phases: [0, 0.5, 0.5, 0] })).toBeUndefined(); // a foot held up
+    expect(gait(0, 0.5)).toBeUndefined();
+  });
+
+  it("names any gait for the table: a hop on one foot, a biped's by its phase, a quadruped's by its phases, and how many feet the others use", () => {
     expect(gaitName({ dutyFactors: [0.36], phases: [0] })).toBe('hop');
     expect(gaitName({ dutyFactors: [1], phases: [NaN] })).toBe('none');
     expect(gaitName({ dutyFactors: [0.3, 0.3], phases: [0, 0.02] })).toBe('hop');
     expect(gaitName({ dutyFactors: [0.86, 0.49, 0, 0.57], phases: [0, 0.58, NaN, 0.09] })).toBe('on 3 of 4 feet');
     expect(gaitName({ dutyFactors: [0.48, 0.56, 0.85, 0.6], phases: [0, 0.5, 0.21, 0.21] })).toBe('on 4 of 4 feet');
+    expect(gaitName({ dutyFactors: [0.52, 0.53, 0.57, 0.56], phases: [0, 0.5, 0.62, 0.12] })).toBe('trot');
   });
 
   it("tells the shipped biped, which walks, from the preset's seed 5, which meets every criterion hopping on both feet", async () => {
