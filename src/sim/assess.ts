@@ -190,7 +190,10 @@ export function bipedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): B
   return 'skip';
 }
 
-export type QuadrupedGait = 'walk' | 'trot' | 'pace' | 'bound' | 'pronk';
+export type QuadrupedGait = 'walk' | 'running walk' | 'trot' | 'pace' | 'bound' | 'pronk';
+
+/** A four-beat gait with no foot on the floor for more than this share of the time runs (Hildebrand's running walk, a horse's tölt). */
+const WALK_FLIGHT = 0.05;
 
 /** How far apart two phases lie on the cycle, in [0, ½]. */
 function phaseDistance(a: number, b: number): number {
@@ -203,11 +206,11 @@ function phaseDistance(a: number, b: number): number {
  * left, front right, rear left, rear right), each phase within an eighth of a cycle of the
  * pattern's. Symmetrical gaits have each pair's feet half a cycle apart, and the rear left's phase
  * names them: with the front left's diagonal (a trot), a quarter cycle apart (a four-beat walk), or
- * with it (a pace). With each pair's feet together, the pairs half a cycle apart bound and
- * together pronk. Undefined for any other pattern (a gallop's feet land close but not together),
- * or with a foot held up.
+ * with it (a pace); a four-beat walk with flights is a running walk. With each pair's feet
+ * together, the pairs half a cycle apart bound and together pronk. Undefined for any other
+ * pattern (a gallop's feet land close but not together), or with a foot held up.
  */
-export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): QuadrupedGait | undefined {
+export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'> & Partial<Pick<Footfall, 'flight'>>): QuadrupedGait | undefined {
   const { dutyFactors, phases } = footfall;
   if (phases.length !== 4 || !phases.every(Number.isFinite) || dutyFactors.some((d) => d < HELD_UP_DUTY)) return undefined;
   const [, fr, rl, rr] = phases;
@@ -215,7 +218,8 @@ export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>
   if (near(fr, 0.5) && near(rr, rl + 0.5)) {
     if (near(rl, 0.5)) return 'trot';
     if (near(rl, 0)) return 'pace';
-    return 'walk'; // the rear left a quarter cycle from the front left, either way
+    // The rear left a quarter cycle from the front left, either way.
+    return (footfall.flight ?? 0) > WALK_FLIGHT ? 'running walk' : 'walk';
   }
   if (near(fr, 0) && near(rr, rl)) {
     if (near(rl, 0.5)) return 'bound';
@@ -229,7 +233,7 @@ export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>
  * two-footed one is named by `bipedGait`, a four-footed one by `quadrupedGait`; another says how
  * many feet it uses.
  */
-export function gaitName(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): string {
+export function gaitName(footfall: Pick<Footfall, 'dutyFactors' | 'phases'> & Partial<Pick<Footfall, 'flight'>>): string {
   const feet = footfall.dutyFactors.length;
   if (feet === 1) return Number.isFinite(footfall.phases[0]) ? 'hop' : 'none';
   if (feet === 2) return bipedGait(footfall);

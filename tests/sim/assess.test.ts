@@ -65,6 +65,8 @@ describe('the footfall', () => {
     expect(gait(0, 0.55, 0.02, 0.45)).toBe('pace');
     expect(gait(0, 0.5, 0.75, 0.25)).toBe('walk');
     expect(gait(0, 0.45, 0.3, 0.8)).toBe('walk');
+    expect(quadrupedGait({ dutyFactors: [0.38, 0.38, 0.3, 0.3], phases: [0, 0.5, 0.86, 0.35], flight: 0.25 })).toBe('running walk'); // the mirrored seed 5
+    expect(quadrupedGait({ dutyFactors: [0.51, 0.51, 0.45, 0.46], phases: [0, 0.5, 0.78, 0.28], flight: 0 })).toBe('walk'); // seed 4
     expect(gait(0.02, 0.98, 0.5, 0.55)).toBe('bound'); // the front left's phase wraps: 0.98 lands with it
     expect(gait(0, 0.05, 0.95, 0)).toBe('pronk');
     expect(gait(0, 0.87, 0.74, 0.89)).toBeUndefined(); // the default preset's seed 2: its front feet 0.13 apart
