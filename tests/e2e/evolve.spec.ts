@@ -6,8 +6,11 @@
 import type { Page } from '@playwright/test';
 import { expect, test } from './test.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
-import { modelFingerprintOf } from '../../src/characters/registry.ts';
-import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
+import { characterIds, getCharacter, modelFingerprintOf } from '../../src/characters/registry.ts';
+import { decodeGenomeFragment, encodeGenomeFragment } from '../../src/core/genome-url.ts';
+import { mirrorGenome } from '../../src/core/mirror.ts';
+import { mirrorFor } from '../../src/evaluate/evolution.ts';
+import { controllerShape } from '../../src/sim/sensors.ts';
 import { collectErrors, generation, openApp, typeSetting, waitForGeneration } from './helpers.ts';
 
 const terms = (page: Page) => page.locator('#terms');
@@ -60,6 +63,23 @@ test('evolves the monoped; the share link replays the same terms, bit for bit, i
   expect(Number(await terms(shared).getAttribute('data-best-fitness'))).toBeGreaterThanOrEqual(Number(fitness));
   expect(errors).toEqual([]);
   expect(sharedErrors).toEqual([]);
+});
+
+test('evolves the quadruped mirror-symmetric, as the query string asks: the shared best is tied left to right', async ({ page }) => {
+  const errors = collectErrors(page);
+  await openApp(page, './?character=quadruped&mirror=antiphase&population=6&seconds=1');
+  await page.getByRole('button', { name: 'Start', exact: true }).click();
+  await waitForGeneration(page, 2);
+  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByRole('button', { name: 'Share' }).click();
+  const link = await page.locator('#share-url').inputValue();
+  const shared = decodeGenomeFragment(link.slice(link.indexOf('#')), characterIds);
+  if (!shared.ok) throw new Error(shared.error);
+  const { settings, genome } = shared.value;
+  expect([settings.character, settings.controller.mirror]).toEqual(['quadruped', 'antiphase']);
+  const mirror = mirrorFor(settings, getCharacter('quadruped'), controllerShape(getCharacter('quadruped'), settings.controller))!;
+  expect(mirrorGenome(mirror, Float32Array.from(genome))).toEqual(genome);
+  expect(errors).toEqual([]);
 });
 
 test('a malformed, truncated, tampered or oversized link says why, and the app still evolves', async ({ page }) => {
