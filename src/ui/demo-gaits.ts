@@ -1,28 +1,47 @@
 /**
- * The evolved gaits that ship with the app (`public/genomes/<character>-forward.json`, run files
- * made by `npm run experiments -- --ship` or the CLI): a visitor sees a gait before evolving one.
+ * The evolved gaits that ship with the app (`public/genomes/`, run files made by `npm run
+ * experiments -- --ship` or the CLI): a visitor sees a gait before evolving one. Each character
+ * goes forward (`<character>-forward.json`, its preset's best run), and the quadruped trots with
+ * a mirror-symmetric controller (EXPERIMENTS.md, "Session 46": seed 1).
  */
 import { characterIds } from '../characters/registry.ts';
 import type { Result } from '../core/settings.ts';
 import { readRunFile, type LoadedRun } from './run-files.ts';
 
-export const DEMO_GAITS: readonly { character: string; label: string }[] = characterIds.map((character) => ({
-  character,
-  label: `${character[0].toUpperCase()}${character.slice(1)}, evolved to go forward`,
-}));
+export interface DemoGait {
+  /** The menu's value: the character's id for its forward gait. */
+  id: string;
+  character: string;
+  label: string;
+  /** What the status line calls it. */
+  name: string;
+  file: string;
+}
 
-/** Fetches and checks a shipped gait; the error says what went wrong, in words. */
-export async function loadDemoGait(character: string, base: string = document.baseURI): Promise<Result<LoadedRun>> {
-  if (!characterIds.includes(character as (typeof characterIds)[number])) return { ok: false, error: `no evolved gait ships for '${character}'` };
-  const url = new URL(`genomes/${character}-forward.json`, base);
+export const DEMO_GAITS: readonly DemoGait[] = [
+  ...characterIds.map((character) => ({
+    id: character,
+    character,
+    label: `${character[0].toUpperCase()}${character.slice(1)}, evolved to go forward`,
+    name: `the evolved ${character}`,
+    file: `${character}-forward.json`,
+  })),
+  { id: 'quadruped-trot', character: 'quadruped', label: 'Quadruped, mirror-symmetric: a trot', name: "the mirror-symmetric quadruped's trot", file: 'quadruped-trot.json' },
+];
+
+/** Fetches and checks a shipped gait by its id; the error says what went wrong, in words. */
+export async function loadDemoGait(id: string, base: string = document.baseURI): Promise<Result<LoadedRun & { gait: DemoGait }>> {
+  const gait = DEMO_GAITS.find((g) => g.id === id);
+  if (!gait) return { ok: false, error: `no evolved gait ships as '${id}'` };
+  const url = new URL(`genomes/${gait.file}`, base);
   let text: string;
   try {
     const response = await fetch(url);
-    if (!response.ok) return { ok: false, error: `could not fetch the evolved ${character} (HTTP ${response.status})` };
+    if (!response.ok) return { ok: false, error: `could not fetch ${gait.name} (HTTP ${response.status})` };
     text = await response.text();
   } catch (err) {
-    return { ok: false, error: `could not fetch the evolved ${character}: ${err instanceof Error ? err.message : String(err)}` };
+    return { ok: false, error: `could not fetch ${gait.name}: ${err instanceof Error ? err.message : String(err)}` };
   }
   const run = readRunFile(text);
-  return run.ok ? run : { ok: false, error: `the evolved ${character} is damaged: ${run.error}` };
+  return run.ok ? { ok: true, value: { ...run.value, gait } } : { ok: false, error: `${gait.name} is damaged: ${run.error}` };
 }

@@ -278,16 +278,16 @@ async function main(): Promise<void> {
   installKeys({ toggle: () => session.toggle(), reset: () => session.reset() });
   installViews(store, replay, viewer);
 
-  for (const gait of DEMO_GAITS) buttons.demo.add(new Option(gait.label, gait.character));
-  const playDemo = async (character: string): Promise<void> => {
-    const run = await loadDemoGait(character);
+  for (const gait of DEMO_GAITS) buttons.demo.add(new Option(gait.label, gait.id));
+  const playDemo = async (id: string): Promise<void> => {
+    const run = await loadDemoGait(id);
     if (!run.ok) store.set({ error: `${run.error[0].toUpperCase()}${run.error.slice(1)}.` });
-    else await openRun(run.value, `the evolved ${character}`);
+    else await openRun(run.value, run.value.gait.name);
   };
   buttons.demo.addEventListener('change', () => {
-    const character = buttons.demo.value;
+    const id = buttons.demo.value;
     buttons.demo.value = '';
-    if (character) void playDemo(character);
+    if (id) void playDemo(id);
   });
 
   await showCharacter(store.get().settings.character);

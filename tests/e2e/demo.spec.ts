@@ -13,8 +13,8 @@ import { collectErrors, openApp } from './helpers.ts';
 test.use({ viewport: { width: 800, height: 500 } });
 
 /** The score of a shipped run's nominal episode, as its file records it (with several trials, its best.fitness is their mean). */
-const shipped = (character: string) => {
-  const run = JSON.parse(readFileSync(`public/genomes/${character}-forward.json`, 'utf8')) as { settings: Settings; best: { fitness: number; terms: FitnessTerms } };
+const shipped = (character: string, file = `${character}-forward.json`) => {
+  const run = JSON.parse(readFileSync(`public/genomes/${file}`, 'utf8')) as { settings: Settings; best: { fitness: number; terms: FitnessTerms } };
   return { best: { fitness: run.settings.evolution.trials > 1 ? score(run.best.terms, run.settings.fitness) : run.best.fitness } };
 };
 
@@ -31,6 +31,9 @@ test('the bare address plays an evolved gait, and the menu plays the others', as
     await expect(page.locator('body')).toHaveAttribute('data-character', character);
     await expect(terms).toHaveAttribute('data-best-fitness', String(shipped(character).best.fitness));
   }
+  await page.locator('#demo').selectOption('quadruped-trot');
+  await expect(page.locator('#status')).toContainText("the mirror-symmetric quadruped's trot");
+  await expect(terms).toHaveAttribute('data-best-fitness', String(shipped('quadruped', 'quadruped-trot.json').best.fitness));
   await expect(page.locator('#error')).toBeEmpty();
   await expect(page.locator('#notice')).not.toContainText("this page's evaluation");
   await expect(page.locator('#notice')).not.toContainText('another version');

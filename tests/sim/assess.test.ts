@@ -5,6 +5,9 @@ import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
 import { assessGait, assessmentStart, bipedGait, checkEpisode, gaitName, defaultCriteria, quadrupedGait, reaches, relativePhases, rhythmOf, robustness } from '../../src/sim/assess.ts';
 import { emptyTerms } from '../../src/core/fitness.ts';
+import { mirrorGenome } from '../../src/core/mirror.ts';
+import { mirrorFor } from '../../src/evaluate/evolution.ts';
+import { controllerShape } from '../../src/sim/sensors.ts';
 import { keptRun, shippedRun } from '../fixtures/shipped.ts';
 import { PERTURBATION } from '../../src/sim/perturb.ts';
 import { EpisodeRunner } from '../../src/sim/episode.ts';
@@ -93,6 +96,26 @@ describe('the footfall', () => {
     const gaitOf = (file: ReturnType<typeof shippedRun>): string => bipedGait(checkEpisode(new EpisodeRunner(sim, spec, file.settings), Float32Array.from(file.best.genome)).footfall);
     expect(gaitOf(shippedRun('biped'))).toBe('walk');
     expect(gaitOf(keptRun('experiments/results/runs/biped-default-seed5.run.json', 'biped'))).toBe('hop');
+  });
+
+  it("tells the shipped quadruped trot, tied left to right, from the preset's unmirrored gaits", async () => {
+    // Session 46: the antiphase mirror; the preset's seed 3 walks on three feet, seed 2 on four in no pattern.
+    const spec = getCharacter('quadruped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const check = (file: ReturnType<typeof keptRun>) => checkEpisode(new EpisodeRunner(sim, spec, file.settings), Float32Array.from(file.best.genome));
+    const trot = keptRun('public/genomes/quadruped-trot.json', 'quadruped');
+    const mirror = mirrorFor(trot.settings, spec, controllerShape(spec, trot.settings.controller))!;
+    const genome = Float32Array.from(trot.best.genome);
+    expect(mirrorGenome(mirror, Float32Array.from(genome))).toEqual(genome);
+    const episode = check(trot);
+    expect([episode.terms.distance, episode.terms.sumZ]).toEqual([trot.best.terms.distance, trot.best.terms.sumZ]); // as recorded, bit for bit
+    expect(gaitName(episode.footfall)).toBe('trot');
+    expect(episode.terms.postureOffset).toBeLessThan(0.01);
+    expect(gaitName(check(keptRun('experiments/results/runs/quadruped-default-seed3.run.json', 'quadruped')).footfall)).toBe('on 3 of 4 feet');
+    const limp = check(shippedRun('quadruped'));
+    expect(gaitName(limp.footfall)).toBe('on 4 of 4 feet');
+    expect(limp.terms.postureOffset).toBeGreaterThan(0.1);
   });
 });
 
