@@ -161,7 +161,11 @@ export function ioMirror(spec: CharacterSpec, turnInput = false): IoMirror {
     image.set(a, b);
     image.set(b, a);
   }
-  for (const a of spec.mirrorMidline ?? []) image.set(a, a);
+  for (const a of spec.mirrorMidline ?? []) {
+    if (image.has(a)) throw new Error(`${spec.id}: actuator '${a}' is in a left–right pair and on the midline`);
+    if (!spec.actuators.includes(a)) throw new Error(`${spec.id}: the midline names no actuator '${a}'`);
+    image.set(a, a);
+  }
   const outputPartner = spec.actuators.map((name) => {
     const k = spec.actuators.indexOf(image.get(name) ?? '');
     if (k < 0) throw new Error(`${spec.id}: actuator '${name}' has no mirror image`);
