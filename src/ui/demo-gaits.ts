@@ -11,7 +11,6 @@ import { readRunFile, type LoadedRun } from './run-files.ts';
 export interface DemoGait {
   /** The menu's value: the character's id for its forward gait. */
   id: string;
-  character: string;
   label: string;
   /** What the status line calls it. */
   name: string;
@@ -21,12 +20,11 @@ export interface DemoGait {
 export const DEMO_GAITS: readonly DemoGait[] = [
   ...characterIds.map((character) => ({
     id: character,
-    character,
     label: `${character[0].toUpperCase()}${character.slice(1)}, evolved to go forward`,
     name: `the evolved ${character}`,
     file: `${character}-forward.json`,
   })),
-  { id: 'quadruped-trot', character: 'quadruped', label: 'Quadruped, mirror-symmetric: a trot', name: "the mirror-symmetric quadruped's trot", file: 'quadruped-trot.json' },
+  { id: 'quadruped-trot', label: 'Quadruped, mirror-symmetric: a trot', name: "the mirror-symmetric quadruped's trot", file: 'quadruped-trot.json' },
 ];
 
 /** Fetches and checks a shipped gait by its id; the error says what went wrong, in words. */
