@@ -207,8 +207,9 @@ function phaseDistance(a: number, b: number): number {
  * pattern's. Symmetrical gaits have each pair's feet half a cycle apart, and the rear left's phase
  * names them: with the front left's diagonal (a trot), a quarter cycle apart (a four-beat walk), or
  * with it (a pace); a four-beat walk with flights is a running walk. With each pair's feet
- * together, the pairs half a cycle apart bound and together pronk. Undefined for any other
- * pattern (a gallop's feet land close but not together), or with a foot held up.
+ * together, the pairs together pronk, and one after the other bound (the rear pair's lag grows
+ * with speed). Undefined for any other pattern (a gallop's feet land close but not together),
+ * or with a foot held up.
  */
 export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'> & Partial<Pick<Footfall, 'flight'>>): QuadrupedGait | undefined {
   const { dutyFactors, phases } = footfall;
@@ -221,10 +222,7 @@ export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>
     // The rear left a quarter cycle from the front left, either way.
     return (footfall.flight ?? 0) > WALK_FLIGHT ? 'running walk' : 'walk';
   }
-  if (near(fr, 0) && near(rr, rl)) {
-    if (near(rl, 0.5)) return 'bound';
-    if (near(rl, 0)) return 'pronk';
-  }
+  if (near(fr, 0) && near(rr, rl)) return near(rl, 0) ? 'pronk' : 'bound';
   return undefined;
 }
 

@@ -71,6 +71,7 @@ describe('the footfall', () => {
     expect(quadrupedGait({ dutyFactors: [0.38, 0.38, 0.3, 0.3], phases: [0, 0.5, 0.86, 0.35], flight: 0.25 })).toBe('running walk'); // the mirrored seed 5
     expect(quadrupedGait({ dutyFactors: [0.51, 0.51, 0.45, 0.46], phases: [0, 0.5, 0.78, 0.28], flight: 0 })).toBe('walk'); // seed 4
     expect(gait(0.02, 0.98, 0.5, 0.55)).toBe('bound'); // the front left's phase wraps: 0.98 lands with it
+    expect(gait(0, 0, 0.27, 0.27)).toBe('bound'); // the rear pair a quarter cycle behind (the swap-mirrored seed 1, session 46)
     expect(gait(0, 0.05, 0.95, 0)).toBe('pronk');
     expect(gait(0, 0.87, 0.74, 0.89)).toBeUndefined(); // the default preset's seed 2: its front feet 0.13 apart
     expect(gait(0, 0.5, 0.21, 0.21)).toBeUndefined(); // its seed 4: the rear feet together, the front ones apart
