@@ -112,31 +112,44 @@ export interface GaitAssessment {
   success: boolean;
 }
 
-/** Runs one episode, recording debounced touchdowns of every foot. */
-export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, perturbation?: StartPerturbation): EpisodeCheck {
-  const { contactThreshold, minContactTime } = runner.settings.fitness;
-  const dt = runner.sim.timestep;
-  const feet = runner.map.touchAdr.length;
-  const stable = new Uint8Array(feet).fill(1); // every foot starts on the ground
-  const since = new Float64Array(feet);
-  const touchdowns: number[][] = Array.from({ length: feet }, () => []);
-  const stance = new Float64Array(feet);
-  let counted = 0;
-  let flight = 0;
-  let step = 0;
-  const episode = runner.start(genome, perturbation);
-  while (!episode.done) {
-    episode.step();
-    step++;
-    const t = step * dt;
+/**
+ * Debounced touchdowns and the footfall of an episode, fed the feet's contact forces after each
+ * physics step: `checkEpisode`'s, and the page's replay, which names the gait it shows.
+ */
+export class FootfallRecorder {
+  /** Each foot's debounced touchdowns (s), in order. */
+  readonly touchdowns: number[][];
+  private readonly stable: Uint8Array;
+  private readonly since: Float64Array;
+  private readonly stance: Float64Array;
+  private counted = 0;
+  private flight = 0;
+  private step = 0;
+
+  constructor(
+    feet: number,
+    private readonly dt: number,
+    private readonly contactThreshold: number,
+    private readonly minContactTime: number,
+  ) {
+    this.stable = new Uint8Array(feet).fill(1); // every foot starts on the ground
+    this.since = new Float64Array(feet);
+    this.stance = new Float64Array(feet);
+    this.touchdowns = Array.from({ length: feet }, () => []);
+  }
+
+  /** The feet's forces (fractions of the body weight) after the next physics step. */
+  add(footForces: ArrayLike<number>): void {
+    const { stable, since, stance, touchdowns } = this;
+    const t = ++this.step * this.dt;
     const measured = t > START_UP;
     let airborne = measured;
-    if (measured) counted++;
-    for (let f = 0; f < feet; f++) {
-      const on = episode.footForces[f] > contactThreshold ? 1 : 0;
+    if (measured) this.counted++;
+    for (let f = 0; f < stable.length; f++) {
+      const on = footForces[f] > this.contactThreshold ? 1 : 0;
       if (on === stable[f]) {
         since[f] = t;
-      } else if (t - since[f] >= Math.max(minContactTime, dt)) {
+      } else if (t - since[f] >= Math.max(this.minContactTime, this.dt)) {
         stable[f] = on;
         since[f] = t;
         if (on) touchdowns[f].push(t);
@@ -146,12 +159,27 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
         airborne = false;
       }
     }
-    if (airborne) flight++;
+    if (airborne) this.flight++;
+  }
+
+  /** The footfall so far (after the first second). */
+  footfall(): Footfall {
+    const share = (n: number): number => (this.counted ? n / this.counted : NaN);
+    return { dutyFactors: Array.from(this.stance, share), phases: relativePhases(this.touchdowns.map((ts) => ts.filter((t) => t > START_UP))), flight: share(this.flight) };
+  }
+}
+
+/** Runs one episode, recording debounced touchdowns of every foot. */
+export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, perturbation?: StartPerturbation): EpisodeCheck {
+  const { contactThreshold, minContactTime } = runner.settings.fitness;
+  const recorder = new FootfallRecorder(runner.map.touchAdr.length, runner.sim.timestep, contactThreshold, minContactTime);
+  const episode = runner.start(genome, perturbation);
+  while (!episode.done) {
+    episode.step();
+    recorder.add(episode.footForces);
   }
   const { terms, fitness } = episode.result();
-  const share = (n: number): number => (counted ? n / counted : NaN);
-  const footfall = { dutyFactors: Array.from(stance, share), phases: relativePhases(touchdowns.map((ts) => ts.filter((t) => t > START_UP))), flight: share(flight) };
-  return { terms, fitness, rhythm: rhythmOf(touchdowns, terms.duration), footfall, noPenalty: penaltyFree(terms) };
+  return { terms, fitness, rhythm: rhythmOf(recorder.touchdowns, terms.duration), footfall: recorder.footfall(), noPenalty: penaltyFree(terms) };
 }
 
 /** Each foot's touchdowns placed in the first foot's cycles, as `Footfall.phases`. */

@@ -6,6 +6,7 @@
  * `#status[data-generation]`.
  */
 import { score, type FitnessTerms } from '../core/fitness.ts';
+import { gaitName } from '../sim/assess.ts';
 import type { Replay } from './replay.ts';
 import type { AppState } from './state.ts';
 import { byId } from './dom.ts';
@@ -51,6 +52,7 @@ export class Hud {
   private readonly table = byId('terms');
   private readonly bestHeading = byId('best-heading');
   private readonly check = byId('check');
+  private readonly gait = byId('gait');
   private readonly bestCells: HTMLTableCellElement[] = [];
   private readonly liveCells: HTMLTableCellElement[] = [];
   private lastLiveMs = -Infinity;
@@ -134,6 +136,7 @@ export class Hud {
     if (nowMs - this.lastLiveMs < LIVE_INTERVAL_MS) return;
     this.lastLiveMs = nowMs;
     const { episode, item } = replay;
+    this.renderGait(replay);
     if (!episode || !item) {
       for (const cell of this.liveCells) cell.textContent = '–';
       return;
@@ -141,6 +144,25 @@ export class Hud {
     const terms = episode.done ? episode.result().terms : episode.liveTerms();
     const fitness = score(terms, item.settings.fitness);
     ROWS.forEach((row, i) => (this.liveCells[i].textContent = row.value(terms, fitness)));
+  }
+
+  /**
+   * The replay's gait by its footfall so far (src/sim/assess.ts: each foot's share of the time
+   * down, after the first second, and the kind once the first foot has made a cycle); the name
+   * sits in `#gait[data-gait]`.
+   */
+  private renderGait(replay: Replay): void {
+    const footfall = replay.footfall?.footfall();
+    if (!footfall || !footfall.dutyFactors.every(Number.isFinite)) {
+      this.gait.textContent = '';
+      delete this.gait.dataset.gait;
+      return;
+    }
+    // Until the first foot has made a cycle no foot has a phase, whatever the gait.
+    const name = Number.isFinite(footfall.phases[0]) || replay.episode?.done ? gaitName(footfall) : 'not yet known';
+    this.gait.dataset.gait = name;
+    const feet = replay.spec?.feet.map((f) => f.name.replace(/_foot$|^foot_/, '')) ?? [];
+    this.gait.textContent = `gait: ${name} · on the floor ${footfall.dutyFactors.map((d, f) => `${feet[f] ?? f} ${Math.round(100 * d)} %`).join(', ')} of the time`;
   }
 }
 

@@ -9,6 +9,7 @@
 import type { CharacterSpec } from '../core/character.ts';
 import type { Settings } from '../core/settings.ts';
 import { describeModel, recordMotion, type MotionFrames, type MotionModel } from '../export/motion.ts';
+import { FootfallRecorder } from '../sim/assess.ts';
 import { EpisodeRunner, type Episode, type EpisodeResult } from '../sim/episode.ts';
 import { Sim } from '../sim/sim.ts';
 import type { Mujoco } from '../../wasm/mujoco.ts';
@@ -37,6 +38,8 @@ export class Replay {
   spec: CharacterSpec | undefined;
   item: ReplayItem | undefined;
   episode: Episode | undefined;
+  /** The feet of the episode playing, for the gait's name (src/sim/assess.ts). */
+  footfall: FootfallRecorder | undefined;
   /** The result of the latest episode that ran to its end, with the item it replayed (and whether a push disturbed it). */
   finished: { item: ReplayItem; result: EpisodeResult; perturbed: boolean } | undefined;
   /**
@@ -91,7 +94,7 @@ export class Replay {
 
   /** Stops playing; the character stands at its initial pose. */
   stop(): void {
-    this.item = this.queued = this.episode = this.finished = undefined;
+    this.item = this.queued = this.episode = this.finished = this.footfall = undefined;
     this.sim?.reset();
   }
 
@@ -144,6 +147,7 @@ export class Replay {
     for (let n = 0; episode.time < target && !episode.done && n < maxSteps; n++) {
       if (this.disturb?.(this.sim)) this.perturbed = true;
       episode.step();
+      this.footfall?.add(episode.footForces);
     }
     if (!episode.done && episode.time < target) this.startMs = nowMs - episode.time * 1000;
   }
@@ -154,12 +158,14 @@ export class Replay {
     this.disposed = true;
     for (const { sim } of this.sims.values()) sim.dispose();
     this.sims.clear();
-    this.sim = this.spec = this.runner = this.item = this.queued = this.episode = undefined;
+    this.sim = this.spec = this.runner = this.item = this.queued = this.episode = this.footfall = undefined;
   }
 
   private begin(): void {
     const item = this.item!;
-    this.episode = this.runnerFor(item.settings).start(item.genome);
+    const runner = this.runnerFor(item.settings);
+    this.episode = runner.start(item.genome);
+    this.footfall = new FootfallRecorder(runner.map.touchAdr.length, runner.sim.timestep, item.settings.fitness.contactThreshold, item.settings.fitness.minContactTime);
     // An ineligible genome is never simulated: show the initial pose, not the previous episode's last.
     if (this.episode.done) this.sim!.reset();
     this.episodeNumber++;
