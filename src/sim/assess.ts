@@ -138,6 +138,12 @@ export class FootfallRecorder {
     this.touchdowns = Array.from({ length: feet }, () => []);
   }
 
+  /** A recorder for the episodes of `runner`: its feet, its physics step and its settings' contact. */
+  static of(runner: EpisodeRunner): FootfallRecorder {
+    const { contactThreshold, minContactTime } = runner.settings.fitness;
+    return new FootfallRecorder(runner.map.touchAdr.length, runner.sim.timestep, contactThreshold, minContactTime);
+  }
+
   /** The feet's forces (fractions of the body weight) after the next physics step. */
   add(footForces: ArrayLike<number>): void {
     const { stable, since, stance, touchdowns } = this;
@@ -171,8 +177,7 @@ export class FootfallRecorder {
 
 /** Runs one episode, recording debounced touchdowns of every foot. */
 export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, perturbation?: StartPerturbation): EpisodeCheck {
-  const { contactThreshold, minContactTime } = runner.settings.fitness;
-  const recorder = new FootfallRecorder(runner.map.touchAdr.length, runner.sim.timestep, contactThreshold, minContactTime);
+  const recorder = FootfallRecorder.of(runner);
   const episode = runner.start(genome, perturbation);
   while (!episode.done) {
     episode.step();

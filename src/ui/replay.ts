@@ -165,7 +165,7 @@ export class Replay {
     const item = this.item!;
     const runner = this.runnerFor(item.settings);
     this.episode = runner.start(item.genome);
-    this.footfall = new FootfallRecorder(runner.map.touchAdr.length, runner.sim.timestep, item.settings.fitness.contactThreshold, item.settings.fitness.minContactTime);
+    this.footfall = FootfallRecorder.of(runner);
     // An ineligible genome is never simulated: show the initial pose, not the previous episode's last.
     if (this.episode.done) this.sim!.reset();
     this.episodeNumber++;
