@@ -38,7 +38,7 @@ const cpg =
 export const VARIANTS: readonly Variant[] = [
   {
     id: 'default',
-    label: 'the preset (default): center-crossing init, reflexes, CPG 3 (the biped: 4, mirrored)',
+    label: 'the preset (default): center-crossing init, reflexes, CPG 3 (the biped: 4, swap-mirrored; the quadruped: antiphase-mirrored)',
     change: set({}),
     paper: {
       monoped: 'up to 6 jumps, then fell (run 9)',
@@ -104,6 +104,14 @@ export const VARIANTS: readonly Variant[] = [
     label: 'η × 10',
     change: (s) => set({ eta: Math.min(10, s.fitness.eta * 10) })(s),
     paper: { monoped: '', biped: '', quadruped: 'too strong an energy term froze it (run 2)' },
+  },
+  {
+    // The mirrored presets' (the biped's, the quadruped's) left and right evolved apart, as the
+    // paper's were; the monoped has no sides, so its row would repeat the default and is left out.
+    id: 'untied',
+    label: 'untied: no mirror, left and right evolve apart (the paper’s networks; the biped and the quadruped presets are mirrored)',
+    change: set({ mirror: 'none' }),
+    paper: { monoped: '', biped: 'the paper’s networks: see the default row', quadruped: 'the paper’s networks: see the default row' },
   },
 ];
 

@@ -91,8 +91,13 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // criterion; the others were too slow, veered or were not robust (sessions 3–9). With three
   // independent starts compared at generation 25, seeds 1–4 met every criterion in 329–589 s
   // (seed 4 with 11 s to spare) and seed 5 was not robust: 4 of 5, mean robustness 69 %
-  // (EXPERIMENTS.md, "Session 12" and "Session 13").
+  // (EXPERIMENTS.md, "Session 12" and "Session 13"). Its gaits matched none of the four-footed
+  // patterns, and P, the offset of the left legs' mean angles from the right's, was 0.27–1.12.
+  // Mirrored (antiphase, the spine on the midline), all 5 seeds met every criterion, robust
+  // from 90–100 % of 40 disturbed starts against 53–93 %, and three trot (P ≤ 0.013; "Session
+  // 46"): the preset since session 47.
   quadruped: {
+    mirror: 'antiphase',
     reflexes: true,
     population: 50,
     'step-size': 0.2,
@@ -133,8 +138,12 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // 28 % more evaluations and 10–41 % more physics steps: 76–82 minutes of evaluation on 1
 // worker, with other runs sharing the machine.
 const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 120, trials: 5, generations: 400 };
+// The quadruped's turns were evolved untied (sessions 21–23): a mirrored one would need the turn
+// input, which it has not been tried with.
+const QUADRUPED_TURN: Preset = { mirror: 'none' };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: BIPED_TURN, right: BIPED_TURN },
+  quadruped: { left: QUADRUPED_TURN, right: QUADRUPED_TURN },
 };
 
 /**

@@ -99,8 +99,8 @@ describe('the footfall', () => {
     expect(gaitOf(keptRun('experiments/results/runs/biped-default-seed5.run.json', 'biped'))).toBe('hop');
   });
 
-  it("tells the shipped quadruped trot, tied left to right, from the preset's unmirrored gaits", async () => {
-    // Session 46: the antiphase mirror; the preset's seed 3 walks on three feet, seed 2 on four in no pattern.
+  it('tells the shipped quadruped trot, tied left to right, from the untied gaits', async () => {
+    // Session 46: the antiphase mirror; the untied row's (the preset until session 47) seed 3 walks on three feet, seed 2 on four in no pattern.
     const spec = getCharacter('quadruped');
     const sim = createCharacterSim(await loadMujoco(), spec);
     sims.push(sim);
@@ -113,8 +113,8 @@ describe('the footfall', () => {
     expect([episode.terms.distance, episode.terms.sumZ]).toEqual([trot.best.terms.distance, trot.best.terms.sumZ]); // as recorded, bit for bit
     expect(gaitName(episode.footfall)).toBe('trot');
     expect(episode.terms.postureOffset).toBeLessThan(0.01);
-    expect(gaitName(check(keptRun('experiments/results/runs/quadruped-default-seed3.run.json', 'quadruped')).footfall)).toBe('on 3 of 4 feet');
-    const limp = check(shippedRun('quadruped'));
+    expect(gaitName(check(keptRun('experiments/results/runs/quadruped-untied-seed3.run.json', 'quadruped')).footfall)).toBe('on 3 of 4 feet');
+    const limp = check(keptRun('experiments/results/runs/quadruped-untied-seed2.run.json', 'quadruped'));
     expect(gaitName(limp.footfall)).toBe('on 4 of 4 feet');
     expect(limp.terms.postureOffset).toBeGreaterThan(0.1);
   });
