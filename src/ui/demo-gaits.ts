@@ -1,8 +1,8 @@
 /**
  * The evolved gaits that ship with the app (`public/genomes/`, run files made by `npm run
  * experiments -- --ship` or the CLI): a visitor sees a gait before evolving one. Each character
- * goes forward (`<character>-forward.json`, its preset's best run), and the quadruped trots with
- * a mirror-symmetric controller (EXPERIMENTS.md, "Session 46": seed 1).
+ * goes forward (`<character>-forward.json`, its preset's best run: the quadruped's a running
+ * walk), and the quadruped trots too (its preset's seed 1; EXPERIMENTS.md, "Session 46").
  */
 import { characterIds } from '../characters/registry.ts';
 import type { Result } from '../core/settings.ts';
@@ -24,7 +24,7 @@ export const DEMO_GAITS: readonly DemoGait[] = [
     name: `the evolved ${character}`,
     file: `${character}-forward.json`,
   })),
-  { id: 'quadruped-trot', label: 'Quadruped, mirror-symmetric: a trot', name: "the mirror-symmetric quadruped's trot", file: 'quadruped-trot.json' },
+  { id: 'quadruped-trot', label: 'Quadruped, evolved to go forward: a trot', name: "the quadruped's trot", file: 'quadruped-trot.json' },
 ];
 
 /** Fetches and checks a shipped gait by its id; the error says what went wrong, in words. */

@@ -149,7 +149,8 @@ export class Hud {
   /**
    * The replay's gait by its footfall so far (src/sim/assess.ts: each foot's share of the time
    * down, after the first second, and the kind once the first foot has made a cycle); the name
-   * sits in `#gait[data-gait]`.
+   * sits in `#gait[data-gait]`. Until the episode ends it reads "so far": its first cycles may
+   * make another pattern than the whole episode does.
    */
   private renderGait(replay: Replay): void {
     const footfall = replay.footfall?.footfall();
@@ -162,7 +163,7 @@ export class Hud {
     const name = Number.isFinite(footfall.phases[0]) || replay.episode?.done ? gaitName(footfall) : 'not yet known';
     this.gait.dataset.gait = name;
     const feet = replay.spec?.feet.map((f) => f.name.replace(/_foot$|^foot_/, '')) ?? [];
-    this.gait.textContent = `gait: ${name} · on the floor ${footfall.dutyFactors.map((d, f) => `${feet[f] ?? f} ${Math.round(100 * d)} %`).join(', ')} of the time`;
+    this.gait.textContent = `gait${replay.episode?.done ? '' : ' so far'}: ${name} · on the floor ${footfall.dutyFactors.map((d, f) => `${feet[f] ?? f} ${Math.round(100 * d)} %`).join(', ')} of the time`;
   }
 }
 

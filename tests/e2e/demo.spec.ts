@@ -33,11 +33,12 @@ test('the bare address plays an evolved gait, and the menu plays the others', as
     await expect(terms).toHaveAttribute('data-best-fitness', String(shipped(character).best.fitness));
   }
   await page.locator('#demo').selectOption('quadruped-trot');
-  await expect(page.locator('#status')).toContainText("the mirror-symmetric quadruped's trot");
+  await expect(page.locator('#status')).toContainText("the quadruped's trot");
   await expect(terms).toHaveAttribute('data-best-fitness', String(shipped('quadruped', 'quadruped-trot.json').best.fitness));
-  // Its 10 s episode in real time: by its end the footfall is the assessment's, a trot.
+  // Its 10 s episode in real time: "so far" until it ends, then the whole episode's footfall, the assessment's: a trot.
+  await expect(page.locator('#gait')).toContainText(/^gait so far: \w+/);
   await expect(page.locator('#gait')).toHaveAttribute('data-gait', 'trot', { timeout: 30_000 });
-  await expect(page.locator('#gait')).toContainText(/^gait: trot · on the floor fl \d+ %, fr \d+ %, rl \d+ %, rr \d+ % of the time$/);
+  await expect(page.locator('#gait')).toContainText(/^gait: trot · on the floor fl \d+ %, fr \d+ %, rl \d+ %, rr \d+ % of the time$/, { timeout: 30_000 });
   await expect(page.locator('#error')).toBeEmpty();
   await expect(page.locator('#notice')).not.toContainText("this page's evaluation");
   await expect(page.locator('#notice')).not.toContainText('another version');
