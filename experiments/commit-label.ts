@@ -1,6 +1,7 @@
 /**
  * The commit a table run is labelled with: HEAD's short hash, with " + uncommitted changes"
- * when a tracked file that could change the runs differs from it.
+ * when a tracked file that could change the runs differs from it. Markdown cannot, so an edit
+ * to the notes beside a run (EXPERIMENTS.md, a README) leaves the label clean.
  */
 import { execFileSync } from 'node:child_process';
 import path from 'node:path';
@@ -15,7 +16,7 @@ export function commitLabel(cwd: string, outputs: readonly string[]): string {
     const git = (args: string[]) => execFileSync('git', args, { cwd, encoding: 'utf8', stdio: ['ignore', 'pipe', 'ignore'] }).trim();
     const head = git(['rev-parse', '--short', 'HEAD']);
     const inside = outputs.map((p) => path.relative(cwd, path.resolve(cwd, p))).filter((p) => p && !p.startsWith('..') && !path.isAbsolute(p));
-    const dirty = git(['status', '--porcelain', '--untracked-files=no', '--', '.', ...inside.map((p) => `:!${p}`)]) !== '';
+    const dirty = git(['status', '--porcelain', '--untracked-files=no', '--', '.', ':!*.md', ...inside.map((p) => `:!${p}`)]) !== '';
     return dirty ? `${head} + uncommitted changes` : head;
   } catch {
     return 'unknown';

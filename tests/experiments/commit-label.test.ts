@@ -19,6 +19,8 @@ beforeAll(() => {
   repo = mkdtempSync(join(tmpdir(), 'evogait-label-'));
   git('init', '-q');
   mkdirSync(join(repo, 'experiments/results/plots'), { recursive: true });
+  mkdirSync(join(repo, 'docs'));
+  write('docs/NOTES.md', 'notes\n');
   write('run-one.ts', 'export const code = 1;\n');
   write('EXPERIMENTS.md', 'table\n');
   write('experiments/results/plots/monoped.svg', '<svg/>\n');
@@ -40,6 +42,12 @@ describe('commitLabel', () => {
     write('experiments/results/plots/monoped.svg', '<svg>rewritten</svg>\n');
     write('untracked.txt', 'x\n');
     expect(commitLabel(repo, outputs)).toBe(head);
+  });
+
+  it('ignores edits to Markdown anywhere, which cannot change a run', () => {
+    write('docs/NOTES.md', 'rewritten\n');
+    expect(commitLabel(repo, outputs)).toBe(head);
+    git('checkout', '-q', 'docs/NOTES.md');
   });
 
   it('marks an edit to anything else', () => {
