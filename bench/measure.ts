@@ -54,8 +54,8 @@ export interface CharacterMeasure {
   /**
    * Controller + sensors + fitness per physics step (µs), the median over repetitions of
    * full-episode µs/step − replay µs/step (and − fixed-sequence µs/step), each pair measured together;
-   * and the part of it that is the eligibility test (the CPG's free run, once per genome): full-episode
-   * µs/step − that of the same episodes told their genome is eligible (the same physics, the test skipped).
+   * and the part of it that is the eligibility test (the CPG's free run, once per genome): the test
+   * timed alone just before each episode, ÷ the episode's physics steps.
    */
   overhead: { usPerStepVsReplay: number; usPerStepVsBare: number; eligibilityUsPerStep: number };
   /** full ÷ replay steps per second, the median of the repetitions' ratios: the issue's "full-episode throughput ÷ bare stepping". */
@@ -201,8 +201,7 @@ export function measureCharacter(
     let fullN = 0;
     let replayT = 0;
     let replayN = 0;
-    let skipT = 0;
-    let skipN = 0;
+    let eligibilityT = 0;
     const passes = Math.max(o.bareRunsPerRep, genomes.length);
     for (let k = 0; k < passes; k++) {
       if (k < o.bareRunsPerRep) {
@@ -212,20 +211,16 @@ export function measureCharacter(
         if (k === 0) bareFinal = Array.from(sim.views.qpos);
       }
       if (k < genomes.length) {
-        // The episode with the test skipped goes before the pair or after it, by turns.
-        const skipped = () => {
-          const t = now();
-          skipN += fullRunner.run(genomes[k], undefined, undefined, true).terms.physicsSteps;
-          skipT += now() - t;
-        };
-        if (k % 2 === 1) skipped();
+        // The eligibility test timed alone, as the episode runs it: a block before its first step.
         let t = now();
+        fullRunner.passesEligibility(genomes[k]);
+        eligibilityT += now() - t;
+        t = now();
         fullN += fullRunner.run(genomes[k]).terms.physicsSteps;
         fullT += now() - t;
         t = now();
         replayN += stepSequence(sim, recorded.ctrl[k], recorded.steps[k], w.nu);
         replayT += now() - t;
-        if (k % 2 === 0) skipped();
       }
     }
     bareRates.push(bareSteps / (bareT / 1000));
@@ -235,7 +230,7 @@ export function measureCharacter(
     pairedRatios.push(replayT / replayN / (fullT / fullN));
     pairedOverheads.push((1000 * fullT) / fullN - (1000 * replayT) / replayN);
     bareOverheads.push((1000 * fullT) / fullN - (1000 * bareT) / bareSteps);
-    eligibilityCosts.push((1000 * fullT) / fullN - (1000 * skipT) / skipN);
+    eligibilityCosts.push((1000 * eligibilityT) / fullN);
     fullSteps = fullN;
 
     const t = now();

@@ -160,7 +160,7 @@ function episodeTable(config: BenchConfig, node: NodeCharacter[], native: Native
       '  those episodes wrote (the same physics, bit for bit' + (node.every((c) => c.measure.replay.bitExact) ? ', checked' : ' — NOT reproduced on some character') + '), each episode timed next to its replay;',
       '  full ÷ bare = full-length ÷ replay steps/s, median [min–max] of the repetitions\' ratios.',
       'overhead: controller + sensors + fitness per step = full-length − replay µs/step (in brackets: − the fixed-sequence bare µs/step), median of repetitions.',
-      '  of it, eligibility test: full-length − the same episodes told their genome is eligible (the CPG\'s free run skipped, the same physics) µs/step.',
+      '  of it, eligibility test: the CPG\'s free run that each episode begins with, timed alone beside it, ÷ the episode\'s physics steps (µs/step).',
       'per core ÷ native: full-length episode steps/s in one thread ÷ native C steps/s on the same controls (median of the repetitions\' ratios).',
     ],
   };

@@ -163,7 +163,7 @@ function targetTable(pairs: Pair[], native: NativeOutcome): Table {
     notes: [
       native.ok ? `native: Python mujoco ${native.mujoco} (mujoco.rollout, one thread) in ${native.venv}, run after each Node repetition; Chromium ratios use medians` : `native comparison skipped: ${native.reason}`,
       'full ÷ bare: full-length episodes ÷ bare replay of their controls; overhead = full-length − replay µs/step (in brackets: − fixed-sequence bare);',
-      '  of it, eligibility test: full-length − the same episodes with the CPG\'s free run skipped µs/step.',
+      '  of it, eligibility test: the CPG\'s free run that each episode begins with, timed alone beside it, ÷ the episode\'s physics steps (µs/step).',
       'per core ÷ native: full-length episode steps/s in the Web Worker ÷ native C steps/s on the same controls.',
       `replay bit-exact in Chromium: ${pairs.every((p) => p.chromium.replay.bitExact) ? 'yes' : 'NO'}.`,
     ],

@@ -173,6 +173,16 @@ export class EpisodeRunner {
   }
 
   /**
+   * The eligibility test: the CPG, run alone, oscillates (`measureOscillation`). True too where
+   * no test applies (it is off, or there is no CPG). An episode runs it before its first step;
+   * it moves no physics.
+   */
+  passesEligibility(genome: ArrayLike<number>): boolean {
+    if (!this.settings.controller.eligibility || this.shape.neurons === 0) return true;
+    return measureOscillation(this.shape, genome, { dt: this.sim.timestep }).oscillates;
+  }
+
+  /**
    * Starts an episode to be advanced by `step()`. It resets the runner's Sim: one episode at a
    * time per runner, and the previous one is void.
    */
@@ -233,7 +243,7 @@ export class Episode {
     this.pushes = checkedPushes(map, perturbation?.gaitPushes);
     this.nextPushStep = this.pushes.length > 0 ? this.pushes[0].step : -1;
     this.graceSteps = Math.round(settings.episode.fallGrace / sim.timestep);
-    if (!eligible && settings.controller.eligibility && shape.neurons > 0 && !measureOscillation(shape, genome, { dt: sim.timestep }).oscillates) {
+    if (!eligible && !runner.passesEligibility(genome)) {
       // Never simulated: the Sim is left as it was.
       const terms = emptyTerms({ ineligible: true });
       this.final = { terms, fitness: score(terms, settings.fitness), steps: 0 };

@@ -205,9 +205,12 @@ describe('EpisodeRunner', () => {
     const silent = new Float32Array(geneLayout(characterShape(biped, 3)).size);
     const r = await runner();
     expect(r.run(silent).terms).toMatchObject({ ineligible: true, physicsSteps: 0 });
+    expect(r.passesEligibility(silent)).toBe(false);
+    expect(r.passesEligibility(oscillating())).toBe(true);
     const off = testSettings('biped', { seconds: 1 });
     off.controller.eligibility = false;
     expect((await runner(off)).run(silent).terms).toMatchObject({ ineligible: false, physicsSteps: 100 });
+    expect((await runner(off)).passesEligibility(silent)).toBe(true);
   });
 
   it('a bang-bang genome at the actuator limits stays finite and physical', async () => {
