@@ -138,9 +138,12 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
 // 28 % more evaluations and 10–41 % more physics steps: 76–82 minutes of evaluation on 1
 // worker, with other runs sharing the machine.
 const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations': 120, trials: 5, generations: 400 };
-// The quadruped's turns were evolved untied (sessions 21–23): a mirrored one would need the turn
-// input, which it has not been tried with.
-const QUADRUPED_TURN: Preset = { mirror: 'none' };
+// The quadruped's turns keep its preset's antiphase mirror, with the turn input. Evolved to turn
+// left so, 5 of 5 seeds met every criterion, robust from 93–100 % of 40 starts, and the same
+// genomes told to turn right met every criterion too, robust from 93–100 % (EXPERIMENTS.md,
+// "Session 50"). Untied (its turn preset until then; sessions 13 and 22), 4 of 5 each way, robust
+// from 83–100 % where they passed, some on three feet.
+const QUADRUPED_TURN: Preset = { 'turn-input': true };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: BIPED_TURN, right: BIPED_TURN },
   quadruped: { left: QUADRUPED_TURN, right: QUADRUPED_TURN },

@@ -40,6 +40,7 @@ describe('presets', () => {
       }
     expect(withPreset(bareSettings('biped', 'left')).controller).toMatchObject({ mirror: 'swap', neurons: 4, turnInput: true });
     expect(withPreset(bareSettings('biped', 'forward')).controller).toMatchObject({ mirror: 'swap', turnInput: false });
+    expect(withPreset(bareSettings('quadruped', 'right')).controller).toMatchObject({ mirror: 'antiphase', turnInput: true });
   });
 
   it('applies only the names asked for', () => {
