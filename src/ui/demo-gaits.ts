@@ -2,7 +2,8 @@
  * The evolved gaits that ship with the app (`public/genomes/`, run files made by `npm run
  * experiments -- --ship` or the CLI): a visitor sees a gait before evolving one. Each character
  * goes forward (`<character>-forward.json`, its preset's best run: the quadruped's a running
- * walk), and the quadruped trots too (its preset's seed 1; EXPERIMENTS.md, "Session 46").
+ * walk), the quadruped trots too (its preset's seed 1; EXPERIMENTS.md, "Session 46"), and it turns
+ * left (its turn preset's seed 3, a trot; "Session 50").
  */
 import { characterIds } from '../characters/registry.ts';
 import type { Result } from '../core/settings.ts';
@@ -25,6 +26,7 @@ export const DEMO_GAITS: readonly DemoGait[] = [
     file: `${character}-forward.json`,
   })),
   { id: 'quadruped-trot', label: 'Quadruped, evolved to go forward: a trot', name: "the quadruped's trot", file: 'quadruped-trot.json' },
+  { id: 'quadruped-left', label: 'Quadruped, evolved to turn left', name: "the quadruped's left turn", file: 'quadruped-left.json' },
 ];
 
 /** Fetches and checks a shipped gait by its id; the error says what went wrong, in words. */

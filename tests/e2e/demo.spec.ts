@@ -39,6 +39,9 @@ test('the bare address plays an evolved gait, and the menu plays the others', as
   await expect(page.locator('#gait')).toContainText(/^gait so far: \w+/);
   await expect(page.locator('#gait')).toHaveAttribute('data-gait', 'trot', { timeout: 30_000 });
   await expect(page.locator('#gait')).toContainText(/^gait: trot · on the floor fl \d+ %, fr \d+ %, rl \d+ %, rr \d+ % of the time$/, { timeout: 30_000 });
+  await page.locator('#demo').selectOption('quadruped-left');
+  await expect(page.locator('#status')).toContainText("the quadruped's left turn");
+  await expect(terms).toHaveAttribute('data-best-fitness', String(shipped('quadruped', 'quadruped-left.json').best.fitness));
   await expect(page.locator('#error')).toBeEmpty();
   await expect(page.locator('#notice')).not.toContainText("this page's evaluation");
   await expect(page.locator('#notice')).not.toContainText('another version');

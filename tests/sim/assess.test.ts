@@ -14,6 +14,7 @@ import { EpisodeRunner } from '../../src/sim/episode.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { testSettings } from '../fixtures/settings.ts';
+import { cloneSettings } from '../../src/core/settings.ts';
 
 const sims: Sim[] = [];
 afterAll(() => sims.forEach((s) => s.dispose()));
@@ -117,6 +118,24 @@ describe('the footfall', () => {
     const limp = check(keptRun('experiments/results/runs/quadruped-untied-seed2.run.json', 'quadruped'));
     expect(gaitName(limp.footfall)).toBe('on 4 of 4 feet');
     expect(limp.terms.postureOffset).toBeGreaterThan(0.1);
+  });
+
+  it("the shipped quadruped's left turn, tied left to right, trots left and, told to turn right, trots right (session 50)", async () => {
+    const spec = getCharacter('quadruped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const turn = keptRun('public/genomes/quadruped-left.json', 'quadruped');
+    expect(turn.settings.controller).toMatchObject({ mirror: 'antiphase', turnInput: true });
+    expect(turn.settings.fitness.command).toBe('left');
+    const genome = Float32Array.from(turn.best.genome);
+    for (const command of ['left', 'right'] as const) {
+      const settings = cloneSettings(turn.settings);
+      settings.fitness.command = command;
+      const a = assessGait(new EpisodeRunner(sim, spec, settings), genome, defaultCriteria('quadruped', command));
+      expect(a.success, command).toBe(true);
+      expect(gaitName(a.nominal.footfall), command).toBe('trot');
+      if (command === 'left') expect([a.nominal.terms.distance, a.nominal.terms.sumZ]).toEqual([turn.best.terms.distance, turn.best.terms.sumZ]); // as recorded, bit for bit
+    }
   });
 });
 
