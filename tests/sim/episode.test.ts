@@ -209,8 +209,9 @@ describe('EpisodeRunner', () => {
     expect(r.passesEligibility(oscillating())).toBe(true);
     const off = testSettings('biped', { seconds: 1 });
     off.controller.eligibility = false;
-    expect((await runner(off)).run(silent).terms).toMatchObject({ ineligible: false, physicsSteps: 100 });
-    expect((await runner(off)).passesEligibility(silent)).toBe(true);
+    const untested = await runner(off);
+    expect(untested.run(silent).terms).toMatchObject({ ineligible: false, physicsSteps: 100 });
+    expect(untested.passesEligibility(silent)).toBe(true);
   });
 
   it('a bang-bang genome at the actuator limits stays finite and physical', async () => {
