@@ -25,7 +25,7 @@ await eachRun(args, (file, runner, genome) => {
 
 /** The gait the feet make, their duty factors, phases and flight. */
 function footfall({ footfall: f }: EpisodeCheck): string {
-  return `${gaitName(f)}: duty ${f.dutyFactors.map((d) => d.toFixed(2)).join('/')} phase ${f.phases.map((p) => p.toFixed(2)).join('/')} flight ${f.flight.toFixed(2)}`;
+  return `${gaitName(f)}: duty ${f.dutyFactors.map((d) => d.toFixed(2)).join('/')} phase ${f.pairPhases[0].map((p) => p.toFixed(2)).join('/')} flight ${f.flight.toFixed(2)}`;
 }
 
 function disturbed(p: EpisodeCheck, criteria: GaitCriteria): string {

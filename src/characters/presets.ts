@@ -94,8 +94,9 @@ const BY_CHARACTER: Readonly<Record<CharacterId, Preset>> = {
   // (EXPERIMENTS.md, "Session 12" and "Session 13"). Its gaits matched none of the four-footed
   // patterns, and P, the offset of the left legs' mean angles from the right's, was 0.27–1.12.
   // Mirrored (antiphase, the spine on the midline), all 5 seeds met every criterion, robust
-  // from 90–100 % of 40 disturbed starts against 53–93 %, and three trot (P ≤ 0.013; "Session
-  // 46"): the preset since session 47.
+  // from 90–100 % of 40 disturbed starts against 53–93 %, and two trot (P ≤ 0.013; "Session
+  // 46"; a third read as a trot by the footfall measure before session 51): the preset since
+  // session 47.
   quadruped: {
     mirror: 'antiphase',
     reflexes: true,

@@ -82,11 +82,13 @@ export interface Footfall {
    */
   dutyFactors: number[];
   /**
-   * Each foot's touchdowns as a share of the first foot's cycle, their circular mean in [0, 1):
-   * 0 for the first foot itself and for a foot that lands with it, 0.5 for one landing halfway
-   * between its touchdowns; NaN without two touchdowns of the first foot and one of this foot.
+   * `pairPhases[i][j]`: the share of a cycle by which foot j's touchdowns follow foot i's, in
+   * [0, 1): their circular mean, taken both ways round (j's touchdowns placed in i's cycles, and
+   * i's in j's, negated), so that `pairPhases[j][i]` is `1 − pairPhases[i][j]` and a gait's mirror
+   * image reads as its mirror image. 0 on the diagonal, for a foot with a whole cycle of its own;
+   * NaN where neither foot lands within a cycle of the other.
    */
-  phases: number[];
+  pairPhases: number[][];
   /** The share of the time with no foot on the floor (by the same contact). */
   flight: number;
 }
@@ -171,7 +173,7 @@ export class FootfallRecorder {
   /** The footfall so far (after the first second). */
   footfall(): Footfall {
     const share = (n: number): number => (this.counted ? n / this.counted : NaN);
-    return { dutyFactors: Array.from(this.stance, share), phases: relativePhases(this.touchdowns.map((ts) => ts.filter((t) => t > START_UP))), flight: share(this.flight) };
+    return { dutyFactors: Array.from(this.stance, share), pairPhases: pairPhases(this.touchdowns.map((ts) => ts.filter((t) => t > START_UP))), flight: share(this.flight) };
   }
 }
 
@@ -187,26 +189,37 @@ export function checkEpisode(runner: EpisodeRunner, genome: ArrayLike<number>, p
   return { terms, fitness, rhythm: rhythmOf(recorder.touchdowns, terms.duration), footfall: recorder.footfall(), noPenalty: penaltyFree(terms) };
 }
 
-/** Each foot's touchdowns placed in the first foot's cycles, as `Footfall.phases`. */
-export function relativePhases(touchdowns: number[][]): number[] {
-  const cycles = touchdowns[0] ?? [];
-  return touchdowns.map((ts) => {
-    let sin = 0;
-    let cos = 0;
-    let n = 0;
-    for (const t of ts) {
-      let i = 0;
-      while (i + 1 < cycles.length && cycles[i + 1] <= t) i++;
-      if (i + 1 >= cycles.length || cycles[i] > t) continue; // before the first cycle or after the last
-      const angle = (2 * Math.PI * (t - cycles[i])) / (cycles[i + 1] - cycles[i]);
-      sin += Math.sin(angle);
-      cos += Math.cos(angle);
-      n++;
+/** Every foot's touchdowns placed in every other's cycles, as `Footfall.pairPhases`. */
+export function pairPhases(touchdowns: readonly (readonly number[])[]): number[][] {
+  const n = touchdowns.length;
+  const phases = Array.from({ length: n }, () => new Array<number>(n).fill(NaN));
+  for (let i = 0; i < n; i++) {
+    if (touchdowns[i].length >= 2) phases[i][i] = 0;
+    for (let j = i + 1; j < n; j++) {
+      const sum = { sin: 0, cos: 0, n: 0 };
+      addAngles(sum, touchdowns[i], touchdowns[j], 1);
+      addAngles(sum, touchdowns[j], touchdowns[i], -1);
+      if (sum.n === 0) continue;
+      const phase = Math.atan2(sum.sin, sum.cos) / (2 * Math.PI);
+      const wrapped = phase < 0 ? phase + 1 : phase;
+      phases[i][j] = wrapped === 1 ? 0 : wrapped;
+      phases[j][i] = phases[i][j] === 0 ? 0 : 1 - phases[i][j];
     }
-    if (n === 0) return NaN;
-    const phase = Math.atan2(sin, cos) / (2 * Math.PI);
-    return phase < 0 ? phase + 1 : phase;
-  });
+  }
+  return phases;
+}
+
+/** Adds to `sum` the angles, times `sign`, at which the touchdowns `ts` fall in the cycles between successive `cycles` (both in order). */
+function addAngles(sum: { sin: number; cos: number; n: number }, cycles: readonly number[], ts: readonly number[], sign: 1 | -1): void {
+  let i = 0;
+  for (const t of ts) {
+    while (i + 1 < cycles.length && cycles[i + 1] <= t) i++;
+    if (i + 1 >= cycles.length || cycles[i] > t) continue; // before the first cycle or after the last
+    const angle = (sign * 2 * Math.PI * (t - cycles[i])) / (cycles[i + 1] - cycles[i]);
+    sum.sin += Math.sin(angle);
+    sum.cos += Math.cos(angle);
+    sum.n++;
+  }
 }
 
 /**
@@ -214,9 +227,10 @@ export function relativePhases(touchdowns: number[][]): number[] {
  * the floor more than half the time) or run; within an eighth of in phase they hop; between, a
  * skip (one foot follows the other closely, as in a gallop).
  */
-export function bipedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>): BipedGait {
-  const phase = footfall.phases[1];
-  if (footfall.phases.length !== 2 || !Number.isFinite(phase)) return 'none';
+export function bipedGait(footfall: Pick<Footfall, 'dutyFactors' | 'pairPhases'>): BipedGait {
+  if (footfall.pairPhases.length !== 2) return 'none';
+  const phase = footfall.pairPhases[0][1];
+  if (!Number.isFinite(phase)) return 'none';
   const fromAntiphase = Math.abs(phase - 0.5);
   if (fromAntiphase <= 0.125) return footfall.dutyFactors.every((d) => d > 0.5) ? 'walk' : 'run';
   if (fromAntiphase >= 0.375) return 'hop';
@@ -234,29 +248,44 @@ function phaseDistance(a: number, b: number): number {
   return Math.min(d, 1 - d);
 }
 
+/** The circular mean of phases (shares of a cycle), in [0, 1). */
+function meanPhase(phases: readonly number[]): number {
+  let sin = 0;
+  let cos = 0;
+  for (const p of phases) {
+    sin += Math.sin(2 * Math.PI * p);
+    cos += Math.cos(2 * Math.PI * p);
+  }
+  const mean = Math.atan2(sin, cos) / (2 * Math.PI);
+  return mean < 0 ? mean + 1 : mean;
+}
+
 /**
  * A four-footed gait by its footfall (Hildebrand 1965), the feet in the quadruped's order (front
- * left, front right, rear left, rear right), each phase within an eighth of a cycle of the
- * pattern's. Symmetrical gaits have each pair's feet half a cycle apart, and the rear left's phase
- * names them: with the front left's diagonal (a trot), a quarter cycle apart (a four-beat walk), or
- * with it (a pace); a four-beat walk with flights is a running walk. With each pair's feet
- * together, the pairs together pronk, and one after the other bound (the rear pair's lag grows
- * with speed). Undefined for any other pattern (a gallop's feet land close but not together),
- * or with a foot held up.
+ * left, front right, rear left, rear right), every pair's phase within an eighth of a cycle of the
+ * pattern's. Symmetrical gaits have each pair's feet half a cycle apart, and the lateral lag (how
+ * far each hind foot follows the fore foot of its side) names them: half a cycle, with the fore
+ * foot's diagonal (a trot), a quarter cycle either way (a four-beat walk), or none (a pace); a
+ * four-beat walk with flights is a running walk. With each pair's feet together, the pairs together
+ * pronk, and one after the other bound (the rear pair's lag grows with speed). Undefined for any
+ * other pattern (a gallop's feet land close but not together), or with a foot held up. Every rule
+ * reads the left and the right side alike, so a gait and its mirror image get one name.
  */
-export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'> & Partial<Pick<Footfall, 'flight'>>): QuadrupedGait | undefined {
-  const { dutyFactors, phases } = footfall;
-  if (phases.length !== 4 || !phases.every(Number.isFinite) || dutyFactors.some((d) => d < HELD_UP_DUTY)) return undefined;
-  const [, fr, rl, rr] = phases;
+export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'pairPhases'> & Partial<Pick<Footfall, 'flight'>>): QuadrupedGait | undefined {
+  const { dutyFactors, pairPhases: p } = footfall;
+  if (p.length !== 4 || !p.every((row) => row.every(Number.isFinite)) || dutyFactors.some((d) => d < HELD_UP_DUTY)) return undefined;
+  const [fl, fr, rl, rr] = [0, 1, 2, 3];
   const near = (a: number, b: number): boolean => phaseDistance(a, b) <= 0.125;
-  if (near(fr, 0.5) && near(rr, rl + 0.5)) {
-    if (near(rl, 0.5)) return 'trot';
-    if (near(rl, 0)) return 'pace';
-    // The rear left a quarter cycle from the front left, either way.
-    return (footfall.flight ?? 0) > WALK_FLIGHT ? 'running walk' : 'walk';
-  }
-  if (near(fr, 0) && near(rr, rl)) return near(rl, 0) ? 'pronk' : 'bound';
-  return undefined;
+  const pairs = near(p[fl][fr], 0) && near(p[rl][rr], 0) ? 0 : near(p[fl][fr], 0.5) && near(p[rl][rr], 0.5) ? 0.5 : undefined;
+  if (pairs === undefined) return undefined;
+  // Four readings of the lateral lag: each hind foot after the fore foot of its side, and after the other fore foot, less that pair's lag.
+  const lags = [p[fl][rl], p[fr][rr], p[fl][rr] + pairs, p[fr][rl] + pairs];
+  const lag = meanPhase(lags);
+  if (!lags.every((l) => near(l, lag))) return undefined;
+  if (pairs === 0) return near(lag, 0) ? 'pronk' : 'bound';
+  if (near(lag, 0.5)) return 'trot';
+  if (near(lag, 0)) return 'pace';
+  return (footfall.flight ?? 0) > WALK_FLIGHT ? 'running walk' : 'walk';
 }
 
 /**
@@ -264,9 +293,9 @@ export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'phases'>
  * two-footed one is named by `bipedGait`, a four-footed one by `quadrupedGait`; another says how
  * many feet it uses.
  */
-export function gaitName(footfall: Pick<Footfall, 'dutyFactors' | 'phases'> & Partial<Pick<Footfall, 'flight'>>): string {
+export function gaitName(footfall: Pick<Footfall, 'dutyFactors' | 'pairPhases'> & Partial<Pick<Footfall, 'flight'>>): string {
   const feet = footfall.dutyFactors.length;
-  if (feet === 1) return Number.isFinite(footfall.phases[0]) ? 'hop' : 'none';
+  if (feet === 1) return Number.isFinite(footfall.pairPhases[0]?.[0]) ? 'hop' : 'none';
   if (feet === 2) return bipedGait(footfall);
   return (feet === 4 ? quadrupedGait(footfall) : undefined) ?? `on ${footfall.dutyFactors.filter((d) => d >= HELD_UP_DUTY).length} of ${feet} feet`;
 }

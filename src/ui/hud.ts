@@ -160,7 +160,7 @@ export class Hud {
       return;
     }
     // Until the first foot has made a cycle no foot has a phase, whatever the gait.
-    const name = Number.isFinite(footfall.phases[0]) || replay.episode?.done ? gaitName(footfall) : 'not yet known';
+    const name = Number.isFinite(footfall.pairPhases[0]?.[0]) || replay.episode?.done ? gaitName(footfall) : 'not yet known';
     this.gait.dataset.gait = name;
     const feet = replay.spec?.feet.map((f) => f.name.replace(/_foot$|^foot_/, '')) ?? [];
     this.gait.textContent = `gait${replay.episode?.done ? '' : ' so far'}: ${name} · on the floor ${footfall.dutyFactors.map((d, f) => `${feet[f] ?? f} ${Math.round(100 * d)} %`).join(', ')} of the time`;

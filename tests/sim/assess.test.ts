@@ -3,7 +3,7 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
 import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
-import { assessGait, assessmentStart, bipedGait, checkEpisode, gaitName, defaultCriteria, quadrupedGait, reaches, relativePhases, rhythmOf, robustness } from '../../src/sim/assess.ts';
+import { assessGait, assessmentStart, bipedGait, checkEpisode, gaitName, defaultCriteria, pairPhases, quadrupedGait, reaches, rhythmOf, robustness, type Footfall } from '../../src/sim/assess.ts';
 import { emptyTerms } from '../../src/core/fitness.ts';
 import { mirrorGenome } from '../../src/core/mirror.ts';
 import { mirrorFor } from '../../src/evaluate/evolution.ts';
@@ -42,52 +42,111 @@ describe('rhythmOf', () => {
   });
 });
 
+/** A footfall whose feet land at these phases of one cycle (the first foot's at 0), every pair's phase their difference. */
+function footfallOf(dutyFactors: number[], phases: number[], flight?: number): Footfall {
+  const pairs = phases.map((pi) => phases.map((pj) => (((pj - pi) % 1) + 1) % 1));
+  return { dutyFactors, pairPhases: pairs, flight: flight ?? 0 };
+}
+
 describe('the footfall', () => {
-  it("places each foot's touchdowns in the first foot's cycles, in phase across the wrap", () => {
+  it("places each foot's touchdowns in the other's cycles and the other's in its own, in phase across the wrap", () => {
     const left = [1, 2, 3, 4, 5];
-    const [own, half, together] = relativePhases([left, [1.5, 2.5, 3.5, 4.5], [1.98, 3.01, 3.99, 4.02]]);
-    expect(own).toBeCloseTo(0, 12);
-    expect(half).toBeCloseTo(0.5, 12);
-    expect(Math.min(together, 1 - together)).toBeLessThan(0.02); // just before and just after the left foot
-    expect(relativePhases([[2], [2.5]])).toEqual([NaN, NaN]); // no whole cycle of the first foot
-    expect(relativePhases([left, [0.5, 6]])[1]).toBeNaN(); // nothing within the first foot's cycles
+    const p = pairPhases([left, [1.5, 2.5, 3.5, 4.5], [1.98, 3.01, 3.99, 5.02]]);
+    expect(p[0][0]).toBe(0);
+    expect(p[0][1]).toBeCloseTo(0.5, 12);
+    expect(p[1][0]).toBeCloseTo(0.5, 12);
+    expect(Math.min(p[0][2], 1 - p[0][2])).toBeLessThan(0.02); // just before and just after the left foot
+    for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) if (i !== j) expect(p[j][i]).toBe(p[i][j] === 0 ? 0 : 1 - p[i][j]);
+    expect(pairPhases([[2], [2.5]])).toEqual([[NaN, NaN], [NaN, NaN]]); // no whole cycle of either foot
+    const once = pairPhases([left, [3]]); // one touchdown, with the left foot's third: a phase, but no cycle of its own
+    expect(once[0][1]).toBeCloseTo(0, 12);
+    expect(once[1][1]).toBeNaN();
+    expect(pairPhases([[1, 2], [3, 4]])[0][1]).toBeNaN(); // neither lands within the other's cycle
+  });
+
+  it('measures a foot against one that lands more often, and the other way round: the same phase', () => {
+    // The second foot lands a quarter cycle after every other touchdown of the first: placed in
+    // the first foot's cycles it reads 0.25; the first foot's touchdowns in its cycles read 0.375
+    // and 0.875, half a cycle apart, and cancel.
+    const first = [1, 2, 3, 4, 5, 6, 7, 8, 9];
+    const second = [1.25, 3.25, 5.25, 7.25];
+    const forward = pairPhases([first, second]);
+    const reversed = pairPhases([second, first]);
+    expect(forward[0][1]).toBeCloseTo(0.25, 12);
+    expect(reversed[1][0]).toBeCloseTo(forward[0][1], 12);
+    expect(reversed[0][1]).toBeCloseTo(forward[1][0], 12);
   });
 
   it('names a two-footed gait by its phase and duty factors', () => {
-    expect(bipedGait({ dutyFactors: [0.6, 0.62], phases: [0, 0.52] })).toBe('walk');
-    expect(bipedGait({ dutyFactors: [0.6, 0.45], phases: [0, 0.45] })).toBe('run');
-    expect(bipedGait({ dutyFactors: [0.3, 0.3], phases: [0, 0.95] })).toBe('hop');
-    expect(bipedGait({ dutyFactors: [0.7, 0.6], phases: [0, 0.22] })).toBe('skip');
-    expect(bipedGait({ dutyFactors: [1, 1], phases: [NaN, NaN] })).toBe('none');
-    expect(bipedGait({ dutyFactors: [0.5], phases: [0] })).toBe('none');
+    expect(bipedGait(footfallOf([0.6, 0.62], [0, 0.52]))).toBe('walk');
+    expect(bipedGait(footfallOf([0.6, 0.45], [0, 0.45]))).toBe('run');
+    expect(bipedGait(footfallOf([0.3, 0.3], [0, 0.95]))).toBe('hop');
+    expect(bipedGait(footfallOf([0.7, 0.6], [0, 0.22]))).toBe('skip');
+    expect(bipedGait(footfallOf([0.7, 0.6], [0, 0.78]))).toBe('skip'); // its mirror image
+    expect(bipedGait(footfallOf([1, 1], [NaN, NaN]))).toBe('none');
+    expect(bipedGait(footfallOf([0.5], [0]))).toBe('none');
   });
 
   it('names a four-footed gait by its phases (front left, front right, rear left, rear right)', () => {
-    const gait = (...phases: number[]) => quadrupedGait({ dutyFactors: [0.5, 0.5, 0.5, 0.5], phases });
+    const gait = (...phases: number[]) => quadrupedGait(footfallOf([0.5, 0.5, 0.5, 0.5], phases));
     expect(gait(0, 0.5, 0.5, 0)).toBe('trot');
     expect(gait(0, 0.5, 0.62, 0.12)).toBe('trot'); // the mirrored quadruped's seed 1 (session 46)
     expect(gait(0, 0.55, 0.02, 0.45)).toBe('pace');
     expect(gait(0, 0.5, 0.75, 0.25)).toBe('walk');
     expect(gait(0, 0.45, 0.3, 0.8)).toBe('walk');
-    expect(quadrupedGait({ dutyFactors: [0.38, 0.38, 0.3, 0.3], phases: [0, 0.5, 0.86, 0.35], flight: 0.25 })).toBe('running walk'); // the mirrored seed 5
-    expect(quadrupedGait({ dutyFactors: [0.51, 0.51, 0.45, 0.46], phases: [0, 0.5, 0.78, 0.28], flight: 0 })).toBe('walk'); // seed 4
+    expect(quadrupedGait(footfallOf([0.38, 0.38, 0.3, 0.3], [0, 0.5, 0.86, 0.35], 0.25))).toBe('running walk'); // the mirrored seed 5
+    expect(quadrupedGait(footfallOf([0.51, 0.51, 0.45, 0.46], [0, 0.5, 0.78, 0.28], 0))).toBe('walk'); // seed 4
     expect(gait(0.02, 0.98, 0.5, 0.55)).toBe('bound'); // the front left's phase wraps: 0.98 lands with it
     expect(gait(0, 0, 0.27, 0.27)).toBe('bound'); // the rear pair a quarter cycle behind (the swap-mirrored seed 1, session 46)
     expect(gait(0, 0.05, 0.95, 0)).toBe('pronk');
     expect(gait(0, 0.87, 0.74, 0.89)).toBeUndefined(); // the default preset's seed 2: its front feet 0.13 apart
     expect(gait(0, 0.5, 0.21, 0.21)).toBeUndefined(); // its seed 4: the rear feet together, the front ones apart
     expect(gait(0, 0.5, 0.5, NaN)).toBeUndefined();
-    expect(quadrupedGait({ dutyFactors: [0.5, 0.5, 0.05, 0.5], phases: [0, 0.5, 0.5, 0] })).toBeUndefined(); // a foot held up
+    expect(quadrupedGait(footfallOf([0.5, 0.5, 0.05, 0.5], [0, 0.5, 0.5, 0]))).toBeUndefined(); // a foot held up
     expect(gait(0, 0.5)).toBeUndefined();
   });
 
+  it('reads a pattern from every pair: one side trotting and the other pacing is neither', () => {
+    // The left side's lag 0.5, the right side's 0: measured against the front left alone, the rear
+    // left says trot and the rear right's lag behind it says symmetrical.
+    const p = footfallOf([0.5, 0.5, 0.5, 0.5], [0, 0.5, 0.5, 0]).pairPhases;
+    p[1][3] = 0;
+    p[3][1] = 0;
+    expect(quadrupedGait({ dutyFactors: [0.5, 0.5, 0.5, 0.5], pairPhases: p })).toBeUndefined();
+  });
+
+  it('gives a gait and its mirror image one name', () => {
+    // Left and right swapped: front left ↔ front right, rear left ↔ rear right.
+    const mirrored = (f: Footfall): Footfall => {
+      const swap = [1, 0, 3, 2];
+      return { ...f, dutyFactors: swap.map((k) => f.dutyFactors[k]), pairPhases: swap.map((i) => swap.map((j) => f.pairPhases[i][j])) };
+    };
+    // Footfalls near each pattern, every pair's phase then moved on its own (as measured ones are).
+    const patterns = [[0, 0.5, 0.5, 0], [0, 0.5, 0, 0.5], [0, 0.5, 0.75, 0.25], [0, 0.5, 0.25, 0.75], [0, 0, 0.3, 0.3], [0, 0, 0, 0]];
+    const rng = createRng(11);
+    const names = new Set<string>();
+    for (let n = 0; n < 3000; n++) {
+      const f = footfallOf([0.5, 0.5, 0.5, 0.5], patterns[n % patterns.length].map((x) => x + rng.uniform(-0.15, 0.15)), n % 2 ? 0.2 : 0);
+      for (let i = 0; i < 4; i++) {
+        for (let j = i + 1; j < 4; j++) {
+          const moved = (((f.pairPhases[i][j] + rng.uniform(-0.1, 0.1)) % 1) + 1) % 1;
+          f.pairPhases[i][j] = moved;
+          f.pairPhases[j][i] = 1 - moved;
+        }
+      }
+      names.add(gaitName(f));
+      expect(gaitName(mirrored(f))).toBe(gaitName(f));
+    }
+    expect([...names].sort()).toEqual(['bound', 'on 4 of 4 feet', 'pace', 'pronk', 'running walk', 'trot', 'walk']);
+  });
+
   it("names any gait for the table: a hop on one foot, a biped's by its phase, a quadruped's by its phases, and how many feet the others use", () => {
-    expect(gaitName({ dutyFactors: [0.36], phases: [0] })).toBe('hop');
-    expect(gaitName({ dutyFactors: [1], phases: [NaN] })).toBe('none');
-    expect(gaitName({ dutyFactors: [0.3, 0.3], phases: [0, 0.02] })).toBe('hop');
-    expect(gaitName({ dutyFactors: [0.86, 0.49, 0, 0.57], phases: [0, 0.58, NaN, 0.09] })).toBe('on 3 of 4 feet');
-    expect(gaitName({ dutyFactors: [0.48, 0.56, 0.85, 0.6], phases: [0, 0.5, 0.21, 0.21] })).toBe('on 4 of 4 feet');
-    expect(gaitName({ dutyFactors: [0.52, 0.53, 0.57, 0.56], phases: [0, 0.5, 0.62, 0.12] })).toBe('trot');
+    expect(gaitName(footfallOf([0.36], [0]))).toBe('hop');
+    expect(gaitName(footfallOf([1], [NaN]))).toBe('none');
+    expect(gaitName(footfallOf([0.3, 0.3], [0, 0.02]))).toBe('hop');
+    expect(gaitName(footfallOf([0.86, 0.49, 0, 0.57], [0, 0.58, NaN, 0.09]))).toBe('on 3 of 4 feet');
+    expect(gaitName(footfallOf([0.48, 0.56, 0.85, 0.6], [0, 0.5, 0.21, 0.21]))).toBe('on 4 of 4 feet');
+    expect(gaitName(footfallOf([0.52, 0.53, 0.57, 0.56], [0, 0.5, 0.62, 0.12]))).toBe('trot');
   });
 
   it("tells the shipped biped, which walks, from the preset's seed 5, which meets every criterion hopping on both feet", async () => {
@@ -136,6 +195,25 @@ describe('the footfall', () => {
       expect(gaitName(a.nominal.footfall), command).toBe('trot');
       if (command === 'left') expect([a.nominal.terms.distance, a.nominal.terms.sumZ]).toEqual([turn.best.terms.distance, turn.best.terms.sumZ]); // as recorded, bit for bit
     }
+  });
+
+  it("reads a tied turner's right turn, its left turn's mirror image, as the mirror image of its footfall, and names both alike", async () => {
+    // Session 50's seed 1: its right turn is its left turn with left and right swapped, bit for
+    // bit. Measured against the front left foot alone, it read a trot one way and no pattern the other.
+    const spec = getCharacter('quadruped');
+    const sim = createCharacterSim(await loadMujoco(), spec);
+    sims.push(sim);
+    const turner = keptRun('experiments/quadruped/q-anti-turn-left-s1.json', 'quadruped');
+    const genome = Float32Array.from(turner.best.genome);
+    const [left, right] = (['left', 'right'] as const).map((command) => {
+      const settings = cloneSettings(turner.settings);
+      settings.fitness.command = command;
+      return checkEpisode(new EpisodeRunner(sim, spec, settings), genome).footfall;
+    });
+    const swap = [1, 0, 3, 2];
+    expect(right.dutyFactors).toEqual(swap.map((k) => left.dutyFactors[k]));
+    swap.forEach((i, a) => swap.forEach((j, b) => expect(right.pairPhases[a][b]).toBeCloseTo(left.pairPhases[i][j], 12)));
+    expect(gaitName(right)).toBe(gaitName(left));
   });
 });
 
