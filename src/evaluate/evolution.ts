@@ -219,7 +219,7 @@ export class EvolutionRun {
     private readonly evaluator: Evaluator,
     /** Which of the independent starts this run is (0 for a single start, and for a resumed run). */
     readonly startIndex = 0,
-    /** Shared by competing starts, so that the totals count every one of them. */
+    /** Shared by competing starts, so that the totals count every one of them; the wall time is the generations' and the final pick's, the strategy's own work included. */
     readonly stats = { evaluations: 0, physicsSteps: 0, wallSeconds: 0 },
   ) {
     if (spec.id !== settings.character) throw new Error(`settings are for '${settings.character}', the character given is '${spec.id}'`);
@@ -269,11 +269,13 @@ export class EvolutionRun {
    */
   static async begin(settings: Settings, spec: CharacterSpec, evaluator: Evaluator, start: number, stats?: EvolutionRun['stats']): Promise<EvolutionRun> {
     const run = new EvolutionRun(settings, spec, evaluator, start, stats);
-    const population = initialPopulation(settings, run.shape, run.config, start, run.mirror);
-    const results = await run.evaluate(population, 0);
-    run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork(streamOf('es', start)));
-    run.best = bestOf(population, results) ?? { genome: population[0], fitness: NaN, terms: results[0].terms };
-    run.history.push({ generation: 0, best: run.state.bestFitness, mean: meanOf(results), sigma: run.state.stepSize });
+    await run.timed(async () => {
+      const population = initialPopulation(settings, run.shape, run.config, start, run.mirror);
+      const results = await run.evaluate(population, 0);
+      run.state = initState(run.config, population, results.map((r) => r.fitness), createRng(settings.seed).fork(streamOf('es', start)));
+      run.best = bestOf(population, results) ?? { genome: population[0], fitness: NaN, terms: results[0].terms };
+      run.history.push({ generation: 0, best: run.state.bestFitness, mean: meanOf(results), sigma: run.state.stepSize });
+    });
     return run;
   }
 
@@ -317,6 +319,11 @@ export class EvolutionRun {
 
   /** Runs one generation: ask, evaluate, tell. */
   async next(): Promise<Progress> {
+    await this.timed(() => this.generation());
+    return this.progress();
+  }
+
+  private async generation(): Promise<void> {
     const g = this.state.generation + 1;
     this.dropPick();
     if (!evaluatedAlike(this.settings, g, g - 1)) {
@@ -337,7 +344,16 @@ export class EvolutionRun {
     const challenger = bestOf(asked.offspring, results);
     if (challenger && !(challenger.fitness <= this.best.fitness)) this.best = challenger;
     this.history.push({ generation: told.metrics.generation, best: this.state.bestFitness, mean: told.metrics.mean, sigma: this.state.stepSize });
-    return this.progress();
+  }
+
+  /** Runs `work`, adding its wall time to the run's: the evaluations and the strategy's own work alike. */
+  private async timed<T>(work: () => Promise<T>): Promise<T> {
+    const started = performance.now();
+    try {
+      return await work();
+    } finally {
+      this.stats.wallSeconds += (performance.now() - started) / 1000;
+    }
   }
 
   /** Drops the final pick (its score no longer means what the run's do): the leader is the best again. */
@@ -372,6 +388,11 @@ export class EvolutionRun {
   async validate(): Promise<Validation | undefined> {
     const trials = this.settings.evolution.validationTrials;
     if (trials === 0 || this.pick) return this.pick?.validation;
+    return this.timed(() => this.pickFinal(trials));
+  }
+
+  /** `validate`'s work, timed there. */
+  private async pickFinal(trials: number): Promise<Validation | undefined> {
     const candidates = [...this.hallOfFame];
     if (!candidates.some((c) => sameGenome(c.genome, this.best.genome))) {
       candidates.push({ generation: this.state.generation, genome: this.best.genome, fitness: this.best.fitness });
@@ -398,11 +419,9 @@ export class EvolutionRun {
   }
 
   private async evaluateUnder(settings: Settings, genomes: Float32Array[], conditions: Conditions): Promise<Evaluation[]> {
-    const started = performance.now();
     const results = await this.evaluator.evaluate(settings, genomes.map((genome, id) => ({ id, genome })), conditions);
     this.stats.evaluations += results.length;
     for (const r of results) this.stats.physicsSteps += r.steps;
-    this.stats.wallSeconds += (performance.now() - started) / 1000;
     this.lastFailed = results.filter((r) => r.failed).length;
     return results;
   }
