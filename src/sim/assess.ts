@@ -203,7 +203,8 @@ export function pairPhases(touchdowns: readonly (readonly number[])[]): number[]
       const phase = Math.atan2(sum.sin, sum.cos) / (2 * Math.PI);
       const wrapped = phase < 0 ? phase + 1 : phase;
       phases[i][j] = wrapped === 1 ? 0 : wrapped;
-      phases[j][i] = phases[i][j] === 0 ? 0 : 1 - phases[i][j];
+      const back = 1 - phases[i][j]; // 1 where the phase is 0 or rounds away beside 1
+      phases[j][i] = back === 1 ? 0 : back;
     }
   }
   return phases;

@@ -1,3 +1,4 @@
+import fc from 'fast-check';
 import { afterAll, describe, expect, it } from 'vitest';
 import { getCharacter } from '../../src/characters/registry.ts';
 import { createCharacterSim } from '../../src/characters/model-xml-node.ts';
@@ -56,12 +57,44 @@ describe('the footfall', () => {
     expect(p[0][1]).toBeCloseTo(0.5, 12);
     expect(p[1][0]).toBeCloseTo(0.5, 12);
     expect(Math.min(p[0][2], 1 - p[0][2])).toBeLessThan(0.02); // just before and just after the left foot
-    for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) if (i !== j) expect(p[j][i]).toBe(p[i][j] === 0 ? 0 : 1 - p[i][j]);
+    for (let i = 0; i < 3; i++) for (let j = i + 1; j < 3; j++) expect(p[j][i]).toBe(1 - p[i][j] === 1 ? 0 : 1 - p[i][j]);
     expect(pairPhases([[2], [2.5]])).toEqual([[NaN, NaN], [NaN, NaN]]); // no whole cycle of either foot
     const once = pairPhases([left, [3]]); // one touchdown, with the left foot's third: a phase, but no cycle of its own
     expect(once[0][1]).toBeCloseTo(0, 12);
     expect(once[1][1]).toBeNaN();
     expect(pairPhases([[1, 2], [3, 4]])[0][1]).toBeNaN(); // neither lands within the other's cycle
+  });
+
+  it('gives every pair a phase in [0, 1) or none, one minus its reverse, and relabelled feet the relabelled matrix', () => {
+    const foot = fc.uniqueArray(fc.double({ min: 0, max: 10, noNaN: true }), { maxLength: 12 }).map((ts) => ts.sort((a, b) => a - b));
+    fc.assert(
+      fc.property(fc.array(foot, { minLength: 1, maxLength: 4 }), fc.array(fc.integer(), { minLength: 4, maxLength: 4 }), (touchdowns, keys) => {
+        const p = pairPhases(touchdowns);
+        const n = touchdowns.length;
+        for (let i = 0; i < n; i++) {
+          expect(p[i][i]).toBe(touchdowns[i].length >= 2 ? 0 : NaN);
+          for (let j = 0; j < n; j++) {
+            if (i === j) continue;
+            if (Number.isNaN(p[i][j])) expect(p[j][i]).toBeNaN();
+            else {
+              expect(p[i][j]).toBeGreaterThanOrEqual(0);
+              expect(p[i][j]).toBeLessThan(1);
+              if (i < j) expect(p[j][i]).toBe(1 - p[i][j] === 1 ? 0 : 1 - p[i][j]);
+            }
+          }
+        }
+        // The feet in another order (by the keys): each pair's phase is that pair's, measured from the other end or not (to rounding).
+        const order = [...Array(n).keys()].sort((a, b) => keys[a] - keys[b] || a - b);
+        const q = pairPhases(order.map((f) => touchdowns[f]));
+        for (let a = 0; a < n; a++) {
+          for (let b = 0; b < n; b++) {
+            const [x, y] = [q[a][b], p[order[a]][order[b]]];
+            if (Number.isNaN(y)) expect(x).toBeNaN();
+            else expect(Math.min(Math.abs(x - y), 1 - Math.abs(x - y))).toBeLessThan(1e-9);
+          }
+        }
+      }),
+    );
   });
 
   it('measures a foot against one that lands more often, and the other way round: the same phase', () => {
