@@ -84,9 +84,9 @@ export interface Footfall {
   /**
    * `pairPhases[i][j]`: the share of a cycle by which foot j's touchdowns follow foot i's, in
    * [0, 1): their circular mean, taken both ways round (j's touchdowns placed in i's cycles, and
-   * i's in j's, negated), so that `pairPhases[j][i]` is `1 − pairPhases[i][j]` and a gait's mirror
-   * image reads as its mirror image. 0 on the diagonal, for a foot with a whole cycle of its own;
-   * NaN where neither foot lands within a cycle of the other.
+   * i's in j's, negated), so that `pairPhases[j][i]` is `1 − pairPhases[i][j]` (mod 1) and a
+   * gait's mirror image reads as its mirror image. 0 on the diagonal, for a foot with a whole
+   * cycle of its own; NaN where neither foot lands within a cycle of the other.
    */
   pairPhases: number[][];
   /** The share of the time with no foot on the floor (by the same contact). */
@@ -203,7 +203,7 @@ export function pairPhases(touchdowns: readonly (readonly number[])[]): number[]
       const phase = Math.atan2(sum.sin, sum.cos) / (2 * Math.PI);
       const wrapped = phase < 0 ? phase + 1 : phase;
       phases[i][j] = wrapped === 1 ? 0 : wrapped;
-      const back = 1 - phases[i][j]; // 1 where the phase is 0 or rounds away beside 1
+      const back = 1 - phases[i][j]; // exactly 1 for a phase of 0, or one too small to change 1
       phases[j][i] = back === 1 ? 0 : back;
     }
   }
@@ -263,14 +263,16 @@ function meanPhase(phases: readonly number[]): number {
 
 /**
  * A four-footed gait by its footfall (Hildebrand 1965), the feet in the quadruped's order (front
- * left, front right, rear left, rear right), every pair's phase within an eighth of a cycle of the
- * pattern's. Symmetrical gaits have each pair's feet half a cycle apart, and the lateral lag (how
- * far each hind foot follows the fore foot of its side) names them: half a cycle, with the fore
- * foot's diagonal (a trot), a quarter cycle either way (a four-beat walk), or none (a pace); a
- * four-beat walk with flights is a running walk. With each pair's feet together, the pairs together
- * pronk, and one after the other bound (the rear pair's lag grows with speed). Undefined for any
- * other pattern (a gallop's feet land close but not together), or with a foot held up. Every rule
- * reads the left and the right side alike, so a gait and its mirror image get one name.
+ * left, front right, rear left, rear right), read from every pair's phase. The fore pair and the
+ * hind pair are each half a cycle apart (symmetrical gaits) or together, within an eighth of a
+ * cycle; the four readings of the lateral lag (how far each hind foot follows the fore foot of its
+ * side) agree within an eighth of their mean, and the mean, within an eighth, names the gait.
+ * Symmetrical: half a cycle, with the fore foot's diagonal (a trot), none (a pace), else a
+ * four-beat walk (a quarter cycle either way), with flights a running walk. With each pair's feet
+ * together, the pairs together pronk, and one after the other bound (the rear pair's lag grows
+ * with speed). Undefined for any other pattern (a gallop's feet land close but not together), or
+ * with a foot held up. Every rule reads the left and the right side alike, so a gait and its
+ * mirror image get one name.
  */
 export function quadrupedGait(footfall: Pick<Footfall, 'dutyFactors' | 'pairPhases'> & Partial<Pick<Footfall, 'flight'>>): QuadrupedGait | undefined {
   const { dutyFactors, pairPhases: p } = footfall;
