@@ -24,6 +24,11 @@ export interface Foot {
   leg: string[];
 }
 
+/** A foot's short label for tables and the HUD: its body's name without "_foot" or "foot_" (fl, l, foot). */
+export function footLabel(foot: Pick<Foot, 'name'>): string {
+  return foot.name.replace(/_foot$|^foot_/, '');
+}
+
 export interface CharacterSpec {
   id: CharacterId;
   label: string;

@@ -5,6 +5,7 @@
  * `[data-replay-fitness]` and `[data-replay-terms]` once a replay episode ended, and
  * `#status[data-generation]`.
  */
+import { footLabel } from '../core/character.ts';
 import { score, type FitnessTerms } from '../core/fitness.ts';
 import { gaitName } from '../sim/assess.ts';
 import type { Replay } from './replay.ts';
@@ -162,7 +163,7 @@ export class Hud {
     // Until the first foot has made a cycle no foot has a phase, whatever the gait.
     const name = Number.isFinite(footfall.pairPhases[0]?.[0]) || replay.episode?.done ? gaitName(footfall) : 'not yet known';
     this.gait.dataset.gait = name;
-    const feet = replay.spec?.feet.map((f) => f.name.replace(/_foot$|^foot_/, '')) ?? [];
+    const feet = replay.spec?.feet.map(footLabel) ?? [];
     this.gait.textContent = `gait${replay.episode?.done ? '' : ' so far'}: ${name} · on the floor ${footfall.dutyFactors.map((d, f) => `${feet[f] ?? f} ${Math.round(100 * d)} %`).join(', ')} of the time`;
   }
 }

@@ -7,6 +7,7 @@ import { afterEach, beforeAll, describe, expect, it } from 'vitest';
 import { createCharacterSim, nodeCharacterSource, readModelXml } from '../../src/characters/model-xml-node.ts';
 import { characterIds, characters, getCharacter, isCharacterId, isSameModel, modelChangeOf } from '../../src/characters/registry.ts';
 import type { CharacterSpec } from '../../src/characters/types.ts';
+import { footLabel } from '../../src/core/character.ts';
 import { modelFingerprint, modelMismatch } from '../../src/core/model-fingerprint.ts';
 import type { Sim } from '../../src/sim/sim.ts';
 import { ModelError, loadMujoco, type Mujoco } from '../../wasm/mujoco.ts';
@@ -129,6 +130,10 @@ describe('registry', () => {
     expect(characters.monoped.defaultPopulation).toBe(100);
     expect(characters.biped.defaultPopulation).toBe(100);
     expect(characters.quadruped.defaultPopulation).toBe(250);
+  });
+
+  it("labels each character's feet by their bodies' names, shortly", () => {
+    expect(characterIds.map((id) => characters[id].feet.map(footLabel))).toEqual([['foot'], ['l', 'r'], ['fl', 'fr', 'rl', 'rr']]);
   });
 
   it('rejects unknown ids, naming the valid ones', () => {
