@@ -143,7 +143,8 @@ const BIPED_TURN: Preset = { 'turn-input': true, starts: 3, 'starts-generations'
 // left so, 5 of 5 seeds met every criterion, robust from 93–100 % of 40 starts, and the same
 // genomes told to turn right met every criterion too, robust from 93–100 % (EXPERIMENTS.md,
 // "Session 50"). Untied (its turn preset until then; sessions 13 and 22), 4 of 5 each way, robust
-// from 83–100 % where they passed, some on three feet.
+// from 83–100 % where they passed, some on three feet; untied with the turn input, 2 of 5 left and
+// none told to turn right ("Session 51").
 const QUADRUPED_TURN: Preset = { 'turn-input': true };
 const BY_COMMAND: Readonly<Partial<Record<CharacterId, Partial<Record<Command, Preset>>>>> = {
   biped: { left: BIPED_TURN, right: BIPED_TURN },
