@@ -200,9 +200,7 @@ export function pairPhases(touchdowns: readonly (readonly number[])[]): number[]
       addAngles(sum, touchdowns[i], touchdowns[j], 1);
       addAngles(sum, touchdowns[j], touchdowns[i], -1);
       if (sum.n === 0) continue;
-      const phase = Math.atan2(sum.sin, sum.cos) / (2 * Math.PI);
-      const wrapped = phase < 0 ? phase + 1 : phase;
-      phases[i][j] = wrapped === 1 ? 0 : wrapped;
+      phases[i][j] = phaseOf(sum.sin, sum.cos);
       const back = 1 - phases[i][j]; // exactly 1 for a phase of 0, or one too small to change 1
       phases[j][i] = back === 1 ? 0 : back;
     }
@@ -257,8 +255,14 @@ function meanPhase(phases: readonly number[]): number {
     sin += Math.sin(2 * Math.PI * p);
     cos += Math.cos(2 * Math.PI * p);
   }
-  const mean = Math.atan2(sin, cos) / (2 * Math.PI);
-  return mean < 0 ? mean + 1 : mean;
+  return phaseOf(sin, cos);
+}
+
+/** The angle of (cos, sin) as a share of a turn, in [0, 1). */
+function phaseOf(sin: number, cos: number): number {
+  const turn = Math.atan2(sin, cos) / (2 * Math.PI);
+  const wrapped = turn < 0 ? turn + 1 : turn;
+  return wrapped === 1 ? 0 : wrapped; // a tiny negative angle rounds to a whole turn
 }
 
 /**

@@ -43,6 +43,9 @@ describe('rhythmOf', () => {
   });
 });
 
+/** Each of the quadruped's feet (front left, front right, rear left, rear right) in its mirror image, left and right swapped. */
+const MIRRORED_FEET = [1, 0, 3, 2];
+
 /** A footfall whose feet land at these phases of one cycle (the first foot's at 0), every pair's phase their difference. */
 function footfallOf(dutyFactors: number[], phases: number[], flight?: number): Footfall {
   const pairs = phases.map((pi) => phases.map((pj) => (((pj - pi) % 1) + 1) % 1));
@@ -149,9 +152,8 @@ describe('the footfall', () => {
   });
 
   it('gives a gait and its mirror image one name', () => {
-    // Left and right swapped: front left ↔ front right, rear left ↔ rear right.
     const mirrored = (f: Footfall): Footfall => {
-      const swap = [1, 0, 3, 2];
+      const swap = MIRRORED_FEET;
       return { ...f, dutyFactors: swap.map((k) => f.dutyFactors[k]), pairPhases: swap.map((i) => swap.map((j) => f.pairPhases[i][j])) };
     };
     // Footfalls near each pattern, every pair's phase then moved on its own (as measured ones are).
@@ -243,7 +245,7 @@ describe('the footfall', () => {
       settings.fitness.command = command;
       return checkEpisode(new EpisodeRunner(sim, spec, settings), genome).footfall;
     });
-    const swap = [1, 0, 3, 2];
+    const swap = MIRRORED_FEET;
     expect(right.dutyFactors).toEqual(swap.map((k) => left.dutyFactors[k]));
     swap.forEach((i, a) => swap.forEach((j, b) => expect(right.pairPhases[a][b]).toBeCloseTo(left.pairPhases[i][j], 12)));
     expect(gaitName(right)).toBe(gaitName(left));
