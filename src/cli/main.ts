@@ -186,7 +186,7 @@ async function replayCommand(source: string, opts: { trajectory?: string; export
   const { settings, genome } = input.value;
   let replayed;
   try {
-    replayed = await replay(settings, genome, Boolean(opts.trajectory));
+    replayed = await replay(settings, genome, { trajectory: Boolean(opts.trajectory), ...(opts.export ? { motionFps: opts.fps } : {}) });
   } catch (err) {
     fail(`cannot replay this genome: ${err instanceof Error ? err.message : String(err)}`);
   }
@@ -200,10 +200,10 @@ async function replayCommand(source: string, opts: { trajectory?: string; export
     writeTrajectory(opts.trajectory, replayed.trajectory);
     console.log(`wrote ${opts.trajectory} (${replayed.trajectory.qpos.length} steps)`);
   }
-  if (opts.export && format?.ok) {
+  if (opts.export && format?.ok && replayed.motion) {
     let written;
     try {
-      written = await exportMotion(settings, genome, format.value, opts.export, opts.fps);
+      written = await exportMotion(replayed.motion, format.value, opts.export);
     } catch (err) {
       fail(`cannot export the motion to ${opts.export}: ${err instanceof Error ? err.message : String(err)}`);
     }

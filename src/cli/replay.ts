@@ -11,6 +11,8 @@ import { EpisodeRunner, type EpisodeResult } from '../sim/episode.ts';
 import type { FitnessTerms } from '../core/fitness.ts';
 import { controllerShape } from '../sim/sensors.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
+import { describeModel, motionRecorder, type Motion } from '../export/motion.ts';
+import type { Sim } from '../sim/sim.ts';
 import { parseRunFile } from '../evaluate/run-file.ts';
 
 export interface Trajectory {
@@ -55,19 +57,32 @@ export function replayMismatch(replayed: FitnessTerms, recorded: FitnessTerms | 
   return `this replay differs from the run's record (distance ${replayed.distance.toFixed(3)} m, recorded ${recorded.distance.toFixed(3)} m): the character's model or evogait's episode code changed since the run was evolved`;
 }
 
-export async function replay(settings: Settings, genome: Float32Array, record: boolean): Promise<{ result: EpisodeResult; trajectory?: Trajectory }> {
+/** What a replay keeps beside the terms: the trajectory (qpos and ctrl per step), the motion for export at `motionFps`. */
+export interface ReplayRecording {
+  trajectory?: boolean;
+  motionFps?: number;
+}
+
+/** One episode of `genome`, with whatever `recording` asks kept from that same episode. */
+export async function replay(settings: Settings, genome: Float32Array, recording: ReplayRecording = {}): Promise<{ result: EpisodeResult; trajectory?: Trajectory; motion?: Motion }> {
   const spec = getCharacter(settings.character);
   const problem = checkGenome(controllerShape(spec, settings.controller), genome);
   if (problem) throw new Error(problem);
   const sim = createCharacterSim(await loadMujoco(), spec);
   try {
     const runner = new EpisodeRunner(sim, spec, settings);
-    const trajectory: Trajectory | undefined = record ? { timestep: sim.timestep, model: spec.modelFile, qpos: [], ctrl: [] } : undefined;
-    const result = runner.run(genome, trajectory ? (s) => {
-      trajectory.qpos.push(Array.from(s.views.qpos));
-      trajectory.ctrl.push(Array.from(s.views.ctrl));
-    } : undefined);
-    return { result, trajectory };
+    const trajectory: Trajectory | undefined = recording.trajectory ? { timestep: sim.timestep, model: spec.modelFile, qpos: [], ctrl: [] } : undefined;
+    const model = recording.motionFps === undefined ? undefined : describeModel(sim, spec.id);
+    const motion = recording.motionFps === undefined ? undefined : motionRecorder(sim, recording.motionFps);
+    const observe = trajectory || motion ? (s: Sim) => {
+      if (trajectory) {
+        trajectory.qpos.push(Array.from(s.views.qpos));
+        trajectory.ctrl.push(Array.from(s.views.ctrl));
+      }
+      motion?.onStep(s);
+    } : undefined;
+    const result = runner.run(genome, observe);
+    return { result, trajectory, motion: model && motion ? { model, frames: motion.frames } : undefined };
   } finally {
     sim.dispose();
   }

@@ -70,6 +70,12 @@ export interface MotionFrames {
   qpos: Float64Array[];
 }
 
+/** One recorded episode, as the writers take it. */
+export interface Motion {
+  model: MotionModel;
+  frames: MotionFrames;
+}
+
 /** Reads the body tree, joints and drawable geoms of the Sim's model (world geoms such as the floor left out). */
 export function describeModel(sim: Sim, character: string): MotionModel {
   const { mj, model } = sim;
@@ -131,22 +137,31 @@ export function describeModel(sim: Sim, character: string): MotionModel {
 }
 
 /**
- * Runs `genome`'s episode on the runner's Sim and keeps every `stride`-th physics step, with
- * the initial pose as frame 0. `fps` picks the stride: the whole number of physics steps per
- * frame nearest to it (at least 1), so every frame is a simulated state, never an interpolation.
+ * Keeps the frames of the episode about to run on `sim`: the initial pose as frame 0, then every
+ * `stride`-th physics step as `onStep` sees it. `fps` picks the stride: the whole number of
+ * physics steps per frame nearest to it (at least 1), so every frame is a simulated state, never
+ * an interpolation. Pass `onStep` to the runner's `run`, beside any other observer.
  */
-export function recordMotion(runner: EpisodeRunner, genome: ArrayLike<number>, fps = DEFAULT_MOTION_FPS): MotionFrames {
+export function motionRecorder(sim: Sim, fps = DEFAULT_MOTION_FPS): { frames: MotionFrames; onStep: (s: Sim) => void } {
   if (!(fps > 0)) throw new Error(`frames per second must be positive; got ${fps}`);
-  const sim = runner.sim;
   const stride = Math.max(1, Math.round(1 / (fps * sim.timestep)));
   const frames: MotionFrames = { frameTime: stride * sim.timestep, qpos: [] };
   const keep = (s: Sim) => frames.qpos.push(s.views.qpos.slice());
   sim.reset(); // the state every episode starts from
   keep(sim);
   let step = 0;
-  runner.run(genome, (s) => {
-    if (++step % stride === 0) keep(s);
-  });
+  return {
+    frames,
+    onStep: (s) => {
+      if (++step % stride === 0) keep(s);
+    },
+  };
+}
+
+/** Runs `genome`'s episode on the runner's Sim and keeps its frames (`motionRecorder`). */
+export function recordMotion(runner: EpisodeRunner, genome: ArrayLike<number>, fps = DEFAULT_MOTION_FPS): MotionFrames {
+  const { frames, onStep } = motionRecorder(runner.sim, fps);
+  runner.run(genome, onStep);
   return frames;
 }
 

@@ -8,7 +8,7 @@
  */
 import type { CharacterSpec } from '../core/character.ts';
 import type { Settings } from '../core/settings.ts';
-import { describeModel, recordMotion, type MotionFrames, type MotionModel } from '../export/motion.ts';
+import { describeModel, recordMotion, type Motion } from '../export/motion.ts';
 import { FootfallRecorder } from '../sim/assess.ts';
 import { EpisodeRunner, type Episode, type EpisodeResult } from '../sim/episode.ts';
 import { Sim } from '../sim/sim.ts';
@@ -117,7 +117,7 @@ export class Replay {
    * Records the current item's episode for export (src/export/), on this thread's Sim, every
    * physics step nearest 1/`fps` s. The replay restarts afterwards, since the episode ran on its Sim.
    */
-  record(fps?: number): { model: MotionModel; frames: MotionFrames } | undefined {
+  record(fps?: number): Motion | undefined {
     const item = this.item;
     if (!item || !this.sim || !this.spec) return undefined;
     const model = describeModel(this.sim, this.spec.id);

@@ -14,6 +14,8 @@ import type { Page } from '@playwright/test';
 import { expect, test } from './test.ts';
 import validator from 'gltf-validator';
 import { exportMotion } from '../../src/cli/export.ts';
+import { replay } from '../../src/cli/replay.ts';
+import { DEFAULT_MOTION_FPS } from '../../src/export/motion.ts';
 import { getCharacter, modelFingerprintOf } from '../../src/characters/registry.ts';
 import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { geneLayout } from '../../src/core/network.ts';
@@ -56,8 +58,9 @@ test('downloads the replayed motion as glTF and BVH, the same files the CLI writ
   const bvh = await download(page, () => page.getByRole('button', { name: 'BVH (.bvh)' }).click());
   expect(bvh.name).toBe('evogait-monoped-forward.bvh');
   const dir = mkdtempSync(join(tmpdir(), 'evogait-e2e-export-'));
-  await exportMotion(settings, genome, 'bvh', join(dir, 'node.bvh'));
-  await exportMotion(settings, genome, 'glb', join(dir, 'node.glb'));
+  const { motion } = await replay(settings, genome, { motionFps: DEFAULT_MOTION_FPS });
+  await exportMotion(motion!, 'bvh', join(dir, 'node.bvh'));
+  await exportMotion(motion!, 'glb', join(dir, 'node.glb'));
   // The browser's MuJoCo replays the episode bit for bit, so the files are the same.
   expect(bvh.bytes.toString('utf8')).toBe(readFileSync(join(dir, 'node.bvh'), 'utf8'));
   expect(glb.bytes.equals(readFileSync(join(dir, 'node.glb')))).toBe(true);
