@@ -6,12 +6,12 @@
 import { applyPreset } from '../src/characters/presets.ts';
 import { characterIds, getCharacter } from '../src/characters/registry.ts';
 import { createCharacterSim } from '../src/characters/model-xml-node.ts';
-import { cloneSettings, DEFAULT_SETTINGS, withSetting, type Settings } from '../src/core/settings.ts';
+import { cloneSettings, DEFAULT_SETTINGS, withSetting, type Result, type Settings } from '../src/core/settings.ts';
 import { evolve, EvolutionRun, type EvolutionResult, type GenerationRecord } from '../src/evaluate/evolution.ts';
 import { NodeWorkerPool } from '../src/evaluate/node-pool.ts';
 import { parseRunFile } from '../src/evaluate/run-file.ts';
 import type { Evaluator } from '../src/evaluate/types.ts';
-import { assessGait, checkEpisode, defaultCriteria, type Footfall, type GaitAssessment } from '../src/sim/assess.ts';
+import { assessGait, defaultCriteria, type Footfall, type GaitAssessment } from '../src/sim/assess.ts';
 import { EpisodeRunner } from '../src/sim/episode.ts';
 import type { Sim } from '../src/sim/sim.ts';
 import { scanForExploits } from '../src/sim/exploits.ts';
@@ -97,18 +97,23 @@ export function summarise(a: GaitAssessment, exploits: string[] = []): Assessmen
   };
 }
 
-/** The table's verdict on a run's best: the gait criteria and the exploit scan. */
-export function assessBest(runner: EpisodeRunner, settings: Settings, genome: Float32Array): AssessmentSummary {
+/**
+ * The table's verdict on a run's best (the gait criteria and the exploit scan), and the footfall
+ * of its nominal episode (for the table's gait names; not part of the verdict, which a kept run
+ * must repeat bit for bit).
+ */
+export function assessBest(runner: EpisodeRunner, settings: Settings, genome: Float32Array): { final: AssessmentSummary; footfall: Footfall } {
   const criteria = defaultCriteria(settings.character, settings.fitness.command);
-  return summarise(assessGait(runner, genome, criteria), scanForExploits(runner, genome).flags);
+  const assessment = assessGait(runner, genome, criteria);
+  return { final: summarise(assessment, scanForExploits(runner, genome).flags), footfall: assessment.nominal.footfall };
 }
 
 /** Generations after the 0th that the kept-run check evolves again. */
 export const REDONE_GENERATIONS = 2;
 
 /**
- * Why a run kept from an earlier invocation is not what today's code makes of it, or '' when it
- * is. Its best, assessed again now, must give the very verdict it recorded, bit for bit: a
+ * A run kept from an earlier invocation, checked against what today's code makes of it: its
+ * best's footfall where it is the same, or why it is not. Its best, assessed again now, must give the very verdict it recorded, bit for bit: a
  * change to the episode, fitness or assessment code shows here. And its kept start's
  * generations 0 to `REDONE_GENERATIONS`, evolved again from its seed on `evaluator`, must give
  * the best, mean and σ it recorded, bit for bit: a change to the initialisation or the strategy,
@@ -119,34 +124,27 @@ export const REDONE_GENERATIONS = 2;
  * compared before this. `sim` must be the record's character's; an episode resets it, so one
  * serves every kept run of a character.
  */
-export async function keptRunMismatch(sim: Sim, evaluator: Evaluator, record: RunRecord, runFileText: string | undefined): Promise<string> {
-  if (runFileText === undefined) return 'its run file is missing';
+export async function checkKeptRun(sim: Sim, evaluator: Evaluator, record: RunRecord, runFileText: string | undefined): Promise<Result<Footfall>> {
+  const not = (error: string): Result<Footfall> => ({ ok: false, error });
+  if (runFileText === undefined) return not('its run file is missing');
   const file = parseRunFile(runFileText, characterIds);
-  if (!file.ok) return `its run file is unreadable (${file.error})`;
+  if (!file.ok) return not(`its run file is unreadable (${file.error})`);
   const spec = getCharacter(record.settings.character);
-  const now = assessBest(new EpisodeRunner(sim, spec, record.settings), record.settings, Float32Array.from(file.value.best.genome));
+  const { final: now, footfall } = assessBest(new EpisodeRunner(sim, spec, record.settings), record.settings, Float32Array.from(file.value.best.genome));
   if (JSON.stringify(now) !== JSON.stringify(record.final)) {
-    return `its best replays differently today (distance ${now.distance.toFixed(3)} m, recorded ${record.final.distance.toFixed(3)} m; fitness ${now.fitness}, recorded ${record.final.fitness}): the code changed what it makes`;
+    return not(`its best replays differently today (distance ${now.distance.toFixed(3)} m, recorded ${record.final.distance.toFixed(3)} m; fitness ${now.fitness}, recorded ${record.final.fitness}): the code changed what it makes`);
   }
   const run = await EvolutionRun.begin(record.settings, spec, evaluator, file.value.starts?.chosen ?? 0);
   const redo = Math.min(REDONE_GENERATIONS, record.history.length - 1);
   while (run.state.generation < redo) await run.next();
   // Through JSON, as the record was written (a NaN is null there).
   const differs = run.history.findIndex((h, g) => JSON.stringify(h) !== JSON.stringify(record.history[g]));
-  if (differs < 0) return '';
+  if (differs < 0) return { ok: true, value: footfall };
   const [was, is] = [record.history[differs], run.history[differs]];
-  return `its generation ${differs} evolves differently today (best ${is.best}, mean ${is.mean}, σ ${is.sigma}; recorded ${was.best}, ${was.mean}, ${was.sigma}): the initialisation or the strategy changed what it makes`;
+  return not(`its generation ${differs} evolves differently today (best ${is.best}, mean ${is.mean}, σ ${is.sigma}; recorded ${was.best}, ${was.mean}, ${was.sigma}): the initialisation or the strategy changed what it makes`);
 }
 
-/** The footfall of a run's best in its nominal episode (for the table; not part of the verdict, which a kept run must repeat bit for bit), or undefined without a readable run file. */
-export function bestFootfall(sim: Sim, settings: Settings, runFileText: string | undefined): Footfall | undefined {
-  const file = runFileText === undefined ? undefined : parseRunFile(runFileText, characterIds);
-  if (!file?.ok) return undefined;
-  const runner = new EpisodeRunner(sim, getCharacter(settings.character), settings);
-  return checkEpisode(runner, Float32Array.from(file.value.best.genome)).footfall;
-}
-
-export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => void = () => {}): Promise<{ record: RunRecord; result: EvolutionResult }> {
+export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => void = () => {}): Promise<{ record: RunRecord; result: EvolutionResult; footfall: Footfall }> {
   const settings = planSettings(plan);
   const spec = getCharacter(settings.character);
   const criteria = defaultCriteria(spec.id, settings.fitness.command);
@@ -172,7 +170,7 @@ export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => v
         }
       },
     });
-    const final = assessBest(runner, settings, result.best.genome);
+    const { final, footfall } = assessBest(runner, settings, result.best.genome);
     const record: RunRecord = {
       plan,
       settings,
@@ -183,7 +181,7 @@ export async function runOne(mj: Mujoco, plan: RunPlan, log: (line: string) => v
       stats: result.stats,
       stopReasons: result.stopReasons.map((r) => r.reason),
     };
-    return { record, result };
+    return { record, result, footfall };
   } finally {
     await pool.close();
     sim.dispose();

@@ -27,7 +27,7 @@ import { loadMujoco } from '../wasm/mujoco.ts';
 import { commitLabel } from './commit-label.ts';
 import { fitnessPlot, notYetMade, provenance, runTable, summaryTable } from './report.ts';
 import type { Footfall } from '../src/sim/assess.ts';
-import { bestFootfall, keptRunMismatch, planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
+import { checkKeptRun, planSettings, runOne, type RunPlan, type RunRecord } from './run-one.ts';
 import { VARIANTS, getVariant } from './variants.ts';
 
 const list = (known: readonly string[]) => (value: string) => {
@@ -98,6 +98,8 @@ function keptSim(character: string): Sim {
 // The kept-run check's workers, started at the first kept run and shared by all.
 let keptPool: NodeWorkerPool | undefined;
 const records: RunRecord[] = [];
+// Each best's footfall, from the assessment that gave or checked its verdict: the table's gait names.
+const footfalls = new Map<RunRecord, Footfall>();
 const missing: RunPlan[] = [];
 const started = performance.now();
 let computed = 0;
@@ -115,13 +117,14 @@ for (const [i, plan] of plans.entries()) {
     if (keptSettings.ok && JSON.stringify(keptSettings.value) === JSON.stringify(settings) && isSameModel(plan.character, kept.model)) {
       const runFile = runFilePath(file);
       keptPool ??= new NodeWorkerPool({ workers: opts.workers });
-      const mismatch = await keptRunMismatch(keptSim(plan.character), keptPool, { ...kept, settings }, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
-      if (!mismatch) {
+      const check = await checkKeptRun(keptSim(plan.character), keptPool, { ...kept, settings }, existsSync(runFile) ? readFileSync(runFile, 'utf8') : undefined);
+      if (check.ok) {
         records.push(kept);
+        footfalls.set(kept, check.value);
         console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: kept from ${file}`);
         continue;
       }
-      console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: not kept: ${mismatch}`);
+      console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${plan.variant}, seed ${plan.seed}: not kept: ${check.error}`);
     }
   }
   if (opts.keptOnly) {
@@ -129,7 +132,7 @@ for (const [i, plan] of plans.entries()) {
     continue;
   }
   console.log(`[${i + 1}/${plans.length}] ${plan.character} × ${getVariant(plan.variant).id}, seed ${plan.seed} …`);
-  const { record, result } = await runOne(mj, plan, console.log);
+  const { record, result, footfall } = await runOne(mj, plan, console.log);
   computed++;
   const f = record.final;
   console.log(
@@ -143,13 +146,7 @@ for (const [i, plan] of plans.entries()) {
   const { state: _state, ...runFile } = toRunFile(result, plan.workers);
   writeFileSync(runFilePath(file), stringifyRunFile(runFile));
   records.push(made);
-}
-// The footfall of every best, for the table: 10–20 ms a run.
-const footfalls = new Map<RunRecord, Footfall>();
-for (const r of records) {
-  const file = runFilePath(recordPath(r.plan));
-  const footfall = bestFootfall(keptSim(r.plan.character), r.settings, existsSync(file) ? readFileSync(file, 'utf8') : undefined);
-  if (footfall) footfalls.set(r, footfall);
+  footfalls.set(made, footfall);
 }
 for (const sim of keptSims.values()) sim.dispose();
 await keptPool?.close();
