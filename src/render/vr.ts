@@ -21,9 +21,14 @@ export async function vrSupported(): Promise<boolean> {
   }
 }
 
-/** Adds three.js's "Enter VR" button to `parent` where VR is supported; returns it, or undefined. */
+/**
+ * Adds three.js's "Enter VR" button to `parent` where VR is supported; returns it, or undefined.
+ * `parent[data-vr]` then says which it was (for tests: the answer comes asynchronously).
+ */
 export async function addVrButton(renderer: THREE.WebGLRenderer, parent: HTMLElement): Promise<HTMLElement | undefined> {
-  if (!(await vrSupported())) return undefined;
+  const supported = await vrSupported();
+  parent.dataset.vr = supported ? 'supported' : 'unsupported';
+  if (!supported) return undefined;
   renderer.xr.enabled = true;
   const button = VRButton.createButton(renderer);
   parent.append(button);

@@ -94,7 +94,8 @@ function run(sim: Sim, spec: CharacterSpec, seconds: number, control: (step: num
       const dy = v.xpos[3 * b + 1] - prev[3 * b + 1];
       const dz = v.xpos[3 * b + 2] - prev[3 * b + 2];
       const speed = Math.hypot(dx, dy, dz) / dt;
-      if (!(speed <= stats.maxBodySpeed)) stats.maxBodySpeed = speed; // NaN lands here too
+      if (!Number.isFinite(speed)) stats.finite = false;
+      else if (speed > stats.maxBodySpeed) stats.maxBodySpeed = speed;
     }
     prev.set(v.xpos);
     for (let k = 0; k < m.nv; k++) {

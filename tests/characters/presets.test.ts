@@ -2,7 +2,7 @@ import { describe, expect, it } from 'vitest';
 import { PRESETS, applyPreset } from '../../src/characters/presets.ts';
 import { characterIds } from '../../src/characters/registry.ts';
 import { COMMANDS } from '../../src/core/fitness.ts';
-import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, getSetting, validateSettings } from '../../src/core/settings.ts';
+import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, getSetting, validateSettings, withSetting } from '../../src/core/settings.ts';
 import { bareSettings, withPreset } from '../fixtures/settings.ts';
 
 describe('presets', () => {
@@ -45,8 +45,17 @@ describe('presets', () => {
 
   it('applies only the names asked for', () => {
     const base = cloneSettings(DEFAULT_SETTINGS);
-    const r = applyPreset(base, (name) => name === 'eta');
-    expect(r.ok && r.value.evolution).toEqual(base.evolution);
+    const preset = PRESETS.monoped.forward;
+    expect(base.character).toBe('monoped');
+    expect(Object.keys(preset).length).toBeGreaterThan(1);
+    expect(getSetting(base, 'population')).not.toBe(preset.population);
+    const r = applyPreset(base, (name) => name === 'population');
+    const only = withSetting(base, 'population', preset.population);
+    expect(r.ok && only.ok).toBe(true);
+    if (!r.ok || !only.ok) return;
+    expect(getSetting(r.value, 'population')).toBe(preset.population);
+    expect(r.value).toEqual(only.value);
+    expect(base).toEqual(cloneSettings(DEFAULT_SETTINGS));
   });
 
   it('refuses a character without presets, saying which', () => {

@@ -94,7 +94,8 @@ describe('genome URL', () => {
     if (!r.ok) throw new Error(r.error);
     expect(r.value.settings.controller.turnInput).toBe(true);
     const plain = decodeGenomeFragment(encodeGenomeFragment(settings, genome, MODEL), known);
-    expect(plain.ok && plain.value.settings.controller.turnInput).toBe(false);
+    if (!plain.ok) throw new Error(plain.error);
+    expect(plain.value.settings.controller.turnInput).toBe(false);
   });
 
   it('carries the mirror (format 11), and still reads a link of format 10', () => {
@@ -115,7 +116,8 @@ describe('genome URL', () => {
     const r = decodeGenomeFragment(encodeGenomeFragment(settings, genome, '00c0ffee'), known);
     expect(r.ok && r.value.model).toBe('00c0ffee');
     const v2 = decodeGenomeFragment('genome=AgViaXBlZAIBAQAAAAAAACRAAAAAAAAA4D8AAAAAAAAA4D8zMzMzMzPTP4ts5_up8aI_AAAAAAAANEAAAAAAAAAAQACamZmZmZm5P5qZmZmZmak_AAAAAAAA4D8DAAAAAD8AAKC_AABAQD6sI1c', known);
-    expect(v2.ok && 'model' in v2.value).toBe(false);
+    if (!v2.ok) throw new Error(v2.error);
+    expect('model' in v2.value).toBe(false);
     expect(() => encodeGenomeFragment(settings, genome, 'C0FFEE')).toThrow(/eight hex digits/);
     const older = { ...cloneSettings(settings), controller: { ...settings.controller, tiltGain: undefined as unknown as number } };
     expect(() => encodeGenomeFragment(older, genome, MODEL)).toThrow(/cannot write a genome link: tilt-gain must be a number/);

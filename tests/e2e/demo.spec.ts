@@ -62,6 +62,8 @@ test('a link made on another version of the model still replays, and says so', a
 
 test('a link or settings in the address are not replaced by the shipped gait', async ({ page }) => {
   await openApp(page, './?population=4');
+  // The page is idle only after the shipped gait would have opened; two frames later the HUD shows what is replayed.
+  await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
   await expect(page.locator('#status')).not.toContainText('the evolved');
   await expect(page.locator('#terms')).not.toHaveAttribute('data-best-fitness', /./);
 });

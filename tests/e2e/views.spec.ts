@@ -131,7 +131,7 @@ test('a view page connected to evolve --serve receives the generations of a head
 
 test('Enter VR shows only where WebXR offers immersive VR', async ({ page, context }) => {
   await openApp(page);
-  await page.waitForTimeout(300); // the support check is asynchronous
+  await expect(page.locator('body')).toHaveAttribute('data-vr', 'unsupported'); // the support check is asynchronous
   await expect(page.locator('#VRButton')).toHaveCount(0);
 
   // A browser with a headset: WebXR says immersive VR is supported (no session is started).
@@ -142,5 +142,6 @@ test('Enter VR shows only where WebXR offers immersive VR', async ({ page, conte
     Object.defineProperty(navigator, 'xr', { value: xr, configurable: true });
   });
   await openApp(vr);
+  await expect(vr.locator('body')).toHaveAttribute('data-vr', 'supported');
   await expect(vr.locator('#VRButton')).toHaveText('ENTER VR');
 });

@@ -97,7 +97,9 @@ describe('disturbed trials from a later generation', () => {
     const plain = new EpisodeRunner(sim, spec, s);
     const harder = new EpisodeRunner(sim, spec, { ...s, evolution: { ...s.evolution, trialScale: 1.5 } });
     for (const series of [0, 7]) {
+      expect(plain.trialStartsOf(series)).toHaveLength(2); // the trials beside the nominal one
       plain.trialStartsOf(series).forEach((start, i) => {
+        expect(Array.from(start.jointOffsets!).some((o) => o !== 0) && start.push!.some((p) => p !== 0)).toBe(true);
         const hard = harder.trialStartsOf(series)[i];
         Array.from(start.jointOffsets!).forEach((o, k) => expect(hard.jointOffsets![k]).toBeCloseTo(1.5 * o, 12));
         start.push!.forEach((p, k) => expect(hard.push![k]).toBeCloseTo(1.5 * p, 12));

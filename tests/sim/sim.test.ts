@@ -30,12 +30,18 @@ describe('Sim', () => {
   it('keeps working after the heap grows under it', async () => {
     const sim = await make();
     sim.reset();
-    // Allocating others in the same thread may grow the heap and detach old views.
-    for (let i = 0; i < 4; i++) await make();
-    sim.reset();
+    const buffer = sim.views.qpos.buffer;
+    // Data with a large arena grows the heap, which detaches every view taken before.
+    const large = BALL_XML.replace('<size memory="64K"/>', '<size memory="96M"/>');
+    const mj = await loadMujoco();
+    for (let i = 0; i < 4 && buffer.byteLength > 0; i++) sims.push(Sim.fromXml(mj, large, 'ball'));
+    expect(buffer.byteLength).toBe(0);
+    expect(sim.views.qpos.length).toBe(7); // re-read, on the grown heap
+    expect(sim.views.qpos[2]).toBe(0.5);
     for (let i = 0; i < 10; i++) sim.step();
-    expect(sim.views.qpos.length).toBe(7);
     expect(sim.views.qpos[2]).toBeLessThan(0.5);
+    sim.reset();
+    expect(sim.views.qpos[2]).toBe(0.5);
   });
 
   it('resolves names to ids', async () => {
