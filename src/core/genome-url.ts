@@ -38,6 +38,16 @@ function episodeSettingsOf(version: number): string[] {
   return EPISODE_SETTING_NAMES.filter((name) => (SETTINGS_SCHEMA[name].link ?? SETTINGS_SCHEMA[name].since ?? 1) <= version);
 }
 
+/**
+ * The orders of episode settings a link of format `version` may have been written in. Format 1
+ * has two: `eligibility` became an episode setting while format 1 was current, so the format-1
+ * links written before then lack it.
+ */
+function layoutsOf(version: number): string[][] {
+  const names = episodeSettingsOf(version);
+  return version === 1 ? [names, names.filter((name) => name !== 'eligibility')] : [names];
+}
+
 /** `genome=…` for `location.hash` (without the `#`); `model`: the fingerprint of the model it was evolved on. */
 export function encodeGenomeFragment(settings: Settings, genome: Float32Array, model: string): string {
   const w = new ByteWriter();
@@ -111,16 +121,33 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
     if (r.overrun) return { ok: false, error: 'the genome link is truncated (model fingerprint)' };
     model = fingerprint.toString(16).padStart(8, '0');
   }
+  // A layout that does not fit leaves no doubt: a setting out of range, or the genes not ending the link.
+  const start = r.position;
+  let first: Result<SharedGenome> | undefined;
+  for (const layout of layoutsOf(version)) {
+    r.seek(start);
+    const read = readSettingsAndGenes(r, layout, character);
+    if (read.ok) return { ok: true, value: { ...read.value, ...(model ? { model } : {}) } };
+    first ??= read;
+  }
+  return first!;
+}
+
+/** The episode settings in `layout`'s order, then the genes, to the end of the link. */
+function readSettingsAndGenes(r: ByteReader, layout: readonly string[], character: string): Result<SharedGenome> {
   let settings = cloneSettings(DEFAULT_SETTINGS);
   settings.character = character;
-  for (const key of episodeSettingsOf(version)) {
+  for (const key of layout) {
     const spec = SETTINGS_SCHEMA[key];
     let value: unknown;
     if (spec.kind === 'choice') {
       const index = r.u8();
       value = index < spec.choices.length ? spec.choices[index] : `choice #${index}`;
-    } else if (spec.kind === 'flag') value = r.u8() === 1;
-    else value = r.f64();
+    } else if (spec.kind === 'flag') {
+      const byte = r.u8();
+      if (byte > 1) return { ok: false, error: `the genome link has a bad setting: ${key} is neither on (1) nor off (0) but ${byte}` };
+      value = byte === 1;
+    } else value = r.f64();
     if (r.overrun) return { ok: false, error: `the genome link is truncated (setting ${key})` };
     const checked = checkSetting(key, value);
     if (!checked.ok) return { ok: false, error: `the genome link has a bad setting: ${checked.error}` };
@@ -136,7 +163,7 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   if (r.overrun) return { ok: false, error: `the genome link is truncated (${count} genes announced)` };
   if (r.remaining !== 0) return { ok: false, error: 'the genome link has extra bytes after the genes' };
   for (let i = 0; i < count; i++) if (!Number.isFinite(genome[i])) return { ok: false, error: `gene ${i} of the genome link is not a finite number` };
-  return { ok: true, value: { settings, genome, ...(model ? { model } : {}) } };
+  return { ok: true, value: { settings, genome } };
 }
 
 /** Checks a genome against a network shape: length, finite genes, within the gene bounds. */
@@ -182,6 +209,9 @@ class ByteReader {
     this.view = new DataView(buf.buffer, buf.byteOffset, buf.byteLength);
   }
   get remaining() { return this.buf.length - this.n; }
+  get position() { return this.n; }
+  /** Reads again from byte `at`. */
+  seek(at: number) { this.n = at; this.overrun = false; }
   private take(k: number): number {
     if (this.n + k > this.buf.length) { this.overrun = true; return -1; }
     const at = this.n;

@@ -1,7 +1,8 @@
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { crc32 } from '../../src/core/crc32.ts';
 import { MAX_FRAGMENT_LENGTH, checkGenome, decodeGenomeFragment, encodeGenomeFragment } from '../../src/core/genome-url.ts';
-import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
+import { DEFAULT_SETTINGS, cloneSettings, type Settings } from '../../src/core/settings.ts';
 
 /** Any model fingerprint: the format only carries it. */
 const MODEL = '0badf00d';
@@ -38,6 +39,25 @@ describe('genome URL', () => {
     expect(old.value.settings.fitness.eta).toBe(0.037);
     expect(old.value.settings.controller.reflexes).toBe(false);
     expect(Array.from(old.value.genome)).toEqual([0.5, -1.25, 3]);
+  });
+
+  it('reads a format-1 link written before eligibility was an episode setting, which has no byte for it', () => {
+    const run = JSON.parse(readFileSync(new URL('../fixtures/run-monoped.json', import.meta.url), 'utf8')) as { settings: Settings; best: { genome: number[]; url: string } };
+    expect(run.best.url).toMatch(/^#genome=AQ/); // format 1
+    const r = decodeGenomeFragment(run.best.url, known);
+    if (!r.ok) throw new Error(r.error);
+    expect(Array.from(r.value.genome)).toEqual(run.best.genome);
+    expect(r.value.settings.episode).toEqual(run.settings.episode);
+    expect(r.value.settings.fitness).toMatchObject(run.settings.fitness);
+    expect(r.value.settings.controller).toMatchObject({ neurons: run.settings.controller.neurons, eligibility: true });
+  });
+
+  it('refuses a flag that is neither on nor off', () => {
+    const [on, off] = [true, false].map((eligibility) => Buffer.from(encodeGenomeFragment({ ...settings, controller: { ...settings.controller, eligibility } }, genome, MODEL).slice('genome='.length), 'base64url'));
+    const at = on.findIndex((b, i) => b !== off[i]);
+    on[at] = 2;
+    on.writeUInt32LE(crc32(on.subarray(0, on.length - 4)), on.length - 4);
+    expect(decodeGenomeFragment(`genome=${on.toString('base64url')}`, known)).toEqual({ ok: false, error: 'the genome link has a bad setting: eligibility is neither on (1) nor off (0) but 2' });
   });
 
   it('carries the tilt gain (format 3), and still reads a link of format 2', () => {
