@@ -15,24 +15,26 @@ import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, wit
 import { EvolutionRun, continueRun, type Progress, type RunStopReason, type SavedRun } from '../evaluate/evolution.ts';
 import { NodeWorkerPool } from '../evaluate/node-pool.ts';
 import { InlineEvaluator } from '../evaluate/inline.ts';
+import { MAX_WORKERS } from '../evaluate/types.ts';
 import { nodeCharacterSource } from '../characters/model-xml-node.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { progressReporter } from './progress.ts';
 import { ViewServer, generationMessage, startsMessage, untilStopped } from './serve.ts';
 import { formatTerms, readGenomeSource, replay, replayMismatch, writeTrajectory } from './replay.ts';
 import { exportMotion } from './export.ts';
+import { outputProblem, sameFile } from './output-path.ts';
 import { motionFormatOf } from '../export/format.ts';
 import { DEFAULT_MOTION_FPS } from '../export/motion.ts';
-import { parseRunFile, savedRun, stringifyRunFile, toRunFile } from '../evaluate/run-file.ts';
+import { parseRunFile, runFileMisfit, savedRun, stringifyRunFile, toRunFile } from '../evaluate/run-file.ts';
 
 const program = new Command('evogait')
   .description('Evolve locomotion for simulated characters (MuJoCo, CPG networks, an evolution strategy).')
   .showHelpAfterError('(run with --help for usage)')
   .configureOutput({ outputError: (text, write) => write(text) });
 
-const integer = (name: string, min: number) => (value: string) => {
+const integer = (name: string, min: number, max = Infinity) => (value: string) => {
   const n = Number(value);
-  if (!Number.isInteger(n) || n < min) throw new InvalidArgumentError(`${name} must be an integer ≥ ${min}`);
+  if (!Number.isInteger(n) || n < min || n > max) throw new InvalidArgumentError(`${name} must be an integer ${max === Infinity ? `≥ ${min}` : `from ${min} to ${max}`}`);
   return n;
 };
 
@@ -52,8 +54,9 @@ const evolveCommand = program
   .command('evolve')
   .description('evolve a controller and write the run to a JSON file')
   .addOption(new Option('--character <id>', 'character to evolve').choices(characterIds).default(DEFAULT_SETTINGS.character))
-  .option('--workers <n>', 'worker threads (0 = evaluate in this thread)', integer('--workers', 0), Math.max(1, os.availableParallelism()))
-  .option('--out <file>', 'where to write the run (rewritten after every generation, so it can be resumed)')
+  .option('--workers <n>', 'worker threads (0 = evaluate in this thread)', integer('--workers', 0, MAX_WORKERS), Math.max(1, os.availableParallelism()))
+  .option('--out <file>', 'where to write the run (rewritten after every generation, so it can be resumed; default run.json, or the file resumed)')
+  .option('--overwrite', 'replace the --out file if it exists (otherwise an existing file is refused, so that no run is lost)')
   .option('--resume <file>', 'continue the run saved in this file (its settings; --generations may raise the cap)')
   .option('--max-minutes <m>', 'stop once the run has taken this much wall time in all (a resumed run\'s earlier time counts), after the generation in flight (the run file records the generations it reached)', positiveNumber('--max-minutes'))
   .option('--deadline <ms>', "abandon and retry a batch that runs longer than this (0 = never); a generation's first batch holds 1 ÷ (2 × workers) of its individuals", integer('--deadline', 0), 0)
@@ -72,6 +75,9 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   const resumed = opts.resume ? loadRun(opts.resume as string, opts, cmd) : undefined;
   const settings = resumed?.settings ?? settingsFromFlags(opts, cmd);
   const out = (opts.out as string | undefined) ?? (opts.resume as string | undefined) ?? 'run.json';
+  const inPlace = opts.resume !== undefined && sameFile(out, opts.resume as string);
+  const outProblem = outputProblem('--out', out, inPlace || opts.overwrite === true, `evolve would replace it: give another --out, --resume ${out} to go on with that run, or --overwrite to replace it`);
+  if (outProblem) fail(outProblem);
   let server: ViewServer | undefined;
   if (opts.serve !== undefined) {
     try {
@@ -181,6 +187,15 @@ async function replayCommand(source: string, opts: { trajectory?: string; export
   const format = opts.export === undefined ? undefined : motionFormatOf(opts.export);
   if (format && !format.ok) fail(format.error);
   if (!(opts.fps > 0)) fail(`--fps must be a positive number; got ${opts.fps}`);
+  const outputs: [string, string][] = [];
+  if (opts.trajectory !== undefined) outputs.push(['--trajectory', opts.trajectory]);
+  if (opts.export !== undefined) outputs.push(['--export', opts.export]);
+  for (const [flag, path] of outputs) {
+    if (sameFile(path, source)) fail(`${flag} ${path} is the file being replayed; give another file`);
+    const problem = outputProblem(flag, path, true);
+    if (problem) fail(problem);
+  }
+  if (outputs.length === 2 && sameFile(outputs[0][1], outputs[1][1])) fail('--trajectory and --export name the same file; give two');
   const input = readGenomeSource(source);
   if (!input.ok) fail(input.error);
   const { settings, genome } = input.value;
@@ -243,7 +258,9 @@ function fail(message: string): never {
 
 /** A saved run to resume; only the generation cap may change. */
 function loadRun(path: string, opts: Record<string, unknown>, cmd: Command): SavedRun {
-  const fixed = Object.keys(SETTINGS_SCHEMA).filter((name) => name !== 'generations' && opts[camel(name)] !== undefined);
+  // --character and --no-preset have defaults, so only their source tells whether they were given.
+  const given = (name: string) => (name === 'character' || name === 'preset' ? cmd.getOptionValueSource(name) === 'cli' : opts[camel(name)] !== undefined);
+  const fixed = ['character', ...Object.keys(SETTINGS_SCHEMA), 'preset'].filter((name) => name !== 'generations' && given(name)).map((name) => (name === 'preset' ? 'no-preset' : name));
   if (fixed.length) cmd.error(`error: a resumed run keeps its settings; drop --${fixed.join(', --')}`, { exitCode: 2 });
   let text: string;
   try {
@@ -255,6 +272,8 @@ function loadRun(path: string, opts: Record<string, unknown>, cmd: Command): Sav
   if (!parsed.ok) fail(`${path}: ${parsed.error}`);
   if (!parsed.value.state) fail(`${path} holds no strategy state to resume from`);
   const { character } = parsed.value.settings;
+  const misfit = runFileMisfit(parsed.value, getCharacter(character));
+  if (misfit) fail(`${path}: ${misfit}`);
   const changed = modelChangeOf(character, parsed.value.model);
   // Not refused: its scores so far are the old model's, and the new generations will be scored on this one.
   if (changed) console.warn(`warning: the run in ${path}: ${changed}; it goes on with this one`);

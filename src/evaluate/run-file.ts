@@ -3,11 +3,13 @@
  * and seed, one history row per generation, the best genome with its terms and URL, totals.
  */
 import { emptyTerms, type FitnessTerms } from '../core/fitness.ts';
-import { encodeGenomeFragment } from '../core/genome-url.ts';
+import type { CharacterSpec } from '../core/character.ts';
+import { checkGenome, encodeGenomeFragment } from '../core/genome-url.ts';
 import { FINGERPRINT_PATTERN } from '../core/model-fingerprint.ts';
 import { validateSettings, type Result, type Settings } from '../core/settings.ts';
 import { esStateFromJSON, esStateToJSON, type EsStateJSON } from '../core/es/index.ts';
-import type { EvolutionResult, GenerationRecord, RunStopReason, SavedRun, Starts, Validation } from './evolution.ts';
+import { controllerShape } from '../sim/sensors.ts';
+import { esConfigFor, type EvolutionResult, type GenerationRecord, type RunStopReason, type SavedRun, type Starts, type Validation } from './evolution.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
 
 export const RUN_FILE_FORMAT = 'evogait-run';
@@ -157,6 +159,32 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
       ...(starts.value ? { starts: starts.value } : {}),
     },
   };
+}
+
+/**
+ * Why a parsed run file cannot be replayed or resumed as `spec`, or undefined: its best and its
+ * leader must fit the character's network, and a strategy state must come with the stats that go
+ * on counting and hold a population of the settings' size, every genome fitting. So a bad file is
+ * refused up front, not tripped over later (the page's import and the CLI's resume alike).
+ */
+export function runFileMisfit(file: RunFile, spec: CharacterSpec): string | undefined {
+  const { settings } = file;
+  const shape = controllerShape(spec, settings.controller);
+  for (const [name, entry] of [['best', file.best], ['leader', file.leader]] as const) {
+    const problem = entry && checkGenome(shape, entry.genome);
+    if (problem) return `its ${name} genome does not fit the ${settings.character}: ${problem}`;
+  }
+  if (file.state === undefined) return undefined;
+  const stats = file.stats as Partial<RunFile['stats']> | undefined;
+  if (!stats || !['evaluations', 'steps', 'wallSeconds'].every((k) => typeof stats[k as keyof RunFile['stats']] === 'number')) {
+    return 'its stats must hold the numbers evaluations, steps and wallSeconds';
+  }
+  const { population } = savedRun(file).state;
+  const size = esConfigFor(settings, spec, shape).populationSize;
+  if (population.length !== size) return `its strategy state holds ${population.length} genomes; its settings make a population of ${size}`;
+  const misfit = population.findIndex((g) => checkGenome(shape, g) !== undefined);
+  if (misfit >= 0) return `genome ${misfit} of its strategy state does not fit the ${settings.character}: ${checkGenome(shape, population[misfit])}`;
+  return undefined;
 }
 
 /** The independent starts' record: each one's leader fitness (a number, or a non-finite one's string), and the one kept. */

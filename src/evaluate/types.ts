@@ -40,6 +40,12 @@ export interface Conditions {
   trialSeries?: TrialSeries;
 }
 
+/**
+ * Most worker threads a pool is asked for, in the page and the CLI: each holds its own MuJoCo,
+ * about 100 MB, and more workers than hardware threads only slow a run down.
+ */
+export const MAX_WORKERS = 64;
+
 export interface Evaluator {
   /** Threads doing the work (0 for inline). */
   readonly workers: number;

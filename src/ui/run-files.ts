@@ -4,15 +4,14 @@
  * format, so a file goes both ways between `evogait` and the app.
  *
  * Reading never throws. Beyond `parseRunFile`'s checks it checks what the page would otherwise
- * trip over later: the best genome must fit its character's network, and a saved strategy
- * state must fit the settings, so a bad file is refused up front and nothing changes.
+ * trip over later (`runFileMisfit`, as the CLI's resume does), so a bad file is refused up front
+ * and nothing changes.
  */
 import { characterIds, getCharacter, modelFingerprintOf } from '../characters/registry.ts';
-import { checkGenome, encodeGenomeFragment } from '../core/genome-url.ts';
+import { encodeGenomeFragment } from '../core/genome-url.ts';
 import type { Result, Settings } from '../core/settings.ts';
-import { esConfigFor, type Best, type GenerationRecord, type SavedRun } from '../evaluate/evolution.ts';
-import { RUN_FILE_FORMAT, RUN_FILE_VERSION, parseRunFile, savedRun, stringifyRunFile, type RunFile } from '../evaluate/run-file.ts';
-import { controllerShape } from '../sim/sensors.ts';
+import type { Best, GenerationRecord, SavedRun } from '../evaluate/evolution.ts';
+import { RUN_FILE_FORMAT, RUN_FILE_VERSION, parseRunFile, runFileMisfit, savedRun, stringifyRunFile, type RunFile } from '../evaluate/run-file.ts';
 import type { EntrySummary } from './saved-runs.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
 
@@ -34,26 +33,10 @@ export function readRunFile(text: string): Result<LoadedRun> {
   if (!parsed.ok) return parsed;
   const file = parsed.value;
   const settings = file.settings;
-  const spec = getCharacter(settings.character);
-  const shape = controllerShape(spec, settings.controller);
-  const problem = checkGenome(shape, file.best.genome);
-  if (problem) return { ok: false, error: `its best genome does not fit the ${settings.character}: ${problem}` };
+  const misfit = runFileMisfit(file, getCharacter(settings.character));
+  if (misfit) return { ok: false, error: misfit };
   const best: Best = { genome: Float32Array.from(file.best.genome), fitness: file.best.fitness, terms: file.best.terms };
-  let resume: SavedRun | undefined;
-  if (file.state !== undefined) {
-    const stats = file.stats as Partial<RunFile['stats']> | undefined;
-    if (!stats || !['evaluations', 'steps', 'wallSeconds'].every((k) => typeof stats[k as keyof RunFile['stats']] === 'number')) {
-      return { ok: false, error: 'its stats must hold the numbers evaluations, steps and wallSeconds' };
-    }
-    resume = savedRun(file);
-    const config = esConfigFor(settings, spec, shape);
-    const population = resume.state.population;
-    if (population.length !== config.populationSize) {
-      return { ok: false, error: `its strategy state holds ${population.length} genomes; its settings make a population of ${config.populationSize}` };
-    }
-    const misfit = population.findIndex((g) => checkGenome(shape, g) !== undefined);
-    if (misfit >= 0) return { ok: false, error: `genome ${misfit} of its strategy state does not fit the ${settings.character}: ${checkGenome(shape, population[misfit])}` };
-  }
+  const resume = file.state === undefined ? undefined : savedRun(file);
   return { ok: true, value: { file, settings, best, resume, summary: summaryOf(file) } };
 }
 

@@ -14,7 +14,7 @@ import { getCharacter } from '../characters/registry.ts';
 import { score } from '../core/fitness.ts';
 import { EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, cloneSettings, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
 import { EvolutionRun, conditionsAt, evaluationSettingsAt, type Best, type EvolutionResult, type Progress, type SavedRun } from '../evaluate/evolution.ts';
-import type { Evaluation, Evaluator } from '../evaluate/types.ts';
+import { MAX_WORKERS, type Evaluation, type Evaluator } from '../evaluate/types.ts';
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
 import { applyPreset } from './presets.ts';
 import { runAround } from './seeded.ts';
@@ -29,8 +29,6 @@ export interface SessionOptions {
   onRunChanged?(run: EvolutionRun): void;
 }
 
-/** Most workers a page may ask for. */
-export const MAX_WORKERS = 64;
 
 /** A worker count from a control or the address, or the reason it is refused. */
 export function checkWorkers(value: unknown): Result<number> {

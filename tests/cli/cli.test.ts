@@ -1,5 +1,5 @@
 import { spawnSync } from 'node:child_process';
-import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
@@ -124,6 +124,35 @@ describe('evogait CLI', () => {
     expect(choice.err).toMatch(/Allowed choices are monoped, biped, quadruped/);
   });
 
+  it('refuses, before any work, to write where it cannot or should not, and keeps the file it would replace', () => {
+    const before = readFileSync(out, 'utf8');
+    const tiny = ['--character', 'monoped', '--starts', '1', '--population', '4', '--generations', '1', '--seconds', '0.5', '--workers', '0', '--quiet'];
+    const again = evogait('evolve', ...tiny, '--out', out);
+    expect(again).toEqual({ code: 2, out: '', err: `error: --out ${out} exists; evolve would replace it: give another --out, --resume ${out} to go on with that run, or --overwrite to replace it\n` });
+    expect(readFileSync(out, 'utf8')).toBe(before);
+    const replaced = join(dir, 'replaced.json');
+    writeFileSync(replaced, before);
+    expect(evogait('evolve', ...tiny, '--out', replaced, '--overwrite').code).toBe(0);
+    expect(JSON.parse(readFileSync(replaced, 'utf8')).settings.evolution.populationSize).toBe(4);
+    const cases: [string, RegExp][] = [
+      [join(dir, 'no-such-folder', 'run.json'), /^error: --out .*run\.json: there is no folder .*no-such-folder\n$/],
+      [dir, /^error: --out .* is a folder; give a file name\n$/],
+      ['/dev/null', /^error: --out \/dev\/null is not a regular file; give a file name\n$/],
+    ];
+    for (const [path, reason] of cases) {
+      const r = evogait('evolve', ...tiny, '--out', path, '--overwrite');
+      expect(r.code, path).toBe(2);
+      expect(r.err).toMatch(reason);
+    }
+    expect(existsSync(`${dir}.tmp`)).toBe(false);
+    // replay's outputs: never the file it replays, and a folder that is there.
+    const self = evogait('replay', out, '--trajectory', out);
+    expect(self).toMatchObject({ code: 2, err: `error: --trajectory ${out} is the file being replayed; give another file\n` });
+    expect(readFileSync(out, 'utf8')).toBe(before);
+    expect(evogait('replay', out, '--export', join(dir, 'no-such-folder', 'm.glb')).err).toMatch(/^error: --export .*: there is no folder/);
+    expect(evogait('evolve', ...tiny, '--workers', '1000').err).toMatch(/--workers must be an integer from 0 to 64/);
+  });
+
   it('hands bench its options: its usage for --help, its refusal for an unknown one', () => {
     const help = evogait('bench', '--help');
     expect(help.code, help.err).toBe(0);
@@ -150,6 +179,14 @@ describe('evogait CLI', () => {
     const refused = evogait('evolve', '--resume', split, '--eta', '0.5');
     expect(refused.code).toBe(2);
     expect(refused.err).toMatch(/a resumed run keeps its settings; drop --eta/);
+    expect(evogait('evolve', '--resume', split, '--character', 'biped', '--no-preset').err).toMatch(/a resumed run keeps its settings; drop --character, --no-preset\n/);
+    const saved = JSON.parse(readFileSync(split, 'utf8'));
+    saved.best.genome.pop();
+    const misfit = join(dir, 'misfit.json');
+    writeFileSync(misfit, JSON.stringify(saved));
+    const short = evogait('evolve', '--resume', misfit, '--generations', '5', '--quiet');
+    expect(short).toMatchObject({ code: 2, err: expect.stringMatching(/^error: .*misfit\.json: its best genome does not fit the monoped: the genome has \d+ genes; .* needs \d+\n$/) });
+    expect(JSON.parse(readFileSync(misfit, 'utf8'))).toEqual(saved);
     // The file of the first test ended at generation 2, while its 3 starts competed until 50.
     const midStarts = evogait('evolve', '--resume', out, '--generations', '4', '--workers', '1', '--quiet');
     expect(midStarts.code).not.toBe(0);

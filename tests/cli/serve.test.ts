@@ -1,4 +1,7 @@
 import { spawn } from 'node:child_process';
+import { mkdtempSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { afterEach, describe, expect, it } from 'vitest';
 import { WebSocket } from 'ws';
 import { ViewServer, isLoopbackOrigin } from '../../src/cli/serve.ts';
@@ -28,6 +31,7 @@ function listen(url: string, n: number, origin?: string): Promise<{ messages: Vi
 }
 
 const root = new URL('../..', import.meta.url).pathname;
+const dir = mkdtempSync(join(tmpdir(), 'evogait-serve-'));
 
 /** Runs the CLI (asynchronously: a server in this process must go on answering meanwhile). */
 function evogait(...args: string[]): Promise<{ code: number | null; err: string }> {
@@ -79,7 +83,7 @@ describe('evolve --serve', () => {
     await probe.close();
     const cli = spawn(
       process.execPath,
-      ['--import', 'tsx', 'src/cli/main.ts', 'evolve', '--serve', String(port), '--character', 'monoped', '--starts', '2', '--starts-generations', '1', '--generations', '2', '--population', '4', '--seconds', '0.5', '--workers', '0', '--seed', '3', '--out', '/dev/null', '--quiet'],
+      ['--import', 'tsx', 'src/cli/main.ts', 'evolve', '--serve', String(port), '--character', 'monoped', '--starts', '2', '--starts-generations', '1', '--generations', '2', '--population', '4', '--seconds', '0.5', '--workers', '0', '--seed', '3', '--out', join(dir, 'starts.json'), '--quiet'],
       { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] },
     );
     try {
@@ -102,7 +106,7 @@ describe('evolve --serve', () => {
     expect(bad.code).not.toBe(0);
     expect(bad.err).toContain('--serve must be a port number from 1 to 65535');
     server = await ViewServer.start(0);
-    const taken = await evogait('evolve', '--serve', String(server.port), '--workers', '0', '--generations', '1', '--population', '4', '--seconds', '1', '--out', '/dev/null');
+    const taken = await evogait('evolve', '--serve', String(server.port), '--workers', '0', '--generations', '1', '--population', '4', '--seconds', '1', '--out', join(dir, 'taken.json'));
     expect(taken).toEqual({ code: 2, err: `error: port ${server.port} is in use; pick another with --serve\n` });
   });
 });

@@ -1,0 +1,44 @@
+/**
+ * Where a command will write, checked before it does any work: a run of hours must not be lost
+ * at its end to a missing folder, and a file the user keeps must not be replaced unasked. The
+ * run file is replaced by a rename (atomically), which would put a regular file in the place of
+ * a device such as /dev/null, so only regular files are written.
+ */
+import { accessSync, constants, statSync, type Stats } from 'node:fs';
+import { dirname, resolve } from 'node:path';
+
+function statOf(path: string): Stats | undefined {
+  try {
+    return statSync(path);
+  } catch {
+    return undefined;
+  }
+}
+
+/**
+ * Why `flag`'s `path` cannot take the file the command writes, or undefined. An existing file
+ * is replaced only where `replace` says so; otherwise the error is `exists`, which says what to do.
+ */
+export function outputProblem(flag: string, path: string, replace: boolean, exists = 'give another file'): string | undefined {
+  const stat = statOf(path);
+  if (stat?.isDirectory()) return `${flag} ${path} is a folder; give a file name`;
+  if (stat && !stat.isFile()) return `${flag} ${path} is not a regular file; give a file name`;
+  if (stat && !replace) return `${flag} ${path} exists; ${exists}`;
+  const folder = dirname(resolve(path));
+  const parent = statOf(folder);
+  if (!parent) return `${flag} ${path}: there is no folder ${folder}`;
+  if (!parent.isDirectory()) return `${flag} ${path}: ${folder} is not a folder`;
+  try {
+    accessSync(folder, constants.W_OK);
+  } catch {
+    return `${flag} ${path}: cannot write in ${folder}`;
+  }
+  return undefined;
+}
+
+/** Whether two paths name one file: the same path, or (both existing) the same inode. */
+export function sameFile(a: string, b: string): boolean {
+  if (resolve(a) === resolve(b)) return true;
+  const [x, y] = [statOf(a), statOf(b)];
+  return x !== undefined && y !== undefined && x.dev === y.dev && x.ino === y.ino;
+}
