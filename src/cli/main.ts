@@ -11,7 +11,7 @@ import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter, modelChangeOf } from '../characters/registry.ts';
 import { applyPreset } from '../characters/presets.ts';
 import { COMMANDS } from '../core/fitness.ts';
-import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, withSetting, type Settings } from '../core/settings.ts';
+import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, withSetting, withSettings, type Settings } from '../core/settings.ts';
 import { EvolutionRun, continueRun, type Progress, type RunStopReason, type SavedRun } from '../evaluate/evolution.ts';
 import { NodeWorkerPool } from '../evaluate/node-pool.ts';
 import { InlineEvaluator } from '../evaluate/inline.ts';
@@ -238,13 +238,10 @@ function settingsFromFlags(opts: Record<string, unknown>, cmd: Command): Setting
     if (!preset.ok) cmd.error(`error: ${preset.error}`, { exitCode: 2 });
     settings = preset.value;
   }
-  for (const name of Object.keys(SETTINGS_SCHEMA)) {
-    const value = opts[camel(name)];
-    if (value === undefined) continue;
-    const next = withSetting(settings, name, value);
-    if (!next.ok) cmd.error(`error: --${next.error}`, { exitCode: 2 });
-    settings = next.value;
-  }
+  const flags = Object.keys(SETTINGS_SCHEMA).flatMap((name) => (opts[camel(name)] === undefined ? [] : [[name, opts[camel(name)]] as const]));
+  const next = withSettings(settings, flags);
+  if (!next.ok) cmd.error(`error: --${next.error}`, { exitCode: 2 });
+  settings = next.value;
   const checked = validateSettings(settings, characterIds);
   if (!checked.ok) cmd.error(`error: ${checked.error}`, { exitCode: 2 });
   return checked.value;

@@ -326,11 +326,22 @@ export function checkSetting(name: string, value: unknown): Result<string | numb
 
 /** A copy of `base` with one setting changed, or the reason it cannot be. */
 export function withSetting(base: Settings, name: string, value: unknown): Result<Settings> {
-  const checked = checkSetting(name, value);
-  if (!checked.ok) return checked;
-  const spec = SETTINGS_SCHEMA[name];
+  return withSettings(base, [[name, value]]);
+}
+
+/**
+ * A copy of `base` with several settings changed together, or the reason they cannot be: the
+ * whole is checked once they are all in, so that settings bound to each other (the step sizes)
+ * may move together.
+ */
+export function withSettings(base: Settings, changes: Iterable<readonly [string, unknown]>): Result<Settings> {
   const next = cloneSettings(base);
-  sectionOf(next, spec.section)[spec.key] = checked.value;
+  for (const [name, value] of changes) {
+    const checked = checkSetting(name, value);
+    if (!checked.ok) return checked;
+    const spec = SETTINGS_SCHEMA[name];
+    sectionOf(next, spec.section)[spec.key] = checked.value;
+  }
   const whole = validateSettings(next);
   return whole.ok ? { ok: true, value: next } : whole;
 }
@@ -367,11 +378,16 @@ export function validateSettings(input: unknown, knownCharacters?: readonly stri
     const value = spec.kind === 'choice' && spec.upgrade ? spec.upgrade(saved) : saved;
     if (value === undefined && spec.since !== undefined) continue; // older file: the default stays
     if (value === undefined) return { ok: false, error: `setting ${name} is missing` };
+    // Text is how a flag or an address gives a value (checkSetting reads it); a saved one has its own type.
+    if (spec.kind === 'number' && typeof value !== 'number') return { ok: false, error: `${name} must be a number; got ${JSON.stringify(value)}` };
+    if (spec.kind === 'flag' && typeof value !== 'boolean') return { ok: false, error: `${name} must be true or false; got ${JSON.stringify(value)}` };
+    if (spec.kind === 'choice' && !spec.choices.some((c) => c === value)) return { ok: false, error: `${name} must be one of ${spec.choices.join(', ')}; got ${JSON.stringify(value)}` };
     const checked = checkSetting(name, value);
     if (!checked.ok) return checked;
     sectionOf(out, spec.section)[spec.key] = checked.value;
   }
   const e = out.evolution;
+  if (e.populationSize === 1) return { ok: false, error: "population must be 0 (the character's default) or at least 2; got 1" };
   if (e.minStepSize > e.maxStepSize) return { ok: false, error: `min-step-size (${e.minStepSize}) must not exceed max-step-size (${e.maxStepSize})` };
   if (e.initialStepSize < e.minStepSize || e.initialStepSize > e.maxStepSize) {
     return { ok: false, error: `step-size must lie between min-step-size (${e.minStepSize}) and max-step-size (${e.maxStepSize}); got ${e.initialStepSize}` };

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, checkSetting, validateSettings, withSetting } from '../../src/core/settings.ts';
+import { DEFAULT_SETTINGS, EPISODE_SETTING_NAMES, checkSetting, validateSettings, withSetting, withSettings } from '../../src/core/settings.ts';
 
 describe('settings', () => {
   it('accepts the defaults', () => {
@@ -39,6 +39,26 @@ describe('settings', () => {
     expect(validateSettings(noFitness)).toEqual({ ok: false, error: 'settings.fitness must be an object' });
     const missing = { ...DEFAULT_SETTINGS, fitness: { ...DEFAULT_SETTINGS.fitness, eta: undefined } };
     expect(validateSettings(missing)).toEqual({ ok: false, error: 'setting eta is missing' });
+  });
+
+  it('reads a saved value only in its own type: text is for flags and addresses', () => {
+    const saved = (section: 'episode' | 'controller', key: string, value: unknown) => validateSettings({ ...DEFAULT_SETTINGS, [section]: { ...DEFAULT_SETTINGS[section], [key]: value } });
+    expect(saved('episode', 'seconds', '10')).toEqual({ ok: false, error: 'seconds must be a number; got "10"' });
+    expect(saved('controller', 'neurons', '3')).toEqual({ ok: false, error: 'neurons must be one of 0, 2, 3, 4; got "3"' });
+    expect(saved('controller', 'eligibility', 'true')).toEqual({ ok: false, error: 'eligibility must be true or false; got "true"' });
+    expect(saved('controller', 'eligibility', 1)).toEqual({ ok: false, error: 'eligibility must be true or false; got 1' });
+    expect(saved('episode', 'seconds', 10).ok && saved('controller', 'neurons', 3).ok && saved('controller', 'eligibility', false).ok).toBe(true);
+    expect(withSetting(DEFAULT_SETTINGS, 'seconds', '10')).toMatchObject({ ok: true, value: { episode: { seconds: 10 } } });
+  });
+
+  it('moves settings bound to each other together, and refuses a population of one', () => {
+    const steps = [['min-step-size', 0.5], ['max-step-size', 0.8], ['step-size', 0.6]] as const;
+    expect(withSetting(DEFAULT_SETTINGS, 'min-step-size', 0.5)).toEqual({ ok: false, error: 'step-size must lie between min-step-size (0.5) and max-step-size (1); got 0.1' });
+    expect(withSettings(DEFAULT_SETTINGS, steps)).toMatchObject({ ok: true, value: { evolution: { minStepSize: 0.5, maxStepSize: 0.8, initialStepSize: 0.6 } } });
+    expect(withSettings(DEFAULT_SETTINGS, [['min-step-size', 0.5], ['max-step-size', 0.1], ['step-size', 0.3]])).toEqual({ ok: false, error: 'min-step-size (0.5) must not exceed max-step-size (0.1)' });
+    expect(withSettings(DEFAULT_SETTINGS, [...steps, ['eta', -1]])).toEqual({ ok: false, error: 'eta must be a number from 0 to 10; got -1' });
+    expect(withSetting(DEFAULT_SETTINGS, 'population', 1)).toEqual({ ok: false, error: "population must be 0 (the character's default) or at least 2; got 1" });
+    expect(withSetting(DEFAULT_SETTINGS, 'population', 2).ok && withSetting(DEFAULT_SETTINGS, 'population', 0).ok).toBe(true);
   });
 
   it('knows which settings change an episode', () => {
