@@ -50,6 +50,9 @@ const port = (name: string) => (value: string) => {
   return n;
 };
 
+/** Motion export's frame rates: at most one frame a physics step is kept, whatever is asked. */
+const FPS_RANGE = 'a number from 1 to 1000';
+
 const evolveCommand = program
   .command('evolve')
   .description('evolve a controller and write the run to a JSON file')
@@ -156,16 +159,16 @@ program
   .argument('<source>', 'a run.json file, a genome URL, or a #genome=… fragment')
   .option('--trajectory <file>', 'also write {timestep, model, qpos, ctrl} per step to this JSON file')
   .option('--export <file>', 'also write the motion for animation software: .glb (glTF 2.0, meshes + animation) or .bvh (skeleton)')
-  .option('--fps <n>', 'frames per second of --export (the nearest whole number of physics steps per frame)', Number, DEFAULT_MOTION_FPS)
-  .action((source: string, opts: { trajectory?: string; export?: string; fps: number }) => replayCommand(source, opts));
+  .option('--fps <n>', `frames per second of --export, ${FPS_RANGE} (the nearest whole number of physics steps per frame)`, String(DEFAULT_MOTION_FPS))
+  .action((source: string, opts: { trajectory?: string; export?: string; fps: string }) => replayCommand(source, opts));
 
 program
   .command('export')
   .description('replay a genome and write its motion for animation software (as replay --export)')
   .argument('<source>', 'a run.json file, a genome URL, or a #genome=… fragment')
   .argument('<file>', 'where to write it: .glb (glTF 2.0, meshes + animation) or .bvh (skeleton)')
-  .option('--fps <n>', 'frames per second (the nearest whole number of physics steps per frame)', Number, DEFAULT_MOTION_FPS)
-  .action((source: string, file: string, opts: { fps: number }) => replayCommand(source, { export: file, fps: opts.fps }));
+  .option('--fps <n>', `frames per second, ${FPS_RANGE} (the nearest whole number of physics steps per frame)`, String(DEFAULT_MOTION_FPS))
+  .action((source: string, file: string, opts: { fps: string }) => replayCommand(source, { export: file, fps: opts.fps }));
 
 program
   .command('bench')
@@ -183,10 +186,11 @@ program
   });
 
 /** `replay` and `export`: the fitness terms, then the trajectory and the motion where asked for. */
-async function replayCommand(source: string, opts: { trajectory?: string; export?: string; fps: number }): Promise<void> {
+async function replayCommand(source: string, opts: { trajectory?: string; export?: string; fps: string }): Promise<void> {
   const format = opts.export === undefined ? undefined : motionFormatOf(opts.export);
   if (format && !format.ok) fail(format.error);
-  if (!(opts.fps > 0)) fail(`--fps must be a positive number; got ${opts.fps}`);
+  const fps = opts.fps.trim() === '' ? NaN : Number(opts.fps);
+  if (!(fps >= 1 && fps <= 1000)) fail(`--fps must be ${FPS_RANGE}; got ${JSON.stringify(opts.fps)}`);
   const outputs: [string, string][] = [];
   if (opts.trajectory !== undefined) outputs.push(['--trajectory', opts.trajectory]);
   if (opts.export !== undefined) outputs.push(['--export', opts.export]);
@@ -201,7 +205,7 @@ async function replayCommand(source: string, opts: { trajectory?: string; export
   const { settings, genome } = input.value;
   let replayed;
   try {
-    replayed = await replay(settings, genome, { trajectory: Boolean(opts.trajectory), ...(opts.export ? { motionFps: opts.fps } : {}) });
+    replayed = await replay(settings, genome, { trajectory: Boolean(opts.trajectory), ...(opts.export ? { motionFps: fps } : {}) });
   } catch (err) {
     fail(`cannot replay this genome: ${err instanceof Error ? err.message : String(err)}`);
   }

@@ -32,6 +32,7 @@ export function readGenomeSource(source: string): Result<{ settings: Settings; g
   if (hash >= 0 || source.startsWith('genome=')) {
     return decodeGenomeFragment(hash >= 0 ? source.slice(hash) : source, characterIds);
   }
+  if (/^[a-z][a-z0-9+.-]*:\/\//i.test(source)) return { ok: false, error: `the address ${source.slice(0, 80)} has no #genome=… fragment: copy the whole link that Share gives` };
   if (!existsSync(source)) return { ok: false, error: `no such file: ${source} (give a run.json, a genome URL or a #genome=… fragment)` };
   let text: string;
   try {

@@ -92,10 +92,12 @@ export function decodeGenomeFragment(fragment: unknown, knownCharacters?: readon
 
 function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<SharedGenome> {
   if (typeof fragment !== 'string') return { ok: false, error: 'the genome link is not text' };
-  let text = fragment.startsWith('#') ? fragment.slice(1) : fragment;
-  if (text.length === 0) return { ok: false, error: 'the link carries no genome' };
+  // Pasted links often bring a space or a line break along.
+  const trimmed = fragment.trim();
+  let text = trimmed.startsWith('#') ? trimmed.slice(1) : trimmed;
   if (text.length > MAX_FRAGMENT_LENGTH) return { ok: false, error: `the genome link is too long (${text.length} characters; at most ${MAX_FRAGMENT_LENGTH})` };
   if (text.startsWith(PREFIX)) text = text.slice(PREFIX.length);
+  if (text.length === 0) return { ok: false, error: 'the link carries no genome' };
   if (!/^[A-Za-z0-9_-]+$/.test(text)) return { ok: false, error: 'the genome link contains characters that base64url does not use; was it cut or altered?' };
   const bytes = fromBase64Url(text);
   if (!bytes || bytes.length < 6) return { ok: false, error: 'the genome link is truncated' };

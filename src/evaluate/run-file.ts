@@ -110,9 +110,12 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
   } catch (err) {
     return { ok: false, error: `not a JSON file (${err instanceof Error ? err.message : String(err)})` };
   }
-  if (typeof raw !== 'object' || raw === null) return { ok: false, error: 'a run file holds a JSON object' };
+  if (typeof raw !== 'object' || raw === null || Array.isArray(raw)) return { ok: false, error: 'a run file holds a JSON object' };
   const r = raw as Record<string, unknown>;
-  if (r.format !== RUN_FILE_FORMAT) return { ok: false, error: `not an evogait run file (format is ${JSON.stringify(r.format)}, expected "${RUN_FILE_FORMAT}")` };
+  if (r.format !== RUN_FILE_FORMAT) {
+    const format = r.format === undefined ? 'it has no format' : `format is ${JSON.stringify(r.format).slice(0, 40)}`;
+    return { ok: false, error: `not an evogait run file (${format}, expected "${RUN_FILE_FORMAT}")` };
+  }
   if (r.version !== RUN_FILE_VERSION) return { ok: false, error: `run file version ${JSON.stringify(r.version)} is not supported (this evogait reads ${RUN_FILE_VERSION})` };
   if (r.model !== undefined && !(typeof r.model === 'string' && FINGERPRINT_PATTERN.test(r.model))) {
     return { ok: false, error: `the run file's model fingerprint must be eight hex digits; got ${JSON.stringify(r.model).slice(0, 40)}` };
@@ -201,9 +204,12 @@ function parseStarts(raw: unknown): Result<Starts | undefined> {
   return { ok: true, value: { best: best as number[], chosen: v.chosen as number } };
 }
 
+/** The largest float32: genes are float32 values, so a larger number is no gene. */
+const FLOAT32_MAX = 3.4028234663852886e38;
+
 /** A genome as a run file lists it. */
 function isGenome(genome: unknown, length?: number): genome is number[] {
-  return Array.isArray(genome) && genome.length <= 4096 && (length === undefined || genome.length === length) && genome.every((g) => typeof g === 'number' && Number.isFinite(g));
+  return Array.isArray(genome) && genome.length <= 4096 && (length === undefined || genome.length === length) && genome.every((g) => typeof g === 'number' && Math.abs(g) <= FLOAT32_MAX);
 }
 
 /** The run file's `best` or `leader`: a genome with its fitness and terms. */
@@ -214,7 +220,7 @@ function parseBest(raw: unknown, name: string): Result<{ genome: number[]; fitne
   const wrong = Object.keys(terms).find((k) => k in blank && typeof terms[k] !== typeof blank[k]);
   if (wrong) return { ok: false, error: `the ${name}'s fitness term ${wrong} in the run file has the wrong type` };
   if (typeof best !== 'object' || best === null || !Array.isArray(best.genome)) return { ok: false, error: `the run file has no ${name} genome` };
-  if (!isGenome(best.genome)) return { ok: false, error: `the ${name} genome of the run file must be a list of at most 4096 finite numbers` };
+  if (!isGenome(best.genome)) return { ok: false, error: `the ${name} genome of the run file must be a list of at most 4096 numbers, each within a float32's range (±3.4e38)` };
   return { ok: true, value: { genome: best.genome, fitness: Number(best.fitness), terms: { ...emptyTerms(), ...(terms as Partial<FitnessTerms>) } } };
 }
 
@@ -225,7 +231,7 @@ function parseHallOfFame(raw: unknown, genes: number): Result<NonNullable<RunFil
   for (const [i, entry] of raw.entries()) {
     const e = typeof entry === 'object' && entry !== null ? revive(entry) : {};
     if (typeof e.generation !== 'number' || typeof e.fitness !== 'number' || !isGenome(e.genome, genes)) {
-      return { ok: false, error: `entry ${i} of the run file's hall of fame must hold a generation, a fitness and a genome of ${genes} finite numbers` };
+      return { ok: false, error: `entry ${i} of the run file's hall of fame must hold a generation, a fitness and a genome of ${genes} numbers within a float32's range` };
     }
     out.push({ generation: e.generation, genome: e.genome, fitness: e.fitness });
   }

@@ -114,6 +114,22 @@ describe('evogait CLI', () => {
       expect(r.err).toMatch(/^error: /);
       expect(r.err).not.toMatch(/\bat .*\.ts:\d+/);
     }
+    const array = join(dir, 'array.json');
+    writeFileSync(array, '[1, 2, 3]');
+    const run = JSON.parse(readFileSync(out, 'utf8'));
+    run.best.genome[0] = 1e40;
+    const huge = join(dir, 'huge.json');
+    writeFileSync(huge, JSON.stringify(run));
+    const said: [string[], string][] = [
+      [['replay', array], `error: ${array}: a run file holds a JSON object\n`],
+      [['replay', bad], `error: ${bad}: not an evogait run file (format is "something-else", expected "evogait-run")\n`],
+      [['replay', huge], `error: ${huge}: the best genome of the run file must be a list of at most 4096 numbers, each within a float32's range (±3.4e38)\n`],
+      [['replay', 'genome='], 'error: the link carries no genome\n'],
+      [['replay', 'https://example.org/evogait/'], 'error: the address https://example.org/evogait/ has no #genome=… fragment: copy the whole link that Share gives\n'],
+    ];
+    for (const [args, message] of said) expect(evogait(...args), args.join(' ')).toEqual({ code: 2, out: '', err: message });
+    // A pasted link's stray space or line break is no part of it.
+    expect(evogait('replay', ` ${run.best.url}\n`).out).toBe(evogait('replay', run.best.url).out);
     const flag = evogait('evolve', '--eta', '-3', '--out', join(dir, 'x.json'));
     expect(flag.code).not.toBe(0);
     expect(flag.err).toMatch(/eta must be a number from 0 to 10; got -3/);

@@ -43,7 +43,9 @@ describe('evogait replay --export', () => {
     for (const [args, why] of [
       [['--export', join(dir, 'motion.fbx')], 'error: cannot export motion as .fbx: give a file ending in .glb or .bvh'],
       [['--export', join(dir, 'motion')], 'has no extension: give a file ending in .glb or .bvh'],
-      [['--export', join(dir, 'motion.bvh'), '--fps', '0'], 'error: --fps must be a positive number; got 0'],
+      [['--export', join(dir, 'motion.bvh'), '--fps', '0'], 'error: --fps must be a number from 1 to 1000; got "0"'],
+      [['--export', join(dir, 'motion.bvh'), '--fps', 'abc'], 'error: --fps must be a number from 1 to 1000; got "abc"'],
+      [['--export', join(dir, 'motion.bvh'), '--fps', '1e-300'], 'error: --fps must be a number from 1 to 1000; got "1e-300"'],
     ] as const) {
       const r = evogait('replay', run, ...args);
       expect(r.code, args.join(' ')).toBe(2);

@@ -100,7 +100,7 @@ describe('the final pick among the series leaders', () => {
     file.hallOfFame[0].genome = file.hallOfFame[0].genome.slice(1);
     const parsed = parseRunFile(JSON.stringify(file), characterIds);
     expect(parsed.ok).toBe(false);
-    if (!parsed.ok) expect(parsed.error).toMatch(/entry 0 of the run file's hall of fame .* genome of \d+ finite numbers/);
+    if (!parsed.ok) expect(parsed.error).toMatch(/entry 0 of the run file's hall of fame .* genome of \d+ numbers within a float32/);
     file.hallOfFame = 'none';
     const again = parseRunFile(JSON.stringify(file), characterIds);
     expect(again.ok).toBe(false);
