@@ -7,7 +7,7 @@ import type { CharacterSpec } from '../core/character.ts';
 import { checkGenome, encodeGenomeFragment } from '../core/genome-url.ts';
 import { FINGERPRINT_PATTERN } from '../core/model-fingerprint.ts';
 import { validateSettings, type Result, type Settings } from '../core/settings.ts';
-import { esStateFromJSON, esStateToJSON, type EsStateJSON } from '../core/es/index.ts';
+import { esStateFromJSON, esStateToJSON, stepSizeRange, type EsStateJSON } from '../core/es/index.ts';
 import { controllerShape } from '../sim/sensors.ts';
 import { esConfigFor, type EvolutionResult, type GenerationRecord, type RunStopReason, type SavedRun, type Starts, type Validation } from './evolution.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
@@ -182,11 +182,18 @@ export function runFileMisfit(file: RunFile, spec: CharacterSpec): string | unde
   if (!stats || !['evaluations', 'steps', 'wallSeconds'].every((k) => typeof stats[k as keyof RunFile['stats']] === 'number')) {
     return 'its stats must hold the numbers evaluations, steps and wallSeconds';
   }
-  const { population } = savedRun(file).state;
-  const size = esConfigFor(settings, spec, shape).populationSize;
-  if (population.length !== size) return `its strategy state holds ${population.length} genomes; its settings make a population of ${size}`;
+  const { state } = savedRun(file);
+  const { population } = state;
+  const config = esConfigFor(settings, spec, shape);
+  if (population.length !== config.populationSize) return `its strategy state holds ${population.length} genomes; its settings make a population of ${config.populationSize}`;
   const misfit = population.findIndex((g) => checkGenome(shape, g) !== undefined);
   if (misfit >= 0) return `genome ${misfit} of its strategy state does not fit the ${settings.character}: ${checkGenome(shape, population[misfit])}`;
+  const bestMisfit = state.bestGenome && checkGenome(shape, state.bestGenome);
+  if (bestMisfit) return `the best genome of its strategy state does not fit the ${settings.character}: ${bestMisfit}`;
+  const last = file.history.at(-1)?.generation;
+  if (state.generation !== last) return `its strategy state is at generation ${state.generation}, its history at ${last ?? 'none'}`;
+  const [least, most] = stepSizeRange(config);
+  if (!(state.stepSize >= least && state.stepSize <= most)) return `its strategy state's step size σ = ${state.stepSize} lies outside [${least}, ${most}]`;
   return undefined;
 }
 

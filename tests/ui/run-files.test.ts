@@ -17,7 +17,7 @@ interface RunJson {
   settings: { character: string; controller: { neurons: number }; evolution: { populationSize: number } };
   history: { generation: number }[];
   best: { genome: number[]; fitness: number; url: string };
-  state: { generation: number; population: number[][] };
+  state: { generation: number; population: number[][]; stepSize: number; bestGenome: number[] | null };
   stats?: unknown;
 }
 const json = JSON.parse(fixture) as RunJson;
@@ -47,7 +47,11 @@ describe('reading run files in the page', () => {
       [variant((r) => (r.state.population[4][0] = 1e6)), /^genome 4 of its strategy state does not fit the monoped: gene 0 \(1000000\) lies outside its range/],
       [variant((r) => delete r.stats), /^its stats must hold the numbers evaluations, steps and wallSeconds$/],
       [variant((r) => (r.settings.character = 'dragon')), /^bad settings in the run file: .*dragon/],
-      ['[1, 2, 3]', /not an evogait run file/],
+      [variant((r) => r.state.bestGenome!.pop()), /^the best genome of its strategy state does not fit the monoped: the genome has 56 genes/],
+      [variant((r) => (r.state.generation = 1e12)), /^its strategy state is at generation 1000000000000, its history at \d+$/],
+      [variant((r) => (r.state.stepSize = -1)), /^its strategy state's step size σ = -1 lies outside \[0\.05, 1\]$/],
+      ['[1, 2, 3]', /^a run file holds a JSON object$/],
+      ['{"a": 1}', /^not an evogait run file \(it has no format, expected "evogait-run"\)$/],
     ];
     for (const [text, why] of cases) {
       const r = readRunFile(text);
