@@ -92,13 +92,16 @@ export function decodeGenomeFragment(fragment: unknown, knownCharacters?: readon
 
 function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<SharedGenome> {
   if (typeof fragment !== 'string') return { ok: false, error: 'the genome link is not text' };
-  // Pasted links often bring a space or a line break along.
-  const trimmed = fragment.trim();
+  if (fragment.length > 3 * MAX_FRAGMENT_LENGTH) return { ok: false, error: `the genome link is too long (${fragment.length} characters; at most ${MAX_FRAGMENT_LENGTH})` };
+  // A browser's address may percent-encode what was pasted, and a pasted link often brings a
+  // space or a line break along: neither is part of base64url.
+  const trimmed = unescaped(fragment).trim();
   let text = trimmed.startsWith('#') ? trimmed.slice(1) : trimmed;
   if (text.length > MAX_FRAGMENT_LENGTH) return { ok: false, error: `the genome link is too long (${text.length} characters; at most ${MAX_FRAGMENT_LENGTH})` };
   if (text.startsWith(PREFIX)) text = text.slice(PREFIX.length);
+  else if (/^[^=]{1,40}=/.test(text)) return { ok: false, error: `the address holds ${JSON.stringify(text.slice(0, text.indexOf('=') + 1) + '…')}, not a genome link (#genome=…)` };
   if (text.length === 0) return { ok: false, error: 'the link carries no genome' };
-  if (!/^[A-Za-z0-9_-]+$/.test(text)) return { ok: false, error: 'the genome link contains characters that base64url does not use; was it cut or altered?' };
+  if (!/^[A-Za-z0-9_-]+$/.test(text)) return { ok: false, error: 'the genome link contains characters that base64url does not use: it was cut or altered' };
   const bytes = fromBase64Url(text);
   if (!bytes || bytes.length < 6) return { ok: false, error: 'the genome link is truncated' };
   // Unused low bits of the last character could change without changing the bytes: refuse them.
@@ -166,6 +169,16 @@ function readSettingsAndGenes(r: ByteReader, layout: readonly string[], characte
   if (r.remaining !== 0) return { ok: false, error: 'the genome link has extra bytes after the genes' };
   for (let i = 0; i < count; i++) if (!Number.isFinite(genome[i])) return { ok: false, error: `gene ${i} of the genome link is not a finite number` };
   return { ok: true, value: { settings, genome } };
+}
+
+/** `text` with its percent-escapes decoded, or as it is where they are malformed. */
+function unescaped(text: string): string {
+  if (!text.includes('%')) return text;
+  try {
+    return decodeURIComponent(text);
+  } catch {
+    return text;
+  }
 }
 
 /** Checks a genome against a network shape: length, finite genes, within the gene bounds. */

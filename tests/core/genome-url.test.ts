@@ -153,7 +153,9 @@ describe('genome URL', () => {
       ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
       ['genome=' + 'BQ' + body.slice(2), /format version 5; this evogait reads versions 1, 2, 3, 4, 9, 10, 11/],
       ['genome=' + 'DA' + body.slice(2), /format version 12/],
-      ['genome=<script>alert(1)</script>', /characters that base64url does not use/],
+      ['genome=<script>alert(1)</script>', /^the genome link contains characters that base64url does not use: it was cut or altered$/],
+      ['genome=', /^the link carries no genome$/],
+      ['#foo=1', /^the address holds "foo=…", not a genome link \(#genome=…\)$/],
       ['x'.repeat(MAX_FRAGMENT_LENGTH + 1), /too long/],
     ];
     for (const [input, reason] of cases) {
@@ -162,6 +164,13 @@ describe('genome URL', () => {
       if (!r.ok) expect(r.error).toMatch(reason);
     }
     expect(decodeGenomeFragment(42 as unknown)).toEqual({ ok: false, error: 'the genome link is not text' });
+  });
+
+  it('reads a link as pasted or as an address bar percent-encodes it', () => {
+    const fragment = encodeGenomeFragment(settings, genome, MODEL);
+    const plain = decodeGenomeFragment(fragment, known);
+    expect(plain.ok).toBe(true);
+    for (const pasted of [`#${fragment}%20`, ` ${fragment}\n`, `#${fragment.replace('=', '%3D')}`]) expect(decodeGenomeFragment(pasted, known), pasted.slice(0, 12)).toEqual(plain);
   });
 
   it('refuses an unknown character and non-finite genes', () => {
