@@ -246,9 +246,14 @@ async function main(): Promise<void> {
     try {
       if (!(await replay.showCharacter(settings.character))) return;
       const result = replay.evaluate(genome, settings);
+      const before = store.get();
       session.showShared({ genome, fitness: result.fitness, terms: result.terms }, settings);
-      const notice = modelNotice(settings.character, link.value.model);
-      store.set({ shared: link.value, sharedFrom: 'the link', error: '', ...(notice ? { notice } : {}) });
+      const notices = [
+        modelNotice(settings.character, link.value.model),
+        linkOverAddress(settings.character),
+        before.generation >= 0 && before.bestSource === 'run' ? stoppedForLink(before) : '',
+      ].filter(Boolean);
+      store.set({ shared: link.value, sharedFrom: 'the link', error: '', ...(notices.length ? { notice: notices.join(' ') } : {}) });
     } catch (err) {
       store.set({ error: `This link's genome cannot be replayed: ${messageOf(err)}` });
     }
@@ -296,6 +301,18 @@ async function main(): Promise<void> {
   if (!location.hash && !location.search && !offer) await playDemo(store.get().settings.character);
   window.addEventListener('hashchange', () => void openLink(location.hash));
   store.set({ phase: 'idle' });
+}
+
+/** Where the address asks for another character than the link's: the link's is replayed. */
+function linkOverAddress(character: string): string {
+  const asked = new URLSearchParams(location.search).getAll('character').at(-1);
+  return asked && asked !== character ? `The link is for the ${character}, so the ${character} is shown, not the address's ${asked}.` : '';
+}
+
+/** A run that a link replaced: where it is kept, if it is. */
+function stoppedForLink({ generation, saved }: AppState): string {
+  const kept = saved.generation >= 0 && !saved.failed ? `; Saved runs keeps it as of generation ${saved.generation}` : '';
+  return `The run was stopped at generation ${generation} to replay this link${kept}.`;
 }
 
 function renderButtons(s: AppState): void {

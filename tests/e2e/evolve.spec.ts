@@ -3,6 +3,7 @@
  * replay bit for bit in a new page, bad links, refused values, keys, and a worker without MuJoCo.
  * Small populations and short episodes keep it quick on two slow cores.
  */
+import { readFileSync } from 'node:fs';
 import type { Page } from '@playwright/test';
 import { expect, test } from './test.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
@@ -104,7 +105,20 @@ test('a malformed, truncated, tampered or oversized link says why, and the app s
   }
   await page.getByRole('button', { name: 'Start', exact: true }).click();
   await waitForGeneration(page, 1);
+  // A good link replaces the run, and says where the run is kept.
+  await expect(page.locator('#saved')).toContainText('Saved in this browser after generation');
+  const shipped = (JSON.parse(readFileSync('public/genomes/monoped-forward.json', 'utf8')) as { best: { url: string } }).best.url;
+  await page.evaluate((f) => (location.hash = f), shipped);
+  await expect(page.locator('#notice')).toContainText(/The run was stopped at generation \d+ to replay this link; Saved runs keeps it as of generation \d+\./);
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'idle');
   expect(errors).toEqual([]);
+});
+
+test("a link's character is shown over the address's, and the page says so", async ({ page }) => {
+  const shipped = (JSON.parse(readFileSync('public/genomes/monoped-forward.json', 'utf8')) as { best: { url: string } }).best.url;
+  await openApp(page, `./?character=biped${shipped}`);
+  await expect(page.locator('body')).toHaveAttribute('data-character', 'monoped');
+  await expect(page.locator('#notice')).toContainText("The link is for the monoped, so the monoped is shown, not the address's biped.");
 });
 
 test('an out-of-range value is refused with its range; space pauses and resumes, backspace resets', async ({ page }) => {
