@@ -92,6 +92,7 @@ export function decodeGenomeFragment(fragment: unknown, knownCharacters?: readon
 
 function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<SharedGenome> {
   if (typeof fragment !== 'string') return { ok: false, error: 'the genome link is not text' };
+  // Before unescaping, which may shorten it up to three times (%XX).
   if (fragment.length > 3 * MAX_FRAGMENT_LENGTH) return { ok: false, error: `the genome link is too long (${fragment.length} characters; at most ${MAX_FRAGMENT_LENGTH})` };
   // A browser's address may percent-encode what was pasted, and a pasted link often brings a
   // space or a line break along: neither is part of base64url.

@@ -167,8 +167,9 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
 /**
  * Why a parsed run file cannot be replayed or resumed as `spec`, or undefined: its best and its
  * leader must fit the character's network, and a strategy state must come with the stats that go
- * on counting and hold a population of the settings' size, every genome fitting. So a bad file is
- * refused up front, not tripped over later (the page's import and the CLI's resume alike).
+ * on counting, hold a population of the settings' size and a best, every genome fitting, be at
+ * its history's last generation and keep σ in its rule's range. So a bad file is refused up
+ * front, not tripped over later (the page's import and the CLI's resume alike).
  */
 export function runFileMisfit(file: RunFile, spec: CharacterSpec): string | undefined {
   const { settings } = file;
