@@ -3,6 +3,7 @@
  * share: each numeric setting has a range and a description, and `validateSettings` refuses a
  * value outside it with a message that names the setting and its allowed range.
  */
+import { quote } from './quote.ts';
 import { MIRROR_KINDS, type MirrorKind } from './mirror.ts';
 import { CPG_SIZES, type CpgSize } from './network.ts';
 import { COMMANDS, DEFAULT_FITNESS, OBJECTIVES, type Command, type FitnessSettings, type StepRule } from './fitness.ts';
@@ -298,12 +299,6 @@ export function getSetting(s: Settings, name: string): unknown {
 
 const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
 
-/** A refused value as a message quotes it: a number as written (Infinity, not JSON's null), anything long cut short. */
-function shown(value: unknown): string {
-  const text = typeof value === 'number' ? String(value) : (JSON.stringify(value) ?? String(value));
-  return text.length > 60 ? `${text.slice(0, 59)}…` : text;
-}
-
 /** Checks one value against its spec; returns the typed value or a readable reason. */
 export function checkSetting(name: string, value: unknown): Result<string | number | boolean> {
   const spec = SETTINGS_SCHEMA[name];
@@ -313,7 +308,7 @@ export function checkSetting(name: string, value: unknown): Result<string | numb
       // Text as a person writes a number: not hex, binary or `Infinity`, which Number() also reads.
       const v = typeof value === 'string' ? (DECIMAL.test(value.trim()) ? Number(value) : NaN) : value;
       const range = `${spec.integer ? 'an integer' : 'a number'} from ${spec.min} to ${spec.max}`;
-      if (typeof v !== 'number' || !Number.isFinite(v)) return { ok: false, error: `${name} must be ${range}; got ${shown(value)}` };
+      if (typeof v !== 'number' || !Number.isFinite(v)) return { ok: false, error: `${name} must be ${range}; got ${quote(value)}` };
       if (spec.integer && !Number.isInteger(v)) return { ok: false, error: `${name} must be ${range}; got ${v}` };
       if (v < spec.min || v > spec.max) return { ok: false, error: `${name} must be ${range}; got ${v}` };
       return { ok: true, value: v };
@@ -322,13 +317,13 @@ export function checkSetting(name: string, value: unknown): Result<string | numb
       // Only primitives are compared as text: String() of an arbitrary object may throw.
       const text = typeof value === 'string' || typeof value === 'number' ? String(value) : undefined;
       const match = spec.choices.find((c) => c === value || String(c) === text);
-      if (match === undefined) return { ok: false, error: `${name} must be one of ${spec.choices.join(', ')}; got ${shown(value)}` };
+      if (match === undefined) return { ok: false, error: `${name} must be one of ${spec.choices.join(', ')}; got ${quote(value)}` };
       return { ok: true, value: match };
     }
     case 'flag': {
       if (value === true || value === 'true' || value === 1 || value === '1') return { ok: true, value: true };
       if (value === false || value === 'false' || value === 0 || value === '0') return { ok: true, value: false };
-      return { ok: false, error: `${name} must be true or false; got ${shown(value)}` };
+      return { ok: false, error: `${name} must be true or false; got ${quote(value)}` };
     }
   }
 }
@@ -375,7 +370,7 @@ export function validateSettings(input: unknown, knownCharacters?: readonly stri
   const raw = input as Record<string, unknown>;
   if (typeof raw.character !== 'string') return { ok: false, error: 'character must be a string' };
   if (knownCharacters && !knownCharacters.includes(raw.character)) {
-    return { ok: false, error: `character must be one of ${knownCharacters.join(', ')}; got ${shown(raw.character)}` };
+    return { ok: false, error: `character must be one of ${knownCharacters.join(', ')}; got ${quote(raw.character)}` };
   }
   const out = cloneSettings(DEFAULT_SETTINGS);
   out.character = raw.character;
@@ -388,9 +383,9 @@ export function validateSettings(input: unknown, knownCharacters?: readonly stri
     if (value === undefined && spec.since !== undefined) continue; // older file: the default stays
     if (value === undefined) return { ok: false, error: `setting ${name} is missing` };
     // Text is how a flag or an address gives a value (checkSetting reads it); a saved one has its own type.
-    if (spec.kind === 'number' && typeof value !== 'number') return { ok: false, error: `${name} must be a number; got ${shown(value)}` };
-    if (spec.kind === 'flag' && typeof value !== 'boolean') return { ok: false, error: `${name} must be true or false; got ${shown(value)}` };
-    if (spec.kind === 'choice' && !spec.choices.some((c) => c === value)) return { ok: false, error: `${name} must be one of ${spec.choices.join(', ')}; got ${shown(value)}` };
+    if (spec.kind === 'number' && typeof value !== 'number') return { ok: false, error: `${name} must be a number; got ${quote(value)}` };
+    if (spec.kind === 'flag' && typeof value !== 'boolean') return { ok: false, error: `${name} must be true or false; got ${quote(value)}` };
+    if (spec.kind === 'choice' && !spec.choices.some((c) => c === value)) return { ok: false, error: `${name} must be one of ${spec.choices.join(', ')}; got ${quote(value)}` };
     const checked = checkSetting(name, value);
     if (!checked.ok) return checked;
     sectionOf(out, spec.section)[spec.key] = checked.value;

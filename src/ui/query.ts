@@ -4,6 +4,7 @@
  * goes through `withSetting`; a bad one is reported and left out.
  */
 import { isCharacterId, characterIds } from '../characters/registry.ts';
+import { cut, quote } from '../core/quote.ts';
 import { SETTINGS_SCHEMA, checkSetting, cloneSettings, withSetting, withSettings, type Settings } from '../core/settings.ts';
 import { applyPreset } from './presets.ts';
 import { checkWorkers } from './session.ts';
@@ -27,7 +28,7 @@ export function settingsFromQuery(search: string, base: Settings): QuerySettings
   const character = last('character');
   if (character !== null) {
     if (isCharacterId(character)) settings.character = character;
-    else errors.push(`character must be one of ${characterIds.join(', ')}; got ${JSON.stringify(cut(character))}`);
+    else errors.push(`character must be one of ${characterIds.join(', ')}; got ${quote(character)}`);
   }
   const command = last('command');
   if (command !== null) {
@@ -65,9 +66,4 @@ export function settingsFromQuery(search: string, base: Settings): QuerySettings
     }
   }
   return { settings, workers, errors };
-}
-
-/** A name or value from the address, cut short for a message. */
-function cut(text: string): string {
-  return text.length > 40 ? `${text.slice(0, 39)}…` : text;
 }

@@ -6,6 +6,7 @@
 import { characterIds, getCharacter, isCharacterId } from '../characters/registry.ts';
 import type { CharacterId } from '../characters/types.ts';
 import { checkGenome, decodeGenomeFragment, type SharedGenome } from '../core/genome-url.ts';
+import { quote } from '../core/quote.ts';
 import type { Result } from '../core/settings.ts';
 import { controllerShape } from '../sim/sensors.ts';
 
@@ -26,14 +27,6 @@ export interface PlayerConfig {
   camera: CameraMode;
 }
 
-/** Longest piece of an attribute value quoted back in a message. */
-const QUOTE_LENGTH = 40;
-
-/** An attribute value for a message: JSON-quoted (so control characters show) and cut short. */
-export function quote(value: string): string {
-  const cut = value.length > QUOTE_LENGTH ? `${value.slice(0, QUOTE_LENGTH)}…` : value;
-  return JSON.stringify(cut);
-}
 
 function oneOf<T extends string>(name: string, value: string | null, allowed: readonly T[], fallback: T): Result<T> {
   if (value === null || value === '') return { ok: true, value: fallback };

@@ -26,7 +26,7 @@ describe('settings', () => {
     // Quoted as given: a number as written, not JSON's null; a long value cut short.
     expect(checkSetting('eta', Infinity)).toEqual({ ok: false, error: 'eta must be a number from 0 to 10; got Infinity' });
     expect(checkSetting('eta', '1e309')).toEqual({ ok: false, error: 'eta must be a number from 0 to 10; got "1e309"' });
-    expect(checkSetting('eta', 'x'.repeat(8000))).toEqual({ ok: false, error: `eta must be a number from 0 to 10; got "${'x'.repeat(58)}…` });
+    expect(checkSetting('eta', 'x'.repeat(8000))).toEqual({ ok: false, error: `eta must be a number from 0 to 10; got "${'x'.repeat(40)}…"` });
   });
 
   it('changes one setting in a copy and checks cross-field rules', () => {

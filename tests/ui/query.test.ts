@@ -44,6 +44,6 @@ describe('settings from the address', () => {
 
   it('quotes a long name cut short', () => {
     const q = settingsFromQuery(`?${'x'.repeat(8000)}=1`, DEFAULT_SETTINGS);
-    expect(q.errors).toEqual([`unknown setting '${'x'.repeat(39)}…' in the address`]);
+    expect(q.errors).toEqual([`unknown setting '${'x'.repeat(40)}…' in the address`]);
   });
 });

@@ -4,7 +4,8 @@ import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { geneLayout } from '../../src/core/network.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { characterShape } from '../../src/sim/sensors.ts';
-import { quote, readPlayerAttributes } from '../../src/widget/attributes.ts';
+import { quote } from '../../src/core/quote.ts';
+import { readPlayerAttributes } from '../../src/widget/attributes.ts';
 
 const attrs = (values: Record<string, string>) => (name: string) => values[name] ?? null;
 
