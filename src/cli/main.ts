@@ -25,7 +25,7 @@ import { exportMotion } from './export.ts';
 import { outputProblem, sameFile } from './output-path.ts';
 import { motionFormatOf } from '../export/format.ts';
 import { DEFAULT_MOTION_FPS } from '../export/motion.ts';
-import { parseRunFile, runFileMisfit, savedRun, stringifyRunFile, toRunFile } from '../evaluate/run-file.ts';
+import { checkedRun, parseRunFile, stringifyRunFile, toRunFile } from '../evaluate/run-file.ts';
 
 const program = new Command('evogait')
   .description('Evolve locomotion for simulated characters (MuJoCo, CPG networks, an evolution strategy).')
@@ -273,12 +273,12 @@ function loadRun(path: string, opts: Record<string, unknown>, cmd: Command): Sav
   if (!parsed.ok) fail(`${path}: ${parsed.error}`);
   if (!parsed.value.state) fail(`${path} holds no strategy state to resume from`);
   const { character } = parsed.value.settings;
-  const misfit = runFileMisfit(parsed.value, getCharacter(character));
-  if (misfit) fail(`${path}: ${misfit}`);
+  const checked = checkedRun(parsed.value, getCharacter(character));
+  if (!checked.ok) fail(`${path}: ${checked.error}`);
   const changed = modelChangeOf(character, parsed.value.model);
   // Not refused: its scores so far are the old model's, and the new generations will be scored on this one.
   if (changed) console.warn(`warning: the run in ${path}: ${changed}; it goes on with this one`);
-  const saved = savedRun(parsed.value);
+  const saved = checked.value!; // there is a state, checked above
   if (opts.generations !== undefined) {
     const next = withSetting(saved.settings, 'generations', opts.generations);
     if (!next.ok) cmd.error(`error: --${next.error}`, { exitCode: 2 });

@@ -73,17 +73,16 @@ export async function replay(settings: Settings, genome: Float32Array, recording
   try {
     const runner = new EpisodeRunner(sim, spec, settings);
     const trajectory: Trajectory | undefined = recording.trajectory ? { timestep: sim.timestep, model: spec.modelFile, qpos: [], ctrl: [] } : undefined;
-    const model = recording.motionFps === undefined ? undefined : describeModel(sim, spec.id);
-    const motion = recording.motionFps === undefined ? undefined : motionRecorder(sim, recording.motionFps);
+    const motion = recording.motionFps === undefined ? undefined : { model: describeModel(sim, spec.id), recorder: motionRecorder(sim, recording.motionFps) };
     const observe = trajectory || motion ? (s: Sim) => {
       if (trajectory) {
         trajectory.qpos.push(Array.from(s.views.qpos));
         trajectory.ctrl.push(Array.from(s.views.ctrl));
       }
-      motion?.onStep(s);
+      motion?.recorder.onStep(s);
     } : undefined;
     const result = runner.run(genome, observe);
-    return { result, trajectory, motion: model && motion ? { model, frames: motion.frames } : undefined };
+    return { result, trajectory, motion: motion && { model: motion.model, frames: motion.recorder.frames } };
   } finally {
     sim.dispose();
   }

@@ -165,37 +165,40 @@ export function parseRunFile(text: string, knownCharacters: readonly string[]): 
 }
 
 /**
- * Why a parsed run file cannot be replayed or resumed as `spec`, or undefined: its best and its
- * leader must fit the character's network, and a strategy state must come with the stats that go
- * on counting, hold a population of the settings' size and a best, every genome fitting, be at
- * its history's last generation and keep σ in its rule's range. So a bad file is refused up
- * front, not tripped over later (the page's import and the CLI's resume alike).
+ * A parsed run file checked for replaying or resuming as `spec`: the run to go on with (undefined
+ * where it holds no strategy state), or why it cannot be used. Its best and its leader must fit
+ * the character's network, and a strategy state must come with the stats that go on counting,
+ * hold a population of the settings' size and a best, every genome fitting, be at its history's
+ * last generation and keep σ in its rule's range. So a bad file is refused up front, not tripped
+ * over later (the page's import and the CLI's resume alike).
  */
-export function runFileMisfit(file: RunFile, spec: CharacterSpec): string | undefined {
+export function checkedRun(file: RunFile, spec: CharacterSpec): Result<SavedRun | undefined> {
+  const not = (error: string): Result<SavedRun | undefined> => ({ ok: false, error });
   const { settings } = file;
   const shape = controllerShape(spec, settings.controller);
   for (const [name, entry] of [['best', file.best], ['leader', file.leader]] as const) {
     const problem = entry && checkGenome(shape, entry.genome);
-    if (problem) return `its ${name} genome does not fit the ${settings.character}: ${problem}`;
+    if (problem) return not(`its ${name} genome does not fit the ${settings.character}: ${problem}`);
   }
-  if (file.state === undefined) return undefined;
+  if (file.state === undefined) return { ok: true, value: undefined };
   const stats = file.stats as Partial<RunFile['stats']> | undefined;
   if (!stats || !['evaluations', 'steps', 'wallSeconds'].every((k) => typeof stats[k as keyof RunFile['stats']] === 'number')) {
-    return 'its stats must hold the numbers evaluations, steps and wallSeconds';
+    return not('its stats must hold the numbers evaluations, steps and wallSeconds');
   }
-  const { state } = savedRun(file);
+  const saved = savedRun(file);
+  const { state } = saved;
   const { population } = state;
   const config = esConfigFor(settings, spec, shape);
-  if (population.length !== config.populationSize) return `its strategy state holds ${population.length} genomes; its settings make a population of ${config.populationSize}`;
+  if (population.length !== config.populationSize) return not(`its strategy state holds ${population.length} genomes; its settings make a population of ${config.populationSize}`);
   const misfit = population.findIndex((g) => checkGenome(shape, g) !== undefined);
-  if (misfit >= 0) return `genome ${misfit} of its strategy state does not fit the ${settings.character}: ${checkGenome(shape, population[misfit])}`;
+  if (misfit >= 0) return not(`genome ${misfit} of its strategy state does not fit the ${settings.character}: ${checkGenome(shape, population[misfit])}`);
   const bestMisfit = state.bestGenome && checkGenome(shape, state.bestGenome);
-  if (bestMisfit) return `the best genome of its strategy state does not fit the ${settings.character}: ${bestMisfit}`;
+  if (bestMisfit) return not(`the best genome of its strategy state does not fit the ${settings.character}: ${bestMisfit}`);
   const last = file.history.at(-1)?.generation;
-  if (state.generation !== last) return `its strategy state is at generation ${state.generation}, its history at ${last ?? 'none'}`;
+  if (state.generation !== last) return not(`its strategy state is at generation ${state.generation}, its history at ${last ?? 'none'}`);
   const [least, most] = stepSizeRange(config);
-  if (!(state.stepSize >= least && state.stepSize <= most)) return `its strategy state's step size σ = ${state.stepSize} lies outside [${least}, ${most}]`;
-  return undefined;
+  if (!(state.stepSize >= least && state.stepSize <= most)) return not(`its strategy state's step size σ = ${state.stepSize} lies outside [${least}, ${most}]`);
+  return { ok: true, value: saved };
 }
 
 /** The independent starts' record: each one's leader fitness (a number, or a non-finite one's string), and the one kept. */

@@ -1,7 +1,7 @@
 /**
  * Settings in the page's query string, by their schema names (`?population=8&seconds=2`), plus
  * `character` and `workers`: handy for links to a set-up and for the browser tests. Every value
- * goes through `withSetting`; a bad one is reported and left out.
+ * is checked against the schema; a bad one is reported and left out.
  */
 import { isCharacterId, characterIds } from '../characters/registry.ts';
 import { cut, quote } from '../core/quote.ts';

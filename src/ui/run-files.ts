@@ -4,14 +4,14 @@
  * format, so a file goes both ways between `evogait` and the app.
  *
  * Reading never throws. Beyond `parseRunFile`'s checks it checks what the page would otherwise
- * trip over later (`runFileMisfit`, as the CLI's resume does), so a bad file is refused up front
+ * trip over later (`checkedRun`, as the CLI's resume does), so a bad file is refused up front
  * and nothing changes.
  */
 import { characterIds, getCharacter, modelFingerprintOf } from '../characters/registry.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
 import type { Result, Settings } from '../core/settings.ts';
 import type { Best, GenerationRecord, SavedRun } from '../evaluate/evolution.ts';
-import { RUN_FILE_FORMAT, RUN_FILE_VERSION, parseRunFile, runFileMisfit, savedRun, stringifyRunFile, type RunFile } from '../evaluate/run-file.ts';
+import { RUN_FILE_FORMAT, RUN_FILE_VERSION, checkedRun, parseRunFile, stringifyRunFile, type RunFile } from '../evaluate/run-file.ts';
 import type { EntrySummary } from './saved-runs.ts';
 import { MUJOCO_VERSION } from '../../wasm/mujoco.ts';
 
@@ -33,10 +33,10 @@ export function readRunFile(text: string): Result<LoadedRun> {
   if (!parsed.ok) return parsed;
   const file = parsed.value;
   const settings = file.settings;
-  const misfit = runFileMisfit(file, getCharacter(settings.character));
-  if (misfit) return { ok: false, error: misfit };
+  const checked = checkedRun(file, getCharacter(settings.character));
+  if (!checked.ok) return checked;
   const best: Best = { genome: Float32Array.from(file.best.genome), fitness: file.best.fitness, terms: file.best.terms };
-  const resume = file.state === undefined ? undefined : savedRun(file);
+  const resume = checked.value;
   return { ok: true, value: { file, settings, best, resume, summary: summaryOf(file) } };
 }
 
