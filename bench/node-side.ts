@@ -176,6 +176,14 @@ export async function measureNodeAndNative(
   return { node, native };
 }
 
+/** What a failed child process said: its error's line, not Node's version line that ends a crash's output. */
+function why(r: { status: number | null; signal: NodeJS.Signals | null; stderr: string; error?: Error }): string {
+  const lines = (r.stderr ?? '').split('\n').map((l) => l.trim()).filter((l) => l && !/^Node\.js v/.test(l));
+  const error = lines.find((l) => /^\w*(Error|Exception)\b/.test(l)) ?? lines.at(-1);
+  const end = r.signal ? `killed by ${r.signal}` : `exit status ${r.status}`;
+  return [r.error?.message, error, end].filter(Boolean).join('; ');
+}
+
 /**
  * Runs episodes in one worker thread of a fresh Node process, then in two at once in another,
  * and reports the heaps and the RSS of the first worker and what a second one adds.
@@ -185,7 +193,7 @@ export function measureMemory(workload: Workload, warmupSeconds: number): Memory
   const probe = (workers: number): MemoryReport => {
     const request: MemoryRequest & { workers: number } = { character: workload.character, settings: workload.settings, genomes: workload.genomes, warmupSeconds, workers };
     const r = spawnSync(process.execPath, ['--import', 'tsx', script], { input: JSON.stringify(request), encoding: 'utf8', timeout: 300_000 });
-    if (r.status !== 0) throw new Error(`memory probe failed: ${(r.stderr || r.error?.message || '').trim().split('\n').pop()}`);
+    if (r.status !== 0) throw new Error(`memory probe (${workers} worker${workers > 1 ? 's' : ''}) failed: ${why(r)}`);
     return JSON.parse(r.stdout) as MemoryReport;
   };
   const one = probe(1);

@@ -299,14 +299,18 @@ export function getSetting(s: Settings, name: string): unknown {
 
 const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
 
+/** Text read as a person writes a number (not hex, binary or `Infinity`, which Number() also reads: NaN); other values as they are. */
+export function numberFromText(value: unknown): unknown {
+  return typeof value === 'string' ? (DECIMAL.test(value.trim()) ? Number(value) : NaN) : value;
+}
+
 /** Checks one value against its spec; returns the typed value or a readable reason. */
 export function checkSetting(name: string, value: unknown): Result<string | number | boolean> {
   const spec = SETTINGS_SCHEMA[name];
   if (!spec) return { ok: false, error: `unknown setting '${name}'` };
   switch (spec.kind) {
     case 'number': {
-      // Text as a person writes a number: not hex, binary or `Infinity`, which Number() also reads.
-      const v = typeof value === 'string' ? (DECIMAL.test(value.trim()) ? Number(value) : NaN) : value;
+      const v = numberFromText(value);
       const range = `${spec.integer ? 'an integer' : 'a number'} from ${spec.min} to ${spec.max}`;
       if (typeof v !== 'number' || !Number.isFinite(v)) return { ok: false, error: `${name} must be ${range}; got ${quote(value)}` };
       if (spec.integer && !Number.isInteger(v)) return { ok: false, error: `${name} must be ${range}; got ${v}` };

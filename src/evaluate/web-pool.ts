@@ -113,8 +113,15 @@ export class WebWorkerPool implements Evaluator {
   }
 }
 
-/** workerpool wraps a worker's uncaught error as "Workerpool Worker error: Uncaught Error: …"; keep the words that say why. */
+/**
+ * workerpool wraps a worker's uncaught error as "Workerpool Worker error: Uncaught Error: …"; keep
+ * the words that say why. A browser gives the page no message for a worker's error event, so
+ * workerpool says "Unknown worker error": errors inside a task come back as the task's error, and a
+ * failed load of MuJoCo is announced first (web-worker.ts), so what is left is a worker whose
+ * script did not start.
+ */
 function cleanMessage(err: unknown): string {
-  const text = err instanceof Error ? err.message : String(err);
-  return text.replace(/^Workerpool Worker error:\s*/, '').replace(/^Uncaught (\w*Error: )?/, '');
+  const text = (err instanceof Error ? err.message : String(err)).replace(/^Workerpool Worker error:\s*/, '');
+  if (text === 'Unknown worker error') return 'a worker stopped without a message: its script failed to load or to start (the browser console says more)';
+  return text.replace(/^Uncaught (\w*Error: )?/, '');
 }

@@ -4,6 +4,11 @@
  * the previous value again. Values apply when an edit is finished (Enter, blur, end of a drag),
  * not at every keystroke. Sliders are used where the schema's range is a sensible slider range;
  * elsewhere a number box, where any number can be typed and is then checked.
+ *
+ * Text typed into a number box goes to the session as typed, read as the address reads it.
+ * lil-gui itself reads the box with parseFloat at each keystroke and clamps it to a slider's
+ * range, so `12abc` became 12, `abc` was put back without a word, and 5 typed beside a slider
+ * ending at 2 became 2.
  */
 import GUI, { type Controller } from 'lil-gui';
 import { characterIds, characters } from '../characters/registry.ts';
@@ -48,6 +53,8 @@ export class Controls {
   private readonly bySetting = new Map<string, Controller>();
   private readonly population: Controller;
   private readonly fallHeight: Controller;
+  /** Settings whose typed text was just applied: lil-gui's own finish of the same edit is dropped. */
+  private readonly typedApplied = new Set<string>();
 
   constructor(
     container: HTMLElement,
@@ -82,7 +89,7 @@ export class Controls {
     this.values.neurons = s.controller.neurons;
     this.track('neurons', evolution.add(this.values, 'neurons', [...CPG_SIZES]).name('CPG neurons')).onFinishChange((v: number) => this.apply('neurons', () => session.setSetting('neurons', v)));
     this.values.workers = store.get().workers;
-    this.track('workers', evolution.add(this.values, 'workers').name('workers (Web Workers)')).onFinishChange((v: unknown) => this.apply('workers', () => session.setWorkers(v)));
+    this.addNumberBox('workers', evolution.add(this.values, 'workers').name('workers (Web Workers)'), (v) => session.setWorkers(v));
 
     const viewFolder = this.gui.addFolder('view').close();
     viewFolder.add(view, 'followCamera').name('follow camera');
@@ -108,8 +115,30 @@ export class Controls {
     const spec = SETTINGS_SCHEMA[c.name];
     this.values[c.name] = getSetting(this.store.get().settings, c.name);
     const controller = c.slider && spec.kind === 'number' ? folder.add(this.values, c.name, spec.min, spec.max) : folder.add(this.values, c.name);
-    controller.name(c.label).onFinishChange((v: unknown) => this.apply(c.name, () => this.session.setSetting(c.name, v)));
-    this.track(c.name, controller);
+    this.addNumberBox(c.name, controller.name(c.label), (v) => this.session.setSetting(c.name, v));
+  }
+
+  /** A number box (and slider) whose edits go to `change`: a drag or arrow key as a number, typed text as text. */
+  private addNumberBox(name: string, controller: Controller, change: (value: unknown) => Result<string>): void {
+    this.track(name, controller).onFinishChange((v: unknown) => {
+      if (!this.typedApplied.has(name)) this.apply(name, () => change(v));
+    });
+    const input = controller.domElement.querySelector('input');
+    if (!input) return;
+    let typed = false;
+    input.addEventListener('input', () => (typed = true));
+    // Captured on the row, so it runs before lil-gui's blur handler puts its parsed value in the box.
+    controller.domElement.addEventListener(
+      'blur',
+      () => {
+        if (!typed) return;
+        typed = false;
+        this.typedApplied.add(name);
+        setTimeout(() => this.typedApplied.delete(name)); // after lil-gui's finish of this edit
+        this.apply(name, () => change(input.value));
+      },
+      true,
+    );
   }
 
   private track(name: string, controller: Controller): Controller {

@@ -11,8 +11,9 @@
  * - the strategy's settings and the seed: when the run is reset.
  */
 import { getCharacter } from '../characters/registry.ts';
+import { quote } from '../core/quote.ts';
 import { score } from '../core/fitness.ts';
-import { EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, cloneSettings, getSetting, withSetting, type Result, type Settings } from '../core/settings.ts';
+import { EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, cloneSettings, getSetting, numberFromText, withSetting, type Result, type Settings } from '../core/settings.ts';
 import { EvolutionRun, conditionsAt, evaluationSettingsAt, type Best, type EvolutionResult, type Progress, type SavedRun } from '../evaluate/evolution.ts';
 import { MAX_WORKERS, type Evaluation, type Evaluator } from '../evaluate/types.ts';
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
@@ -32,9 +33,9 @@ export interface SessionOptions {
 
 /** A worker count from a control or the address, or the reason it is refused. */
 export function checkWorkers(value: unknown): Result<number> {
-  const n = typeof value === 'string' && value.trim() !== '' ? Number(value) : value;
+  const n = numberFromText(value);
   if (typeof n !== 'number' || !Number.isInteger(n) || n < 1 || n > MAX_WORKERS) {
-    return { ok: false, error: `workers must be an integer from 1 to ${MAX_WORKERS}; got ${JSON.stringify(value)}` };
+    return { ok: false, error: `workers must be an integer from 1 to ${MAX_WORKERS}; got ${quote(value)}` };
   }
   return { ok: true, value: n };
 }

@@ -129,6 +129,22 @@ test('an out-of-range value is refused with its range; space pauses and resumes,
   await expect(page.locator('[data-setting="population"] input')).toHaveValue('6');
   await typeSetting(page, 'max-steps', '0');
   await expect(page.getByRole('alert')).toContainText('max-steps must be an integer from 1 to 1000; got 0');
+  // What lil-gui alone would take as 12, put back silently, or clamp to the slider's end.
+  await typeSetting(page, 'population', '12abc');
+  await expect(page.getByRole('alert')).toContainText('population must be an integer from 0 to 10000; got "12abc"');
+  await expect(page.locator('[data-setting="population"] input')).toHaveValue('6');
+  await typeSetting(page, 'seconds', 'abc');
+  await expect(page.getByRole('alert')).toContainText('seconds must be a number from');
+  await expect(page.getByRole('alert')).toContainText('got "abc"');
+  await expect(page.locator('[data-setting="seconds"] input')).toHaveValue('1');
+  await typeSetting(page, 'fall-factor', '3');
+  await expect(page.getByRole('alert')).toContainText('fall-factor must be a number from 0 to 1; got 3');
+  await expect(page.locator('[data-setting="fall-factor"] input')).toHaveValue('0.5');
+  await typeSetting(page, 'workers', '0x2');
+  await expect(page.getByRole('alert')).toContainText('workers must be an integer from 1 to 64; got "0x2"');
+  await typeSetting(page, 'population', '7');
+  await expect(page.locator('#error')).toBeEmpty();
+  await expect(page.locator('[data-setting="population"] input')).toHaveValue('7');
 
   await page.locator('#view').click(); // focus leaves the panel
   await page.keyboard.press(' ');
@@ -170,6 +186,16 @@ test('a worker that cannot load MuJoCo: the run stops and says why', async ({ pa
   await page.getByRole('button', { name: 'Start', exact: true }).click();
   await expect(page.getByRole('alert')).toContainText('Every evaluation of generation 0 failed, so the run stopped', { timeout: 30_000 });
   await expect(page.getByRole('alert')).toContainText('A worker could not load MuJoCo');
+  await expect(page.locator('#status')).not.toHaveAttribute('data-phase', 'running');
+});
+
+test('a worker whose script does not start: the run stops and says so', async ({ page }) => {
+  // A browser tells the page nothing of a worker's error event; the message says what is left.
+  await page.route('**/web-worker*.js', (route) => route.fulfill({ status: 200, contentType: 'text/javascript', body: 'this is not a script (' }));
+  await openApp(page, './?population=4&seconds=1&workers=1');
+  await page.getByRole('button', { name: 'Start', exact: true }).click();
+  await expect(page.getByRole('alert')).toContainText('Every evaluation of generation 0 failed, so the run stopped', { timeout: 30_000 });
+  await expect(page.getByRole('alert')).toContainText('a worker stopped without a message: its script failed to load or to start');
   await expect(page.locator('#status')).not.toHaveAttribute('data-phase', 'running');
 });
 

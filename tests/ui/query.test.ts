@@ -26,8 +26,9 @@ describe('settings from the address', () => {
   });
 
   it('reads numbers as a person writes them: not hex, and not Infinity', () => {
-    const q = settingsFromQuery('?population=0x10&seconds=Infinity&eta=1e-2', DEFAULT_SETTINGS);
-    expect(q.errors).toEqual(['population must be an integer from 0 to 10000; got "0x10"', 'seconds must be a number from 0.5 to 120; got "Infinity"']);
+    const q = settingsFromQuery('?population=0x10&seconds=Infinity&eta=1e-2&workers=0x2', DEFAULT_SETTINGS);
+    expect(q.errors).toEqual(['population must be an integer from 0 to 10000; got "0x10"', 'seconds must be a number from 0.5 to 120; got "Infinity"', 'workers must be an integer from 1 to 64; got "0x2"']);
+    expect(q.workers).toBeUndefined();
     expect(q.settings.fitness.eta).toBe(0.01);
   });
 
