@@ -81,6 +81,11 @@ export interface CharacterSpec {
   fallHeight: number;
   /** Any dof speed beyond this (m/s or rad/s) is taken as a physics instability. */
   maxJointSpeed: number;
-  /** Default population size (paper Table 1: 100 monoped and biped, 250 quadruped). */
+  /**
+   * Default population size: the paper's own figures (Table 1: 100 monoped and biped, 250
+   * quadruped), not its rule of proportion to the dimension (`defaultPopulationSize`, the
+   * strategy's default where no size is given), which for our 57, 81 and 136 genes would give
+   * 100, 100 and 150.
+   */
   defaultPopulation: number;
 }

@@ -17,8 +17,10 @@
  * symmetric gaits it gave were no more robust ("Session 32").
  *
  * Departures that the measured pitfalls forced, each with the paper's version as an option:
- * steps are debounced contact changes of alternating feet (raw contact flickers tens of times
- * a second), and a fall — or any non-foot body on the floor — scales the score by `fallFactor`
+ * a step is a debounced touchdown (raw contact flickers tens of times a second), and with
+ * several feet one counts only after another foot's (a biped hopping on one foot makes one
+ * step; the paper's rule, `stepRule: 'paper'`, counts every change of the number of feet on the
+ * ground, so about two per footfall, and s_max binds sooner), and a fall — or any non-foot body on the floor — scales the score by `fallFactor`
  * (otherwise a dive after earning the step factor outranks a walker that never fell, and a
  * quadruped that rests a knee on the floor now and then loses only those instants).
  */

@@ -180,8 +180,9 @@ export class Network {
   }
 
   /**
-   * Initial neuron states: small, distinct values, so that a CPG whose equilibrium sits at
-   * y = 0 (as center-crossing puts it) is not started exactly there. `mirrored`: that start's
+   * Initial neuron states: small, distinct values (0.1, 0.2, …), the same for every genome, so
+   * that no neuron starts in step with another. (A center-crossing CPG's equilibrium is at
+   * y = −θ, every neuron at the middle of its sigmoid.) `mirrored`: that start's
    * image under a mirror (core/mirror.ts), so that a tied CPG told to turn right starts as the
    * mirror image of one told to turn left. 'swap' swaps the neurons in pairs (0 ↔ 1, 2 ↔ 3, an
    * odd last one kept); 'antiphase' turns the state over its centre, z → −z with z = y + θ.

@@ -298,6 +298,9 @@ export class Episode {
     readInputs(sim, map, inputs, footForces);
     // Read after the warning check, which may have grown the heap (the views are then new).
     const { qacc, xpos } = sim.views;
+    // Equation (2)'s "all accelerations a of the joints", as the paper has it: the actuated
+    // joints' accelerations added as they are, so a slide (the monoped's piston, m/s²) sums
+    // with hinges (rad/s²).
     let sumSq = 0;
     for (let k = 0; k < map.outputs; k++) {
       const a = qacc[map.actuatedDof[k]];

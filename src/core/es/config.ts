@@ -6,7 +6,9 @@ export const PAPER_STEP_SIZE_BOUNDS: readonly [number, number] = [1e-12, Infinit
 
 /**
  * Population proportional to the dimension, as in the paper (§4.2): 62 and 93 genes → 100,
- * 206 → 250. Rule: 1.2·numDims rounded to a multiple of 50, at least 100.
+ * 206 → 250. Rule: 1.2·numDims rounded to a multiple of 50, at least 100. The strategy's
+ * default where no size is given; the app and the CLI start from each character's own
+ * `defaultPopulation` (the paper's figures) instead.
  */
 export function defaultPopulationSize(numDims: number): number {
   return Math.max(100, 50 * Math.round((1.2 * numDims) / 50));
