@@ -2,6 +2,16 @@
  * Initial genomes. The default follows paper §4.1 and its ref. [3]: center-crossing CPGs that
  * are verified to oscillate before evolution starts, their period scaled to a target step
  * period. (Random initialisation, for the paper's ablation, is `randomPopulation` in es/.)
+ * Table 1's "non-random with oscillating CPGs" is read as: the CPG weights are drawn at random
+ * and kept only if they oscillate; the biases follow from them; input and output weights are
+ * drawn small (±0.5, ±2).
+ *
+ * The period is measured at τ = 1 s with a step of 0.02 s and scaled through τ, then checked at
+ * `dt` (0.005 s). Episodes integrate at the physics step (0.01 s), where forward Euler's error
+ * spreads the periods: for a target of 0.8 s, 1950 initial genomes of the three characters
+ * (3 seeds, default settings, session 53) ran at 0.57–1.21 s (median 0.82) at 0.01 s, against
+ * 0.60–0.95 s at 0.005 s; all of them oscillated at both. Checking at 0.01 s would change which
+ * draws are kept, so every recorded run; left so.
  */
 import { centerCrossingBiases, geneLayout, GENE_LIMITS, measureOscillation, type NetworkShape } from './network.ts';
 import * as dm from './detmath.ts';

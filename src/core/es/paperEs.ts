@@ -14,8 +14,12 @@
  * - Marks et al., "Evolving autonomous locomotion of virtual characters" (this project's
  *   paper), §4.2 and Table 1.
  *
- * Differences from the literal Table 1, each a config option: σ is clamped to bounds by default
- * ('bounded'), and σ is reset to σ0 after `restartAfter` generations without a new best.
+ * Differences from the literal Table 1: σ is clamped to bounds by default ('bounded'; 'paper'
+ * is the literal rule) and reset to σ0 after `restartAfter` generations without a new best; a
+ * gene's step is σ times its group's scale (`geneScales`: the app's are 0.3–2, network.ts) and
+ * the gene is then clamped to its bounds (`geneBounds`); a child that drew no mutation gets one
+ * (see `ask`). Table 1's "fitness rating: proportional" has no counterpart: a tournament uses only
+ * the order of the fitnesses.
  *
  * All functions are pure: they return new states and never modify their arguments.
  */
