@@ -35,5 +35,10 @@ async function fetchText(url: URL, id: string): Promise<string> {
     throw new Error(`Could not fetch the ${id} model (${url.pathname}): ${err instanceof Error ? err.message : String(err)}`);
   }
   if (!res.ok) throw new Error(`Could not fetch the ${id} model (${url.pathname}): HTTP ${res.status}`);
-  return res.text();
+  const text = await res.text();
+  // Many static hosts answer a missing file with the site's index page, and HTTP 200.
+  if (/^\s*(<!doctype\s+html|<html[\s>])/i.test(text)) {
+    throw new Error(`Could not fetch the ${id} model (${url.pathname}): the server sent a web page, not the model; is the models/ folder deployed?`);
+  }
+  return text;
 }

@@ -94,9 +94,10 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   if (typeof fragment !== 'string') return { ok: false, error: 'the genome link is not text' };
   // Before unescaping, which may shorten it up to three times (%XX).
   if (fragment.length > 3 * MAX_FRAGMENT_LENGTH) return { ok: false, error: `the genome link is too long (${fragment.length} characters; at most ${MAX_FRAGMENT_LENGTH})` };
-  // A browser's address may percent-encode what was pasted, and a pasted link often brings a
-  // space or a line break along: neither is part of base64url.
-  const trimmed = unescaped(fragment).trim();
+  // A browser's address may percent-encode what was pasted, a pasted link often brings a space
+  // or a line break along, and an editor may wrap a long one (a page's attribute): no white
+  // space is part of a link.
+  const trimmed = unescaped(fragment).replace(/\s+/g, '');
   let text = trimmed.startsWith('#') ? trimmed.slice(1) : trimmed;
   if (text.length > MAX_FRAGMENT_LENGTH) return { ok: false, error: `the genome link is too long (${text.length} characters; at most ${MAX_FRAGMENT_LENGTH})` };
   if (text.startsWith(PREFIX)) text = text.slice(PREFIX.length);
@@ -104,7 +105,7 @@ function decode(fragment: unknown, knownCharacters?: readonly string[]): Result<
   if (text.length === 0) return { ok: false, error: 'the link carries no genome' };
   if (!/^[A-Za-z0-9_-]+$/.test(text)) return { ok: false, error: 'the genome link contains characters that base64url does not use: it was cut or altered' };
   const bytes = fromBase64Url(text);
-  if (!bytes || bytes.length < 6) return { ok: false, error: 'the genome link is truncated' };
+  if (!bytes || bytes.length < 6) return { ok: false, error: `the genome link is truncated, or is not one: ${text.length} characters are too few` };
   // Unused low bits of the last character could change without changing the bytes: refuse them.
   if (toBase64Url(bytes) !== text) return { ok: false, error: 'the genome link is truncated or altered (it is not how evogait writes one)' };
   const body = bytes.subarray(0, bytes.length - 4);

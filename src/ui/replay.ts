@@ -73,7 +73,7 @@ export class Replay {
     const request = ++this.latestLoad;
     if (this.spec?.id === id) return true;
     const loaded = this.sims.get(id) ?? (await this.load(id));
-    if (request !== this.latestLoad || this.disposed) return false;
+    if (!loaded || request !== this.latestLoad || this.disposed) return false;
     this.sim = loaded.sim;
     this.spec = loaded.spec;
     this.stop();
@@ -183,8 +183,10 @@ export class Replay {
     return this.runner.runner;
   }
 
-  private async load(id: string): Promise<{ sim: Sim; spec: CharacterSpec }> {
+  /** The character's Sim, compiled once; undefined when the replay was disposed while its model was fetched. */
+  private async load(id: string): Promise<{ sim: Sim; spec: CharacterSpec } | undefined> {
     const { spec, xml } = await this.characters(id);
+    if (this.disposed) return undefined; // a Sim compiled now would never be freed
     const existing = this.sims.get(id);
     if (existing) return existing;
     const loaded = { sim: Sim.fromXml(this.mj, xml, spec.id), spec };

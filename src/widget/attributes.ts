@@ -45,9 +45,11 @@ export function readPlayerAttributes(get: (name: string) => string | null): Resu
 
   const characterText = get('character');
   let character: CharacterId | undefined;
-  if (characterText !== null && characterText !== '') {
-    if (!isCharacterId(characterText)) return { ok: false, error: `character must be one of ${characterIds.join(', ')}; got ${quote(characterText)}` };
-    character = characterText;
+  if (characterText !== null && characterText.trim() !== '') {
+    // Read as the other attributes are: `Biped` and ` biped ` are the biped.
+    const id = characterText.trim().toLowerCase();
+    if (!isCharacterId(id)) return { ok: false, error: `character must be one of ${characterIds.join(', ')}; got ${quote(characterText)}` };
+    character = id;
   }
 
   const genomeText = get('genome')?.trim();

@@ -12,6 +12,7 @@ export class PlayerReplay extends Replay {
   /** Wall-clock milliseconds spent paused, taken off the clock the replay sees. */
   private pausedMs = 0;
   private pausedSince: number | undefined;
+  private restingSince: number | undefined;
 
   override advance(nowMs: number): void {
     if (this.paused) {
@@ -23,6 +24,19 @@ export class PlayerReplay extends Replay {
       this.pausedSince = undefined;
     }
     super.advance(nowMs - this.pausedMs);
+  }
+
+  /** The player is out of view from `nowMs`: its episode waits, as while paused, until `wake`. */
+  rest(nowMs: number): void {
+    this.restingSince ??= nowMs;
+  }
+
+  /** Back in view at `nowMs`: the episode goes on from where it waited. */
+  wake(nowMs: number): void {
+    if (this.restingSince === undefined) return;
+    this.pausedMs += nowMs - this.restingSince;
+    if (this.pausedSince !== undefined) this.pausedSince = Math.max(this.pausedSince, nowMs); // a pause's own time is counted once
+    this.restingSince = undefined;
   }
 
   /** Starts the current genome's episode again from its first step. */

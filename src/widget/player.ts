@@ -15,19 +15,23 @@
  * Built for pages we do not control: everything lives in a shadow root, styled by a
  * constructed stylesheet (no <style> or style attribute that a Content-Security-Policy would
  * refuse); text from attributes is only ever written as `textContent`. `data-state` on the
- * element says `loading`, `ready` or `error`.
+ * element says `loading`, `ready`, `error`, or `idle` (out of the document, so nothing loaded).
+ *
+ * A page may hold more players than a browser grants WebGL contexts (Chromium: 16). So a player
+ * has its scene, and so a context, only while some of it is on screen; out of sight its episode
+ * waits. One whose context the browser takes anyway (too many in view at once) says so.
  */
 import type { EpisodeResult } from '../sim/episode.ts';
 import { Viewer } from '../ui/viewer.ts';
 import { NetworkView, replayFrame } from '../ui/network-view.ts';
-import { PLAYER_ATTRIBUTES, readPlayerAttributes, type ControlsMode } from './attributes.ts';
+import { PLAYER_ATTRIBUTES, readPlayerAttributes, type CameraMode, type ControlsMode } from './attributes.ts';
 import { PlayerReplay } from './player-replay.ts';
 import { sharedCharacterSource, sharedMujoco } from './shared.ts';
 import { playerStyles } from './style.ts';
 import { messageOf } from '../ui/dom.ts';
 import { modelNotice } from '../ui/share.ts';
 
-export type PlayerState = 'loading' | 'ready' | 'error';
+export type PlayerState = 'loading' | 'ready' | 'error' | 'idle';
 
 
 export class EvogaitPlayer extends HTMLElement {
@@ -53,6 +57,15 @@ export class EvogaitPlayer extends HTMLElement {
   private note = '';
   private shownPlaying: boolean | undefined;
   private lastClockMs = -Infinity;
+  /** `play()` or `pause()` called before the genome is ready: applied once it is, over `autoplay`. */
+  private requestedPlay: boolean | undefined;
+  private readonly visibility = new IntersectionObserver((entries) => {
+    for (const e of entries) this.onScreen = e.isIntersecting;
+    this.showView();
+  });
+  private onScreen = true;
+  /** What the current load shows, once its replay is ready for a scene. */
+  private shown: { load: number; character: string; label: string; camera: CameraMode } | undefined;
 
   constructor() {
     super();
@@ -90,13 +103,16 @@ export class EvogaitPlayer extends HTMLElement {
 
   connectedCallback(): void {
     // Not in the constructor: an element made by createElement may not have attributes yet.
-    if (!this.dataset.state) this.setState('loading');
+    if (!this.dataset.state || this.state === 'idle') this.setState('loading');
+    this.visibility.observe(this);
     this.queueLoad();
   }
 
   disconnectedCallback(): void {
     this.loads++;
+    this.visibility.disconnect();
     this.teardown();
+    this.setState('idle');
   }
 
   attributeChangedCallback(name: string, before: string | null, after: string | null): void {
@@ -106,19 +122,27 @@ export class EvogaitPlayer extends HTMLElement {
       else this.play();
       return;
     }
+    if ((name === 'camera' || name === 'controls') && this.state === 'ready' && !this.reloadQueued && this.restyle()) return;
     this.queueLoad();
   }
 
-  /** Plays (or resumes) the genome's episode. */
+  /** Plays (or resumes) the genome's episode; called before the player is ready, it plays once it is. */
   play(): void {
-    if (!this.replay?.item) return;
+    if (!this.replay?.item || this.state !== 'ready') {
+      this.requestedPlay = true;
+      return;
+    }
     this.replay.paused = false;
     this.renderControls();
   }
 
-  /** Holds the current pose; `play()` goes on from it. */
+  /** Holds the current pose; `play()` goes on from it. Called before the player is ready, it does not autoplay. */
   pause(): void {
-    if (!this.replay) return;
+    if (!this.replay?.item || this.state !== 'ready') {
+      this.requestedPlay = false;
+      if (this.replay) this.replay.paused = true;
+      return;
+    }
     this.replay.paused = true;
     this.renderControls();
   }
@@ -181,33 +205,68 @@ export class EvogaitPlayer extends HTMLElement {
       this.showMessage(`Loading the ${config.value.character}…`);
       if (!(await replay.showCharacter(config.value.character)) || load !== this.loads) return;
       const shared = config.value.shared;
-      replay.paused = !config.value.autoplay;
+      replay.paused = !(this.requestedPlay ?? config.value.autoplay);
+      this.requestedPlay = undefined;
       if (shared) replay.play({ genome: shared.genome, settings: shared.settings, expected: NaN });
       this.note = shared ? modelNotice(shared.settings.character, shared.model) : '';
-      const canvas = this.ownerDocument.createElement('canvas');
-      canvas.className = 'scene';
-      canvas.setAttribute('part', 'scene');
-      canvas.setAttribute('aria-label', `${config.value.character} replay`);
-      this.stage.prepend(canvas);
-      this.canvas = canvas;
-      this.viewer = new Viewer(canvas, replay, () => this.onFrame(load));
-      this.viewer.options.followCamera = config.value.camera === 'follow';
+      const { character, camera } = config.value;
+      this.shown = { load, character, camera, label: shared ? `the ${character}'s evolved gait` : `the ${character}, standing` };
+      this.showView();
     } catch (err) {
       if (load === this.loads) this.fail(messageOf(err));
     }
   }
 
+  /** Gives the player its scene as it comes into view, and takes it away as it leaves. */
+  private showView(): void {
+    const shown = this.shown;
+    if (!shown || shown.load !== this.loads || !this.replay) return;
+    if (this.onScreen && !this.viewer) this.attachView(shown);
+    else if (!this.onScreen && this.viewer) this.detachView();
+    // Out of view, there is no first frame to wait for.
+    if (!this.onScreen && this.state === 'loading') this.becomeReady();
+  }
+
+  private attachView(shown: NonNullable<typeof this.shown>): void {
+    const canvas = this.ownerDocument.createElement('canvas');
+    canvas.className = 'scene';
+    canvas.setAttribute('part', 'scene');
+    canvas.setAttribute('role', 'img');
+    canvas.setAttribute('aria-label', shown.label);
+    // Taken when a page has more contexts than the browser allows (Chromium takes the oldest).
+    canvas.addEventListener('webglcontextlost', () => {
+      if (this.canvas === canvas) this.fail(`The browser took this player's WebGL context: the page shows more 3-D views at once than it allows (about 16 in Chromium). Show fewer players side by side, or reload the page.`);
+    });
+    this.stage.prepend(canvas);
+    this.canvas = canvas;
+    this.replay!.wake(performance.now());
+    this.viewer = new Viewer(canvas, this.replay!, () => this.onFrame(shown.load));
+    this.viewer.options.followCamera = shown.camera === 'follow';
+  }
+
+  /** Frees the scene and its WebGL context at once (not when garbage is collected), so that another player may have one. */
+  private detachView(): void {
+    const { viewer, canvas } = this;
+    this.viewer = this.canvas = undefined;
+    this.replay?.rest(performance.now());
+    viewer?.dispose();
+    if (viewer && !viewer.renderer.getContext().isContextLost()) viewer.renderer.forceContextLoss();
+    canvas?.remove();
+  }
+
+  private becomeReady(): void {
+    this.showMessage(this.note);
+    // A strip along the scene's foot, not over it: the replay stays visible and draggable.
+    this.message.classList.toggle('note', this.note !== '');
+    this.setState('ready');
+    this.renderControls();
+    this.dispatchEvent(new Event('ready'));
+  }
+
   private onFrame(load: number): void {
     if (load !== this.loads || !this.replay) return;
     const now = performance.now();
-    if (this.state !== 'ready') {
-      this.showMessage(this.note);
-      // A strip along the scene's foot, not over it: the replay stays visible and draggable.
-      this.message.classList.toggle('note', this.note !== '');
-      this.setState('ready');
-      this.renderControls();
-      this.dispatchEvent(new Event('ready'));
-    }
+    if (this.state !== 'ready') this.becomeReady();
     this.network?.update(replayFrame(this.replay), now);
     if (this.playing !== this.shownPlaying) this.renderControls();
     if (now - this.lastClockMs > 100) {
@@ -216,12 +275,26 @@ export class EvogaitPlayer extends HTMLElement {
     }
   }
 
+  /** Applies a changed `camera` or `controls` to the running player; false when the attributes need a reload (or fail). */
+  private restyle(): boolean {
+    const config = readPlayerAttributes((name) => this.getAttribute(name));
+    if (!config.ok || !this.shown) return false;
+    this.shown.camera = config.value.camera;
+    if (this.viewer) this.viewer.options.followCamera = config.value.camera === 'follow';
+    this.setUpControls(config.value.controls);
+    return true;
+  }
+
+
   private setUpControls(mode: ControlsMode): void {
     this.bar.hidden = mode === 'none';
     this.networkBox.hidden = mode !== 'full';
-    if (mode === 'full') {
+    if (mode === 'full' && !this.network) {
       this.network = new NetworkView(this.ownerDocument);
       this.networkBox.replaceChildren(this.network.element);
+    } else if (mode !== 'full' && this.network) {
+      this.network = undefined;
+      this.networkBox.replaceChildren();
     }
     this.renderControls();
   }
@@ -230,6 +303,9 @@ export class EvogaitPlayer extends HTMLElement {
     const hasGenome = Boolean(this.replay?.item);
     this.shownPlaying = this.playing;
     this.playButton.textContent = this.shownPlaying ? 'Pause' : 'Play';
+    const who = this.shown ? ` the ${this.shown.character}` : '';
+    this.playButton.setAttribute('aria-label', `${this.playButton.textContent}${who}`);
+    this.resetButton.setAttribute('aria-label', `Reset${who}`);
     this.playButton.disabled = !hasGenome || this.state !== 'ready';
     this.resetButton.disabled = !hasGenome || this.state !== 'ready';
   }
@@ -260,10 +336,9 @@ export class EvogaitPlayer extends HTMLElement {
 
   /** Frees the scene, the renderer and the Sims of the current load. */
   private teardown(): void {
-    this.viewer?.dispose();
+    this.detachView();
     this.replay?.dispose();
-    this.canvas?.remove();
-    this.viewer = this.replay = this.canvas = this.network = undefined;
+    this.replay = this.network = this.shown = undefined;
     this.networkBox.replaceChildren();
     this.shownPlaying = undefined;
   }

@@ -149,7 +149,7 @@ describe('genome URL', () => {
     const cases: [string, RegExp][] = [
       ['', /no genome/],
       ['genome=' + body.slice(0, body.length - 7), /truncated|checksum/],
-      ['genome=' + body.slice(0, 3), /truncated/],
+      ['genome=' + body.slice(0, 3), /^the genome link is truncated, or is not one: 3 characters are too few$/],
       ['genome=' + (body[10] === 'A' ? body.slice(0, 10) + 'B' : body.slice(0, 10) + 'A') + body.slice(11), /checksum|damaged/],
       ['genome=' + 'BQ' + body.slice(2), /format version 5; this evogait reads versions 1, 2, 3, 4, 9, 10, 11/],
       ['genome=' + 'DA' + body.slice(2), /format version 12/],
@@ -170,7 +170,7 @@ describe('genome URL', () => {
     const fragment = encodeGenomeFragment(settings, genome, MODEL);
     const plain = decodeGenomeFragment(fragment, known);
     expect(plain.ok).toBe(true);
-    for (const pasted of [`#${fragment}%20`, ` ${fragment}\n`, `#${fragment.replace('=', '%3D')}`]) expect(decodeGenomeFragment(pasted, known), pasted.slice(0, 12)).toEqual(plain);
+    for (const pasted of [`#${fragment}%20`, ` ${fragment}\n`, `#${fragment.replace('=', '%3D')}`, `${fragment.slice(0, 30)}\n  ${fragment.slice(30)}`]) expect(decodeGenomeFragment(pasted, known), pasted.slice(0, 12)).toEqual(plain);
   });
 
   it('refuses an unknown character and non-finite genes', () => {

@@ -201,4 +201,82 @@ test.describe('the embeddable player', () => {
     expect(b.text).toMatch(/^d \d+\.\d\d s · e \d+\.\d · p \d+\.\d\d s · steps \d+ · t \d+\.\d\d s$/);
     expect(errors).toEqual([]);
   });
+  test('play() and pause() before ready are kept; camera and controls apply without a reload; a removed player is idle', async ({ page }) => {
+    const errors = collectErrors(page);
+    await openEmbed(page, [{ genome: fragment('monoped', 5) }, { genome: fragment('monoped', 6), autoplay: true }]);
+    const calledWhile = await page.evaluate(() => {
+      const [a, b] = Array.from(document.querySelectorAll('evogait-player')) as (HTMLElement & { state: string; play(): void; pause(): void })[];
+      a.play();
+      b.pause();
+      return [a.state, b.state];
+    });
+    expect(calledWhile, 'called while the players load').toEqual(['loading', 'loading']);
+    for (const i of [0, 1]) await expect(player(page, i)).toHaveAttribute('data-state', 'ready');
+    await expect.poll(() => currentTime(player(page, 0))).toBeGreaterThan(0);
+    await page.waitForTimeout(500);
+    expect(await currentTime(player(page, 1)), 'paused before it was ready, over autoplay').toBe(0);
+    await expect(player(page, 1).locator('button.play')).toHaveText('Play');
+
+    // camera and controls change the running player: the same scene, no second `ready`.
+    const p = player(page, 0);
+    await p.evaluate((el) => ((window as { scene?: Element }).scene = el.shadowRoot!.querySelector('canvas.scene')!));
+    await p.evaluate((el) => {
+      el.setAttribute('camera', 'fixed');
+      el.setAttribute('controls', 'full');
+    });
+    await expect.poll(() => p.evaluate((el) => (el.shadowRoot!.querySelector('.network') as HTMLElement).hidden)).toBe(false);
+    expect(await p.evaluate((el) => el.shadowRoot!.querySelector('canvas.scene') === (window as { scene?: Element }).scene)).toBe(true);
+    expect(await p.getAttribute('data-events')).toBe('ready ');
+    await expect(p.locator('button.play')).toHaveAttribute('aria-label', 'Pause the monoped');
+
+    // Out of the document it is idle, its scene freed; back in, it loads again.
+    expect(await p.evaluate((el) => {
+      (window as { kept?: Element }).kept = el;
+      el.remove();
+      return [(el as HTMLElement & { state: string }).state, el.shadowRoot!.querySelector('canvas')];
+    })).toEqual(['idle', null]);
+    await page.evaluate(() => document.body.prepend((window as { kept?: Element }).kept!));
+    await expect(player(page, 0)).toHaveAttribute('data-state', 'ready');
+    expect(errors).toEqual([]);
+  });
+
+  test('a long page of players: each has a scene only while in view, its episode waits out of it, and all are ready', async ({ page }) => {
+    const errors = collectErrors(page);
+    const warnings: string[] = [];
+    page.on('console', (m) => {
+      if (/WebGL/.test(m.text())) warnings.push(m.text());
+    });
+    const players: Attrs[] = [{ genome: fragment('monoped', 7), autoplay: true }, ...Array.from({ length: 23 }, () => ({ character: 'monoped' }))];
+    await openEmbed(page, players);
+    for (let i = 0; i < players.length; i++) await expect(player(page, i)).toHaveAttribute('data-state', 'ready');
+    const scenes = () => page.evaluate(() => Array.from(document.querySelectorAll('evogait-player'), (el) => el.shadowRoot!.querySelector('canvas.scene') !== null));
+    const inView = await scenes();
+    expect(inView[0]).toBe(true);
+    expect(inView.at(-1)).toBe(false);
+    expect(inView.filter(Boolean).length).toBeLessThan(17);
+    await expect.poll(() => currentTime(player(page, 0))).toBeGreaterThan(0);
+
+    await player(page, players.length - 1).scrollIntoViewIfNeeded();
+    await expect.poll(async () => (await scenes()).at(-1)).toBe(true);
+    expect((await scenes())[0]).toBe(false);
+    const waited = await currentTime(player(page, 0));
+    await page.waitForTimeout(500);
+    expect(await currentTime(player(page, 0)), 'out of view, the episode waits').toBe(waited);
+
+    await player(page, 0).scrollIntoViewIfNeeded();
+    await expect.poll(async () => (await scenes())[0]).toBe(true);
+    await expect.poll(() => currentTime(player(page, 0))).not.toBe(waited);
+    expect(warnings).toEqual([]);
+    await expect(page.locator('#log')).not.toContainText('error');
+    expect(errors).toEqual([]);
+  });
+
+  test('more players in view than the browser has WebGL contexts: those whose context is taken say so', async ({ page }) => {
+    await page.setViewportSize({ width: 2100, height: 1000 });
+    await openEmbed(page, Array.from({ length: 18 }, () => ({ character: 'monoped' })));
+    await expect.poll(() => page.locator('evogait-player[data-state="error"]').count(), { timeout: 60_000 }).toBeGreaterThan(0);
+    const failed = page.locator('evogait-player[data-state="error"]').first();
+    expect(await shadowText(failed)).toMatch(/^The browser took this player's WebGL context: the page shows more 3-D views at once than it allows/);
+    await expect(page.locator('#log')).toContainText("error #0: The browser took this player's WebGL context");
+  });
 });

@@ -20,7 +20,8 @@ function fragmentFor(character: string): { fragment: string; genome: Float32Arra
 describe('the player attributes', () => {
   it('take a fragment, with or without #, or a whole share link, and default the rest', () => {
     const { fragment, genome } = fragmentFor('biped');
-    for (const form of [fragment, `#${fragment}`, `https://example.org/evogait/#${fragment}`]) {
+    const wrapped = `${fragment.slice(0, 40)}\n      ${fragment.slice(40)}`; // as an editor wraps a long attribute
+    for (const form of [fragment, `#${fragment}`, `https://example.org/evogait/#${fragment}`, wrapped]) {
       const r = readPlayerAttributes(attrs({ genome: form }));
       expect(r.ok, form).toBe(true);
       if (!r.ok) continue;
@@ -34,6 +35,7 @@ describe('the player attributes', () => {
 
   it('show a character standing without a genome', () => {
     const r = readPlayerAttributes(attrs({ character: 'quadruped' }));
+    for (const written of ['Quadruped', ' quadruped\n']) expect(readPlayerAttributes(attrs({ character: written })), written).toEqual(r);
     expect(r.ok && r.value.shared).toBeUndefined();
     expect(r.ok && r.value.character).toBe('quadruped');
   });

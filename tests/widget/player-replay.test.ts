@@ -3,7 +3,7 @@
  * detach the views of another's episode. That episode goes on with the views read anew, and the
  * player's pause stops the simulated clock.
  */
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import { compileModel, deleteHandle, loadMujoco, makeData } from '../../wasm/mujoco.ts';
 import { nodeCharacterSource } from '../../src/characters/model-xml-node.ts';
 import { getCharacter } from '../../src/characters/registry.ts';
@@ -11,6 +11,7 @@ import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { characterShape } from '../../src/sim/sensors.ts';
+import { Sim } from '../../src/sim/sim.ts';
 import { PlayerReplay } from '../../src/widget/player-replay.ts';
 
 const source = async (id: string) => nodeCharacterSource(id);
@@ -74,6 +75,52 @@ describe("the player's replay", () => {
       expect(replay.time).toBe(0);
     } finally {
       replay.dispose();
+    }
+  });
+
+  it('waits while out of view (no frames at all), paused or not, and goes on from the same time', async () => {
+    const replay = await playing();
+    try {
+      frames(replay, 0, 300);
+      const t = replay.time;
+      replay.rest(300);
+      replay.wake(4300); // 4 s out of view: no frame came
+      frames(replay, 4350, 4400);
+      expect(replay.time).toBeGreaterThan(t);
+      expect(replay.time).toBeLessThan(t + 0.2);
+
+      // Paused, then out of view, then back, then resumed: the pause's time and the rest's are each taken off once.
+      const u = replay.time;
+      replay.paused = true;
+      replay.advance(4450);
+      replay.rest(4500);
+      replay.wake(9500);
+      replay.advance(9550);
+      replay.paused = false;
+      frames(replay, 9600, 9700);
+      expect(replay.time).toBeGreaterThan(u);
+      expect(replay.time).toBeLessThan(u + 0.2);
+    } finally {
+      replay.dispose();
+    }
+  });
+
+  it('compiles no model that arrives after it was disposed (it could never be freed)', async () => {
+    let arrive: () => void = () => {};
+    const late = new Promise<void>((resolve) => (arrive = resolve));
+    const replay = new PlayerReplay(await loadMujoco(), async (id) => {
+      await late;
+      return nodeCharacterSource(id);
+    });
+    const compile = vi.spyOn(Sim, 'fromXml');
+    try {
+      const shown = replay.showCharacter('biped');
+      replay.dispose();
+      arrive();
+      expect(await shown).toBe(false);
+      expect(compile).not.toHaveBeenCalled();
+    } finally {
+      compile.mockRestore();
     }
   });
 });
