@@ -27,15 +27,22 @@ export function browserCharacterSource(modelsBase: string): (id: string) => Prom
   };
 }
 
+/** A model is a few kB: a server that has not sent one in this time is not going to (a browser would wait minutes). */
+export const MODEL_FETCH_MS = 60_000;
+
 async function fetchText(url: URL, id: string): Promise<string> {
-  let res: Response;
+  const why = (err: unknown) => {
+    const timedOut = err instanceof Error && err.name === 'TimeoutError';
+    return new Error(`Could not fetch the ${id} model (${url.pathname}): ${timedOut ? `no answer in ${MODEL_FETCH_MS / 1000} s` : err instanceof Error ? err.message : String(err)}`);
+  };
+  let text: string;
   try {
-    res = await fetch(url);
+    const res = await fetch(url, { signal: AbortSignal.timeout(MODEL_FETCH_MS) });
+    if (!res.ok) throw new Error(`HTTP ${res.status}`);
+    text = await res.text();
   } catch (err) {
-    throw new Error(`Could not fetch the ${id} model (${url.pathname}): ${err instanceof Error ? err.message : String(err)}`);
+    throw why(err);
   }
-  if (!res.ok) throw new Error(`Could not fetch the ${id} model (${url.pathname}): HTTP ${res.status}`);
-  const text = await res.text();
   // Many static hosts answer a missing file with the site's index page, and HTTP 200.
   if (/^\s*(<!doctype\s+html|<html[\s>])/i.test(text)) {
     throw new Error(`Could not fetch the ${id} model (${url.pathname}): the server sent a web page, not the model; is the models/ folder deployed?`);

@@ -1,6 +1,6 @@
 /** The browser's model source against what static hosts answer: a file, an error, or their index page for a missing file. */
 import { afterEach, describe, expect, it, vi } from 'vitest';
-import { browserCharacterSource } from '../../src/characters/model-xml-browser.ts';
+import { MODEL_FETCH_MS, browserCharacterSource } from '../../src/characters/model-xml-browser.ts';
 
 const answer = (status: number, body: string) => vi.fn(async () => new Response(body, { status, headers: { 'content-type': status === 200 && body.startsWith('<mujoco') ? 'application/xml' : 'text/html' } }));
 
@@ -22,6 +22,15 @@ describe('the browser model source', () => {
     await expect(browserCharacterSource('https://example.org/models/')('biped')).rejects.toThrow(
       'Could not fetch the biped model (/models/biped.xml): the server sent a web page, not the model; is the models/ folder deployed?',
     );
+  });
+
+  it('gives up on a server that does not answer, and says so', async () => {
+    const fetch = vi.fn(async (_url: URL, init?: RequestInit) => {
+      expect(init?.signal, 'the fetch can time out').toBeInstanceOf(AbortSignal);
+      throw new DOMException('The operation was aborted due to timeout', 'TimeoutError');
+    });
+    vi.stubGlobal('fetch', fetch);
+    await expect(browserCharacterSource('https://example.org/models/')('monoped')).rejects.toThrow(`Could not fetch the monoped model (/models/monoped.xml): no answer in ${MODEL_FETCH_MS / 1000} s`);
   });
 
   it('says which HTTP status a failed fetch had, and fetches again on the next call', async () => {
