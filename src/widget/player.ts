@@ -128,22 +128,22 @@ export class EvogaitPlayer extends HTMLElement {
 
   /** Plays (or resumes) the genome's episode; called before the player is ready, it plays once it is. */
   play(): void {
-    if (!this.replay?.item || this.state !== 'ready') {
-      this.requestedPlay = true;
-      return;
-    }
-    this.replay.paused = false;
-    this.renderControls();
+    this.setPlaying(true);
   }
 
   /** Holds the current pose; `play()` goes on from it. Called before the player is ready, it does not autoplay. */
   pause(): void {
-    if (!this.replay?.item || this.state !== 'ready') {
-      this.requestedPlay = false;
-      if (this.replay) this.replay.paused = true;
+    this.setPlaying(false);
+  }
+
+  private setPlaying(playing: boolean): void {
+    if (this.state === 'loading') {
+      this.requestedPlay = playing; // for the replay to come
+      if (this.replay) this.replay.paused = !playing; // or the one being set up
       return;
     }
-    this.replay.paused = true;
+    if (!this.replay || (playing && (!this.replay.item || this.state !== 'ready'))) return;
+    this.replay.paused = !playing;
     this.renderControls();
   }
 
@@ -221,8 +221,14 @@ export class EvogaitPlayer extends HTMLElement {
   private showView(): void {
     const shown = this.shown;
     if (!shown || shown.load !== this.loads || !this.replay) return;
-    if (this.onScreen && !this.viewer) this.attachView(shown);
-    else if (!this.onScreen && this.viewer) this.detachView();
+    if (this.onScreen && !this.viewer) {
+      try {
+        this.attachView(shown);
+      } catch (err) {
+        this.fail(messageOf(err)); // no WebGL, say: this may run as the player scrolls into view, outside any load
+        return;
+      }
+    } else if (!this.onScreen && this.viewer) this.detachView();
     // Out of view, there is no first frame to wait for.
     if (!this.onScreen && this.state === 'loading') this.becomeReady();
   }
@@ -255,6 +261,7 @@ export class EvogaitPlayer extends HTMLElement {
   }
 
   private becomeReady(): void {
+    this.requestedPlay = undefined;
     this.showMessage(this.note);
     // A strip along the scene's foot, not over it: the replay stays visible and draggable.
     this.message.classList.toggle('note', this.note !== '');
