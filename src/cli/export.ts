@@ -2,9 +2,9 @@
  * `evogait replay … --export motion.glb|motion.bvh`: writes the motion the replay recorded in the
  * format the file's extension names.
  */
-import { writeFileSync } from 'node:fs';
 import { writeMotion, type MotionFormat } from '../export/format.ts';
 import type { Motion } from '../export/motion.ts';
+import { writeReplacing } from './output-path.ts';
 
 export interface MotionExport {
   frames: number;
@@ -14,6 +14,6 @@ export interface MotionExport {
 
 export async function exportMotion({ model, frames }: Motion, format: MotionFormat, path: string): Promise<MotionExport> {
   const bytes = await writeMotion(format, model, frames);
-  writeFileSync(path, bytes);
+  writeReplacing(path, bytes);
   return { frames: frames.qpos.length, fps: 1 / frames.frameTime, bytes: bytes.length };
 }

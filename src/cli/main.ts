@@ -4,14 +4,15 @@
  * From a checkout: `npm run evogait -- <command> …`, or `npm run evolve -- …`.
  */
 import { spawnSync } from 'node:child_process';
-import { readFileSync, renameSync, writeFileSync } from 'node:fs';
+import { readFileSync } from 'node:fs';
 import os from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { Command, InvalidArgumentError, Option } from 'commander';
 import { characterIds, getCharacter, modelChangeOf } from '../characters/registry.ts';
 import { applyPreset } from '../characters/presets.ts';
 import { COMMANDS } from '../core/fitness.ts';
-import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, validateSettings, withSetting, withSettings, type Settings } from '../core/settings.ts';
+import { quote } from '../core/quote.ts';
+import { DEFAULT_SETTINGS, SETTINGS_SCHEMA, cloneSettings, numberFromText, validateSettings, withSetting, withSettings, type Settings } from '../core/settings.ts';
 import { EvolutionRun, continueRun, type Progress, type RunStopReason, type SavedRun } from '../evaluate/evolution.ts';
 import { NodeWorkerPool } from '../evaluate/node-pool.ts';
 import { InlineEvaluator } from '../evaluate/inline.ts';
@@ -22,7 +23,7 @@ import { progressReporter } from './progress.ts';
 import { ViewServer, generationMessage, startsMessage, untilStopped } from './serve.ts';
 import { formatTerms, readGenomeSource, replay, replayMismatch, writeTrajectory } from './replay.ts';
 import { exportMotion } from './export.ts';
-import { outputProblem, sameFile } from './output-path.ts';
+import { outputProblem, sameFile, writeReplacing } from './output-path.ts';
 import { motionFormatOf } from '../export/format.ts';
 import { DEFAULT_MOTION_FPS } from '../export/motion.ts';
 import { checkedRun, parseRunFile, stringifyRunFile, toRunFile } from '../evaluate/run-file.ts';
@@ -32,21 +33,23 @@ const program = new Command('evogait')
   .showHelpAfterError('(run with --help for usage)')
   .configureOutput({ outputError: (text, write) => write(text) });
 
+// Flags are read as settings are (numberFromText): decimal text only, so not '' (which Number()
+// reads as 0), hex or Infinity.
 const integer = (name: string, min: number, max = Infinity) => (value: string) => {
-  const n = Number(value);
-  if (!Number.isInteger(n) || n < min || n > max) throw new InvalidArgumentError(`${name} must be an integer ${max === Infinity ? `≥ ${min}` : `from ${min} to ${max}`}`);
+  const n = numberFromText(value) as number;
+  if (!Number.isInteger(n) || n < min || n > max) throw new InvalidArgumentError(`${name} must be an integer ${max === Infinity ? `≥ ${min}` : `from ${min} to ${max}`}; got ${quote(value)}`);
   return n;
 };
 
 const positiveNumber = (name: string) => (value: string) => {
-  const n = Number(value);
-  if (!Number.isFinite(n) || n <= 0) throw new InvalidArgumentError(`${name} must be a number > 0`);
+  const n = numberFromText(value) as number;
+  if (!Number.isFinite(n) || n <= 0) throw new InvalidArgumentError(`${name} must be a number > 0; got ${quote(value)}`);
   return n;
 };
 
 const port = (name: string) => (value: string) => {
-  const n = Number(value);
-  if (!Number.isInteger(n) || n < 1 || n > 65535) throw new InvalidArgumentError(`${name} must be a port number from 1 to 65535`);
+  const n = numberFromText(value) as number;
+  if (!Number.isInteger(n) || n < 1 || n > 65535) throw new InvalidArgumentError(`${name} must be a port number from 1 to 65535; got ${quote(value)}`);
   return n;
 };
 
@@ -113,10 +116,7 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     // The last one is the run's first report below.
     for (const p of startsProgress.filter((q) => q.start === run.startIndex).slice(0, -1)) server?.publish(generationMessage(settings, p));
     // The file is rewritten after every generation (atomically), so an interrupted run resumes.
-    const save = (stopReasons: RunStopReason[]) => {
-      writeFileSync(`${out}.tmp`, stringifyRunFile(toRunFile(run.result(stopReasons), evaluator.workers)));
-      renameSync(`${out}.tmp`, out);
-    };
+    const save = (stopReasons: RunStopReason[]) => writeReplacing(out, stringifyRunFile(toRunFile(run.result(stopReasons), evaluator.workers)));
     const result = await continueRun(run, {
       signal: abort.signal,
       ...cap,
@@ -189,8 +189,8 @@ program
 async function replayCommand(source: string, opts: { trajectory?: string; export?: string; fps: string }): Promise<void> {
   const format = opts.export === undefined ? undefined : motionFormatOf(opts.export);
   if (format && !format.ok) fail(format.error);
-  const fps = opts.fps.trim() === '' ? NaN : Number(opts.fps);
-  if (!(fps >= 1 && fps <= 1000)) fail(`--fps must be ${FPS_RANGE}; got ${JSON.stringify(opts.fps)}`);
+  const fps = numberFromText(opts.fps) as number;
+  if (!(fps >= 1 && fps <= 1000)) fail(`--fps must be ${FPS_RANGE}; got ${quote(opts.fps)}`);
   const outputs: [string, string][] = [];
   if (opts.trajectory !== undefined) outputs.push(['--trajectory', opts.trajectory]);
   if (opts.export !== undefined) outputs.push(['--export', opts.export]);

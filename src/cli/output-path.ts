@@ -4,7 +4,7 @@
  * run file is replaced by a rename (atomically), which would put a regular file in the place of
  * a device such as /dev/null, so only regular files are written.
  */
-import { accessSync, constants, statSync, type Stats } from 'node:fs';
+import { accessSync, constants, renameSync, rmSync, statSync, writeFileSync, type Stats } from 'node:fs';
 import { dirname, resolve } from 'node:path';
 
 function statOf(path: string): Stats | undefined {
@@ -41,4 +41,20 @@ export function sameFile(a: string, b: string): boolean {
   if (resolve(a) === resolve(b)) return true;
   const [x, y] = [statOf(a), statOf(b)];
   return x !== undefined && y !== undefined && x.dev === y.dev && x.ino === y.ino;
+}
+
+/**
+ * Writes `data` to `path` through a temporary file beside it and a rename, so that a write that
+ * fails (a full disk, a file-size limit) leaves the file that was there, or none, and no piece
+ * of the new one.
+ */
+export function writeReplacing(path: string, data: string | Uint8Array): void {
+  const temporary = `${path}.tmp`;
+  try {
+    writeFileSync(temporary, data);
+    renameSync(temporary, path);
+  } catch (err) {
+    rmSync(temporary, { force: true });
+    throw err;
+  }
 }

@@ -2,7 +2,7 @@
  * `evogait replay`: re-runs a genome (from a run file, a genome URL or a bare fragment) in
  * this thread and prints the fitness terms; optionally writes the trajectory.
  */
-import { readFileSync, writeFileSync, existsSync } from 'node:fs';
+import { readFileSync, existsSync } from 'node:fs';
 import { characterIds, getCharacter } from '../characters/registry.ts';
 import { createCharacterSim } from '../characters/model-xml-node.ts';
 import { checkGenome, decodeGenomeFragment } from '../core/genome-url.ts';
@@ -12,6 +12,7 @@ import type { FitnessTerms } from '../core/fitness.ts';
 import { controllerShape } from '../sim/sensors.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { describeModel, motionRecorder, type Motion } from '../export/motion.ts';
+import { writeReplacing } from './output-path.ts';
 import type { Sim } from '../sim/sim.ts';
 import { parseRunFile } from '../evaluate/run-file.ts';
 
@@ -112,5 +113,5 @@ export function formatTerms({ fitness, terms }: EpisodeResult): string {
 }
 
 export function writeTrajectory(path: string, trajectory: Trajectory): void {
-  writeFileSync(path, JSON.stringify(trajectory) + '\n');
+  writeReplacing(path, JSON.stringify(trajectory) + '\n');
 }

@@ -11,7 +11,11 @@
  *   slide joint, as the monoped's piston, or a hinge off the body's origin) also gets three
  *   position channels first, holding its whole translation in the parent's frame, as Blender
  *   reads them (three.js's BVHLoader adds the OFFSET to them).
- * - Rotations are "Zrotation Xrotation Yrotation" in degrees, R = Rz·Rx·Ry, everywhere.
+ * - Rotations are "Zrotation Xrotation Yrotation" in degrees, R = Rz·Rx·Ry, everywhere. Each
+ *   rotation has two such triples (z, x, y) and (z + 180, 180 − x, y + 180), and each angle may
+ *   take whole turns: of these, a frame takes the one nearest the frame before (a turn past 180°
+ *   reads 181°, not −179°), so that a tool that keys or resamples the curves as written does
+ *   not spin the body between two frames.
  */
 import { Euler, Quaternion } from 'three';
 import type { MotionFrames, MotionModel } from './motion.ts';
@@ -54,19 +58,34 @@ export function writeBvh(model: MotionModel, frames: MotionFrames): string {
   lines.push('MOTION', `Frames: ${frames.qpos.length}`, `Frame Time: ${frames.frameTime.toFixed(DIGITS)}`);
   const q = new Quaternion();
   const e = new Euler();
+  const previous = new Float64Array(3 * order.length).fill(NaN);
   for (let f = 0; f < frames.qpos.length; f++) {
     const poses = localPoses(model, frames, f);
     const values: string[] = [];
-    for (const { body, position } of order) {
+    order.forEach(({ body, position }, j) => {
       const pose = poses[body];
       if (position) values.push(vec(toYUp(pose.pos)));
       const [w, x, y, z] = rotationToYUp(pose.quat);
       e.setFromQuaternion(q.set(x, y, z, w), 'ZXY');
-      values.push(vec([degrees(e.z), degrees(e.x), degrees(e.y)]));
-    }
+      const angles = nearestAngles([degrees(e.z), degrees(e.x), degrees(e.y)], previous.subarray(3 * j, 3 * j + 3));
+      previous.set(angles, 3 * j);
+      values.push(vec(angles));
+    });
     lines.push(values.join(' '));
   }
   return lines.join('\n') + '\n';
+}
+
+/** Of the ZXY triples of one rotation, the one nearest `before` (NaN: the first frame, taken as it is). */
+function nearestAngles([z, x, y]: Vec3, before: ArrayLike<number>): Vec3 {
+  if (Number.isNaN(before[0])) return [z, x, y];
+  const near = (a: number, b: number) => a + 360 * Math.round((b - a) / 360);
+  const candidates: Vec3[] = [
+    [z, x, y],
+    [z + 180, 180 - x, y + 180],
+  ].map((c) => c.map((a, k) => near(a, before[k])) as Vec3);
+  const gap = (c: Vec3) => Math.abs(c[0] - before[0]) + Math.abs(c[1] - before[1]) + Math.abs(c[2] - before[2]);
+  return gap(candidates[1]) < gap(candidates[0]) ? candidates[1] : candidates[0];
 }
 
 /** Where a leaf body's bone ends: the middle of its geoms, else a little past its own origin. */

@@ -1,6 +1,7 @@
 /**
  * The motion export formats, told apart by file extension, and one call that writes either.
  */
+import { quote } from '../core/quote.ts';
 import type { Result } from '../core/settings.ts';
 import { writeBvh } from './bvh.ts';
 import type { MotionFrames, MotionModel } from './motion.ts';
@@ -17,7 +18,9 @@ export function motionFormatOf(path: string): Result<MotionFormat> {
   const ext = /\.([^./\\]+)$/.exec(path)?.[1]?.toLowerCase();
   if (ext === 'glb' || ext === 'bvh') return { ok: true, value: ext };
   const known = Object.keys(MOTION_FORMATS).map((f) => `.${f}`).join(' or ');
-  return { ok: false, error: ext ? `cannot export motion as .${ext}: give a file ending in ${known}` : `${path} has no extension: give a file ending in ${known}` };
+  // An extension with an unseen character (a trailing space) is quoted, so the message shows it.
+  const shown = ext && (/^\w+$/.test(ext) ? `.${ext}` : quote(`.${ext}`));
+  return { ok: false, error: ext ? `cannot export motion as ${shown}: give a file ending in ${known}` : `${path} has no extension: give a file ending in ${known}` };
 }
 
 export async function writeMotion(format: MotionFormat, model: MotionModel, frames: MotionFrames): Promise<Uint8Array> {

@@ -34,6 +34,17 @@ export async function writeGlb(model: MotionModel, frames: MotionFrames): Promis
   );
   model.bodies.forEach((body, b) => (body.parent < 0 ? top : bodyNodes[body.parent]).addChild(bodyNodes[b]));
 
+  // Names unique over the file: tools that find or retarget nodes by name (Blender renames a copy
+  // `head.001`) take the body's node for the body. A geom's node is `<geom or body name>_mesh`.
+  const taken = new Set([model.character, ...model.bodies.map((b) => b.name)]);
+  const meshName = (g: (typeof model.geoms)[number]): string => {
+    const base = `${g.name || model.bodies[g.body].name}_mesh`;
+    let name = base;
+    for (let k = 2; taken.has(name); k++) name = `${base}_${k}`;
+    taken.add(name);
+    return name;
+  };
+
   const materials = new Map<string, Material>();
   for (const g of model.geoms) {
     const key = g.rgba.join(',');
@@ -51,8 +62,9 @@ export async function writeGlb(model: MotionModel, frames: MotionFrames): Promis
       .setAttribute('NORMAL', accessor(doc, buffer, g.normals, 'VEC3'))
       .setIndices(accessor(doc, buffer, g.indices, 'SCALAR'))
       .setMaterial(material);
-    const mesh = doc.createMesh(g.name).addPrimitive(primitive);
-    bodyNodes[g.body].addChild(doc.createNode(g.name).setMesh(mesh).setTranslation(g.pos).setRotation(xyzw(g.quat)));
+    const name = meshName(g);
+    const mesh = doc.createMesh(name).addPrimitive(primitive);
+    bodyNodes[g.body].addChild(doc.createNode(name).setMesh(mesh).setTranslation(g.pos).setRotation(xyzw(g.quat)));
   }
 
   // One key per frame. glTF asks for strictly increasing times, which frame × step gives.

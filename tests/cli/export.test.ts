@@ -4,7 +4,7 @@
  * exit code 2.
  */
 import { spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import validator from 'gltf-validator';
@@ -46,6 +46,7 @@ describe('evogait replay --export', () => {
       [['--export', join(dir, 'motion.bvh'), '--fps', '0'], 'error: --fps must be a number from 1 to 1000; got "0"'],
       [['--export', join(dir, 'motion.bvh'), '--fps', 'abc'], 'error: --fps must be a number from 1 to 1000; got "abc"'],
       [['--export', join(dir, 'motion.bvh'), '--fps', '1e-300'], 'error: --fps must be a number from 1 to 1000; got "1e-300"'],
+      [['--export', join(dir, 'motion.bvh'), '--fps', '0x1e'], 'error: --fps must be a number from 1 to 1000; got "0x1e"'],
     ] as const) {
       const r = evogait('replay', run, ...args);
       expect(r.code, args.join(' ')).toBe(2);
@@ -66,6 +67,17 @@ describe('evogait export', () => {
     expect(r.code, r.err).toBe(0);
     expect(r.out).toMatch(/wrote .*export\.bvh \(26 frames at 25 fps/);
     expect(readFileSync(viaExport, 'utf8')).toBe(readFileSync(viaReplay, 'utf8'));
+  });
+
+  it('leaves the file that was there, and no piece of the new one, when writing fails', () => {
+    const glb = join(dir, 'kept.glb');
+    writeFileSync(glb, 'an earlier export');
+    // A file-size limit far below the motion's size: the write fails with EFBIG.
+    const r = spawnSync('bash', ['-c', `ulimit -f 8; exec "${process.execPath}" --import tsx src/cli/main.ts export "${run}" "${glb}"`], { cwd: root, encoding: 'utf8', timeout: 120_000 });
+    expect(r.status, r.stderr).not.toBe(0);
+    expect(r.stderr).toMatch(/EFBIG|too large/);
+    expect(readFileSync(glb, 'utf8')).toBe('an earlier export');
+    expect(existsSync(`${glb}.tmp`)).toBe(false);
   });
 
   it('refuses a file of another kind with one line and exit code 2, and a missing file name as a usage error', () => {

@@ -149,6 +149,8 @@ async function checkGlb(model: MotionModel, frames: MotionFrames, sim: Sim, refe
   const top = root.getDefaultScene()!.listChildren()[0];
   expect(angleBetween(quatFromXyzw(top.getRotation()), Z_UP_TO_Y_UP)).toBeLessThan(1e-7);
   expect(root.listMeshes()).toHaveLength(model.geoms.length);
+  const names = root.listNodes().map((n) => n.getName());
+  expect(new Set(names).size, 'every node has a name of its own').toBe(names.length);
   const times = root.listAnimations()[0].listSamplers()[0].getInput()!.getArray()!;
   expect(times).toHaveLength(frames.qpos.length);
   expect(times[times.length - 1]).toBeCloseTo((frames.qpos.length - 1) * frames.frameTime, 5);
@@ -259,6 +261,28 @@ describe('motion export of other joints', () => {
     await checkGlb(model, frames, sim, reference);
     checkBvh(model, frames, sim, reference);
   });
+
+  it('carries BVH angles on by whole turns: a body spinning past 180° does not jump back by 360°', async () => {
+    const sim = Sim.fromXml(await loadMujoco(), JOINTS_XML, 'joints');
+    sims.push(sim);
+    const model = describeModel(sim, 'joints');
+    sim.reset();
+    sim.views.qvel.set([0, 0, 0, 0, 0, 20]); // 20 rad/s about its own vertical axis: 29° a frame
+    const frames: MotionFrames = { frameTime: 5 * sim.timestep, qpos: [] };
+    for (let step = 0; step <= 100; step++) {
+      if (step % 5 === 0) frames.qpos.push(sim.views.qpos.slice());
+      sim.step();
+    }
+    const rows = writeBvh(model, frames).split('MOTION\n')[1].trim().split('\n').slice(2).map((r) => r.split(' ').map(Number));
+    const rootRotation = rows.map((r) => r.slice(3, 6));
+    const turned = Math.max(...rootRotation.map((r) => Math.max(...r.map(Math.abs))));
+    expect(turned, 'the spin went past a half turn').toBeGreaterThan(180);
+    // The root turns 29° a frame (its limbs swing freely, some faster): no jump of a whole turn.
+    for (let f = 1; f < rows.length; f++) {
+      for (let k = 0; k < 3; k++) expect(Math.abs(rootRotation[f][k] - rootRotation[f - 1][k]), `frame ${f}, root channel ${k}`).toBeLessThan(45);
+    }
+    checkBvh(model, frames, sim, frames.qpos.map((q) => q.slice()));
+  });
 });
 
 describe('motion export', () => {
@@ -278,6 +302,7 @@ describe('motion export', () => {
     expect(motionFormatOf('walk.GLB')).toEqual({ ok: true, value: 'glb' });
     expect(motionFormatOf('dir.v2/walk.bvh')).toEqual({ ok: true, value: 'bvh' });
     expect(motionFormatOf('walk.fbx')).toEqual({ ok: false, error: 'cannot export motion as .fbx: give a file ending in .glb or .bvh' });
+    expect(motionFormatOf('walk.glb ')).toEqual({ ok: false, error: 'cannot export motion as ".glb ": give a file ending in .glb or .bvh' });
     expect(motionFormatOf('dir.v2/walk')).toMatchObject({ ok: false, error: expect.stringMatching(/has no extension/) });
   });
 
