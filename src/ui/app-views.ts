@@ -44,6 +44,7 @@ export function installViews(store: Store<AppState>, replay: Replay, viewer: Vie
     const snippet = embedSnippet(document.baseURI, bestSettings, best.genome);
     // One line in the box (an input drops line breaks); the clipboard gets both lines.
     shareUrl.value = snippet.replace(/\n/g, ' ');
+    shareUrl.setAttribute('aria-label', 'embed code');
     shareBox.hidden = false;
     const copied = await copyText(snippet);
     store.set({ notice: copied ? 'Embed code copied: paste it into any page to show this genome.' : 'Copy the embed code below into any page.' });

@@ -20,6 +20,7 @@ import type { EvolutionSession } from './session.ts';
 import type { ViewOptions } from './viewer.ts';
 import type { AppState } from './state.ts';
 import type { Store } from './store.ts';
+import { actOnChoice } from './dom.ts';
 
 /** Windows this narrow start with the panel closed (index.html lays the page out to match). */
 const NARROW = '(max-width: 720px)';
@@ -144,6 +145,10 @@ export class Controls {
   private track(name: string, controller: Controller): Controller {
     this.bySetting.set(name, controller);
     controller.domElement.dataset.setting = name; // a stable handle for tests
+    // A dropdown applies the option chosen, not each one that arrow keys pass (a character load each).
+    const select = controller.domElement.querySelector('select');
+    const display = controller.domElement.querySelector('.lil-display');
+    if (select) actOnChoice(select, () => display && (display.textContent = select.selectedOptions[0]?.textContent ?? ''));
     return controller;
   }
 

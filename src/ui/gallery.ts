@@ -45,6 +45,7 @@ export class Gallery {
   private readonly empty = byId('gallery-empty', HTMLElement);
   private readonly usage = byId('gallery-usage', HTMLElement);
   private readonly input = byId('gallery-import', HTMLInputElement);
+  private readonly openButton = byId('gallery-open', HTMLButtonElement);
   private refreshing: Promise<void> = Promise.resolve();
 
   constructor(
@@ -53,8 +54,11 @@ export class Gallery {
     private readonly unavailable: string,
     private readonly actions: GalleryActions,
   ) {
-    byId('gallery-open', HTMLButtonElement).addEventListener('click', () => this.toggle());
+    this.openButton.addEventListener('click', () => this.toggle());
     byId('gallery-close', HTMLButtonElement).addEventListener('click', () => this.close());
+    this.panel.addEventListener('keydown', (e) => {
+      if (e.key === 'Escape') this.close();
+    });
     byId('gallery-import-button', HTMLButtonElement).addEventListener('click', () => this.input.click());
     byId('gallery-save-genome', HTMLButtonElement).addEventListener('click', () => void this.saveGenome());
     this.input.addEventListener('change', () => {
@@ -73,13 +77,20 @@ export class Gallery {
     else this.open();
   }
 
+  /** Shows the gallery and takes the focus to it: it comes after the settings panel in the page. */
   open(): void {
     this.panel.hidden = false;
+    this.openButton.setAttribute('aria-expanded', 'true');
+    byId('gallery-title', HTMLElement).focus();
     void this.refresh();
   }
 
+  /** Hides the gallery; focus inside it goes back to the button that opened it, not to the page. */
   close(): void {
+    const hadFocus = this.panel.contains(document.activeElement);
     this.panel.hidden = true;
+    this.openButton.setAttribute('aria-expanded', 'false');
+    if (hadFocus) this.openButton.focus();
   }
 
   /** Re-reads the list from storage (calls are queued, so the last one wins). */
@@ -186,7 +197,17 @@ export class Gallery {
     this.usage.textContent = use ? describeStorageUse(use) : '';
     this.empty.textContent = 'Nothing saved yet. Runs are saved here as they evolve; import run files written by evogait evolve --out.';
     this.empty.hidden = entries.length > 0;
+    // The list is rebuilt at every save (each generation of a run): focus on an entry's button stays on it.
+    const focused = document.activeElement;
+    const entry = focused instanceof HTMLElement && this.list.contains(focused) ? focused.closest('li') : null;
+    const at = entry && { id: entry.dataset.id, label: focused!.textContent, index: [...this.list.children].indexOf(entry) };
     this.list.replaceChildren(...entries.map((e) => this.item(e)));
+    if (at) {
+      const items = [...this.list.children] as HTMLElement[];
+      const same = items.find((li) => li.dataset.id === at.id) ?? items[Math.min(at.index, items.length - 1)]; // a deleted one: its neighbour
+      const buttons = [...(same?.querySelectorAll('button') ?? [])];
+      (buttons.find((b) => b.textContent === at.label) ?? buttons[0] ?? byId('gallery-title', HTMLElement)).focus();
+    }
   }
 
   private item(entry: SavedEntry): HTMLLIElement {

@@ -80,8 +80,9 @@ export class Hud {
   render(s: AppState, previous: AppState | undefined): void {
     this.status.dataset.generation = String(s.generation);
     this.status.dataset.phase = s.phase;
-    this.status.textContent = statusText(s);
-    this.notice.textContent = s.notice;
+    // A live region re-announces what is written to it: only changed text is written.
+    setText(this.status, statusText(s));
+    setText(this.notice, s.notice);
 
     this.progressBox.hidden = !s.progress;
     if (s.progress) {
@@ -166,6 +167,10 @@ export class Hud {
     const feet = replay.spec?.feet.map(footLabel) ?? [];
     this.gait.textContent = `gait${replay.episode?.done ? '' : ' so far'}: ${name} · on the floor ${footfall.dutyFactors.map((d, f) => `${feet[f] ?? f} ${Math.round(100 * d)} %`).join(', ')} of the time`;
   }
+}
+
+function setText(el: HTMLElement, text: string): void {
+  if (el.textContent !== text) el.textContent = text;
 }
 
 function statusText(s: AppState): string {

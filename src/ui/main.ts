@@ -32,7 +32,7 @@ import { initialState, type AppState } from './state.ts';
 import { createStore } from './store.ts';
 import { Viewer } from './viewer.ts';
 import { ExportPanel } from './export-panel.ts';
-import { byId, messageOf } from './dom.ts';
+import { actOnChoice, byId, messageOf } from './dom.ts';
 
 
 
@@ -55,6 +55,7 @@ async function main(): Promise<void> {
   const store = createStore<AppState>(initialState(query.settings, query.workers ?? defaultWorkerCount()));
   // Text, never markup: messages carry words from the address, MuJoCo and the server.
   store.subscribe((s) => (errorBox.textContent = s.error));
+  byId('error-close', HTMLButtonElement).addEventListener('click', () => store.set({ error: '' }));
   if (query.errors.length) store.set({ error: `Some settings in the address were left out:\n${query.errors.join('\n')}` });
 
   // Browser storage opens while MuJoCo loads; without it the page works, but keeps nothing.
@@ -259,8 +260,8 @@ async function main(): Promise<void> {
     }
   };
 
-  buttons.start.addEventListener('click', () => session.toggle());
-  buttons.step.addEventListener('click', () => session.step());
+  buttons.start.addEventListener('click', () => isEnabled(buttons.start) && session.toggle());
+  buttons.step.addEventListener('click', () => isEnabled(buttons.step) && session.step());
   buttons.reset.addEventListener('click', () => session.reset());
   buttons.evolveHere.addEventListener('click', () => {
     const { shared, settings } = store.get();
@@ -275,6 +276,7 @@ async function main(): Promise<void> {
     if (!best || !bestSettings) return;
     const link = shareLink(location.href, bestSettings, best.genome);
     shareUrl.value = link;
+    shareUrl.setAttribute('aria-label', 'share link');
     shareBox.hidden = false;
     const copied = await copyText(link);
     store.set({ notice: copied ? 'Link copied: it replays this genome exactly.' : 'Copy the link below: it replays this genome exactly.' });
@@ -289,6 +291,7 @@ async function main(): Promise<void> {
     if (!run.ok) store.set({ error: `${run.error[0].toUpperCase()}${run.error.slice(1)}.` });
     else await openRun(run.value, run.value.gait.name);
   };
+  actOnChoice(buttons.demo);
   buttons.demo.addEventListener('change', () => {
     const id = buttons.demo.value;
     buttons.demo.value = '';
@@ -315,12 +318,25 @@ function stoppedForLink({ generation, saved }: AppState): string {
   return `The run was stopped at generation ${generation} to replay this link${kept}.`;
 }
 
+/**
+ * Start and Step are turned off while a generation runs, as a keyboard user presses them: marked
+ * `aria-disabled`, not `disabled`, which would drop the focus to the page at every step.
+ */
+function setEnabled(button: HTMLButtonElement, enabled: boolean): void {
+  button.disabled = false;
+  button.setAttribute('aria-disabled', String(!enabled));
+}
+
+function isEnabled(button: HTMLButtonElement): boolean {
+  return button.getAttribute('aria-disabled') !== 'true';
+}
+
 function renderButtons(s: AppState): void {
   const loading = s.phase === 'loading';
   const running = s.phase === 'running' || s.phase === 'pausing';
-  buttons.start.disabled = loading || s.phase === 'pausing';
+  setEnabled(buttons.start, !loading && s.phase !== 'pausing');
   buttons.start.textContent = s.phase === 'running' ? 'Pause' : s.phase === 'pausing' ? 'Pausing…' : s.generation >= 0 ? 'Resume' : 'Start';
-  buttons.step.disabled = loading || running;
+  setEnabled(buttons.step, !loading && !running);
   buttons.reset.disabled = loading;
   buttons.share.disabled = !s.best || !s.bestSettings || !Number.isFinite(s.best.fitness);
   buttons.evolveHere.hidden = !(s.shared && s.bestSource === 'link');

@@ -1,0 +1,77 @@
+/**
+ * The page by keyboard: space presses the focused button (the shortcuts apply only where no
+ * control has the focus), arrow keys move through a dropdown without loading each option, the
+ * gallery takes the focus and gives it back, and the error message can be dismissed.
+ */
+import { expect, test } from './test.ts';
+import { collectErrors, openApp } from './helpers.ts';
+
+test.use({ viewport: { width: 800, height: 500 } });
+
+test('space presses the focused button and backspace on it resets nothing; the shortcuts work off the controls', async ({ page }) => {
+  const errors = collectErrors(page);
+  await openApp(page, './?population=4&seconds=1');
+  const status = page.locator('#status');
+  await page.locator('#step').focus();
+  await page.keyboard.press(' ');
+  await expect(status).toHaveAttribute('data-generation', '0');
+  await expect(status).toHaveAttribute('data-phase', 'paused'); // one step, not a start
+  await page.keyboard.press('Backspace');
+  await page.waitForTimeout(300);
+  await expect(status).toHaveAttribute('data-generation', '0');
+
+  await page.locator('#view').click(); // the view: no control has the focus
+  await page.keyboard.press(' ');
+  await expect(status).toHaveAttribute('data-phase', 'running');
+  await page.keyboard.press(' ');
+  await expect(status).not.toHaveAttribute('data-phase', 'running');
+  expect(errors).toEqual([]);
+});
+
+test('arrow keys move through a dropdown without loading what they pass; Enter takes the option reached', async ({ page }) => {
+  const errors = collectErrors(page);
+  await openApp(page);
+  const body = page.locator('body');
+  await expect(body).toHaveAttribute('data-character', 'monoped');
+  const demo = page.locator('#demo');
+  await demo.focus();
+  await page.keyboard.press('ArrowDown');
+  await page.keyboard.press('ArrowDown');
+  await page.waitForTimeout(500);
+  await expect(body).toHaveAttribute('data-character', 'monoped'); // the monoped's gait and the biped's were passed, not played
+  await page.keyboard.press('Enter');
+  await expect(body).toHaveAttribute('data-character', 'biped');
+  await expect(page.locator('#status')).toContainText('the evolved biped');
+
+  const character = page.locator('[data-setting="character"]');
+  await character.locator('select').focus();
+  await page.keyboard.press('ArrowDown');
+  await expect(character.locator('.lil-display')).toHaveText('Quadruped'); // the option reached is shown
+  await page.waitForTimeout(500);
+  await expect(body).toHaveAttribute('data-character', 'biped');
+  await page.keyboard.press('Enter');
+  await expect(body).toHaveAttribute('data-character', 'quadruped');
+  expect(errors).toEqual([]);
+});
+
+test('the gallery takes the focus as it opens and gives it back as it closes; Escape closes it', async ({ page }) => {
+  await openApp(page);
+  const open = page.locator('#gallery-open');
+  await open.focus();
+  await page.keyboard.press('Enter');
+  await expect(page.locator('#gallery')).toBeVisible();
+  await expect(open).toHaveAttribute('aria-expanded', 'true');
+  await expect(page.locator('#gallery-title')).toBeFocused();
+  await page.keyboard.press('Escape');
+  await expect(page.locator('#gallery')).toBeHidden();
+  await expect(open).toHaveAttribute('aria-expanded', 'false');
+  await expect(open).toBeFocused();
+});
+
+test('an error message can be dismissed', async ({ page }) => {
+  await openApp(page, './?population=abc');
+  await expect(page.getByRole('alert')).toContainText('population must be an integer');
+  await page.getByRole('button', { name: 'dismiss the message' }).click();
+  await expect(page.locator('#error')).toBeEmpty();
+  await expect(page.locator('#error-box')).toBeHidden();
+});
