@@ -4,7 +4,7 @@
  * gallery takes the focus and gives it back, and the error message can be dismissed.
  */
 import { expect, test } from './test.ts';
-import { collectErrors, openApp } from './helpers.ts';
+import { collectErrors, openApp, waitForGeneration } from './helpers.ts';
 
 test.use({ viewport: { width: 800, height: 500 } });
 
@@ -74,4 +74,17 @@ test('an error message can be dismissed', async ({ page }) => {
   await page.getByRole('button', { name: 'dismiss the message' }).click();
   await expect(page.locator('#error')).toBeEmpty();
   await expect(page.locator('#error-box')).toBeHidden();
+});
+
+test("focus stays on a saved run's button while the gallery's list is rebuilt at each generation's save", async ({ page }) => {
+  await openApp(page, './?population=4&seconds=1');
+  await page.locator('#start').click();
+  await waitForGeneration(page, 1);
+  await page.locator('#gallery-open').click();
+  const replayButton = () => page.locator('#gallery-list li').first().getByRole('button', { name: 'Replay' });
+  await replayButton().focus();
+  const saved = Number(await page.locator('#saved').getAttribute('data-generation'));
+  await expect.poll(async () => Number(await page.locator('#saved').getAttribute('data-generation')), { timeout: 60_000 }).toBeGreaterThan(saved + 1);
+  await expect(replayButton()).toBeFocused();
+  await page.locator('#start').click(); // pause
 });
