@@ -46,6 +46,8 @@ function termsJson(terms: FitnessTerms): string {
 
 export class Hud {
   private readonly status = byId('status');
+  /** What a screen reader is told: the status as its phase changes, not at every generation (about once a second). */
+  private readonly announce = byId('announce');
   private readonly notice = byId('notice');
   private readonly progressBox = byId('progress-box');
   private readonly progress = byId('progress') as HTMLProgressElement;
@@ -82,6 +84,7 @@ export class Hud {
     this.status.dataset.phase = s.phase;
     // A live region re-announces what is written to it: only changed text is written.
     setText(this.status, statusText(s));
+    if (s.phase !== previous?.phase) setText(this.announce, statusText(s));
     setText(this.notice, s.notice);
 
     this.progressBox.hidden = !s.progress;

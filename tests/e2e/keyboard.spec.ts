@@ -88,3 +88,17 @@ test("focus stays on a saved run's button while the gallery's list is rebuilt at
   await expect(replayButton()).toBeFocused();
   await page.locator('#start').click(); // pause
 });
+
+test('a screen reader is told the status as its phase changes, not at every generation', async ({ page }) => {
+  await openApp(page, './?population=4&seconds=1');
+  const announce = page.locator('#announce');
+  await expect(announce).toHaveAttribute('role', 'status');
+  await expect(announce).toHaveText(/^Ready: press Start/);
+  await page.locator('#start').click();
+  await expect(announce).toHaveText(/^Evaluating the first population/);
+  await waitForGeneration(page, 3);
+  await expect(page.locator('#status')).toHaveText(/^Running · generation \d+/);
+  await expect(announce).toHaveText(/^Evaluating the first population/); // the generations were not read out
+  await page.locator('#start').click();
+  await expect(announce).toHaveText(/^(Pausing|Paused)/);
+});
