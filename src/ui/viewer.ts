@@ -117,6 +117,7 @@ export class Viewer {
     placeForVr(b.scene.scene, this.renderer.xr.isPresenting, b.follow.point.x, b.follow.point.y);
     b.scene.setFocus(b.follow.point.x, b.follow.point.y);
     b.controls.update();
+    this.canvas.dataset.azimuth = b.controls.getAzimuthalAngle().toFixed(4); // where the camera looks from, for tests
     this.fitToCanvas(b.scene);
     b.scene.render(this.renderer);
     for (const f of this.afterRender) f();
@@ -160,6 +161,8 @@ export class Viewer {
     const controls = new OrbitControls(scene.camera, this.canvas);
     controls.target.copy(scene.frame());
     controls.enableDamping = true;
+    // By keyboard too, where the view can take the focus (the page's): shift + arrows orbit, arrows pan.
+    controls.listenToKeyEvents(this.canvas);
     controls.update();
     const sensorSite = sim.model.sensor_objid as Int32Array;
     const sites = spec.feet.map((f) => {

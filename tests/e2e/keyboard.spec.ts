@@ -102,3 +102,14 @@ test('a screen reader is told the status as its phase changes, not at every gene
   await page.locator('#start').click();
   await expect(announce).toHaveText(/^(Pausing|Paused)/);
 });
+
+test('the view orbits by keyboard once it has the focus: shift and the arrow keys', async ({ page }) => {
+  await openApp(page, './?population=4&seconds=1');
+  const view = page.locator('#view');
+  await view.focus();
+  await expect(view).toHaveAttribute('data-azimuth', /\d/);
+  const before = Number(await view.getAttribute('data-azimuth'));
+  for (let i = 0; i < 10; i++) await page.keyboard.press('Shift+ArrowLeft');
+  await expect.poll(async () => Math.abs(Number(await view.getAttribute('data-azimuth')) - before)).toBeGreaterThan(0.05);
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'idle'); // and the keys started nothing
+});
