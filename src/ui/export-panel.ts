@@ -23,6 +23,7 @@ export class ExportPanel {
   private readonly status: HTMLElement;
   private readonly perturbedLine: HTMLElement;
   private readonly restart: HTMLButtonElement;
+  private readonly pause: HTMLButtonElement;
   private readonly motionButtons: HTMLButtonElement[] = [];
   private readonly videoButton: HTMLButtonElement;
   private readonly seconds: HTMLInputElement;
@@ -45,7 +46,13 @@ export class ExportPanel {
     this.restart = button('Replay from start', 'replay-restart');
     this.restart.title = 'Plays the episode again from its start, exactly as evaluated (undoes pushes)';
     this.restart.addEventListener('click', () => this.restartReplay());
-    buttons.append(this.restart);
+    // Motion that starts by itself must be possible to stop (WCAG 2.2.2); an animator also holds a pose to look at it.
+    this.pause = button('Pause replay', 'replay-pause');
+    this.pause.addEventListener('click', () => {
+      this.replay.paused = !this.replay.paused;
+      this.update();
+    });
+    buttons.append(this.pause, this.restart);
 
     this.perturbedLine = element('p', { id: 'perturbed', hidden: true });
     this.perturbedLine.textContent = 'Perturbed by a push: this episode is no longer the genome’s evaluation. “Replay from start” replays it exactly.';
@@ -107,6 +114,9 @@ export class ExportPanel {
     if ((this.canvas.dataset.perturbed === 'true') !== perturbed) this.canvas.dataset.perturbed = String(perturbed);
     const playing = Boolean(this.replay.item);
     this.restart.disabled = !playing;
+    this.pause.disabled = !playing;
+    const label = this.replay.paused ? 'Play replay' : 'Pause replay';
+    if (this.pause.textContent !== label) this.pause.textContent = label;
     for (const b of this.motionButtons) b.disabled = !playing || this.recording;
     this.videoButton.disabled = this.recording;
   }
@@ -144,6 +154,7 @@ export class ExportPanel {
     this.recording = true;
     this.setStatus('recording', `Recording ${options.seconds} s at ${width} × ${height}…`);
     try {
+      this.replay.paused = false; // a video of a held pose would be a picture
       this.replay.replayFromStart();
       const blob = await recordVideo(this.viewer, this.canvas, options);
       const name = `evogait-${this.replay.spec?.id ?? 'view'}-${width}x${height}.webm`;

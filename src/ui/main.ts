@@ -89,6 +89,8 @@ async function main(): Promise<void> {
   let replay: Replay;
   try {
     replay = new Replay(await loadMujocoInBrowser(), browserCharacterSource(modelsBase));
+    // A visitor whose system asks for reduced motion sees the character hold its pose until Play replay.
+    replay.paused = matchMedia('(prefers-reduced-motion: reduce)').matches;
   } catch (err) {
     store.set({ error: messageOf(err) });
     throw err;

@@ -51,6 +51,11 @@ export class Replay {
   perturbed = false;
   /** Counts episode starts, so a view can tell a new episode from the one it drew. */
   episodeNumber = 0;
+  /** While set, the episode does not advance; the character holds its pose. */
+  paused = false;
+  /** Wall-clock milliseconds spent paused, taken off the clock the episode sees. */
+  protected pausedMs = 0;
+  protected pausedSince: number | undefined;
 
   private readonly sims = new Map<string, { sim: Sim; spec: CharacterSpec }>();
   private runner: { key: string; runner: EpisodeRunner } | undefined;
@@ -126,8 +131,20 @@ export class Replay {
     return { model, frames };
   }
 
-  /** Advances the episode to wall-clock time `nowMs` (rAF clock). */
+  /** Advances the episode to wall-clock time `nowMs` (rAF clock), less the time spent paused. */
   advance(nowMs: number): void {
+    if (this.paused) {
+      this.pausedSince ??= nowMs;
+      return;
+    }
+    if (this.pausedSince !== undefined) {
+      this.pausedMs += nowMs - this.pausedSince;
+      this.pausedSince = undefined;
+    }
+    this.advanceClock(nowMs - this.pausedMs);
+  }
+
+  private advanceClock(nowMs: number): void {
     const episode = this.episode;
     if (!episode || !this.sim) return;
     if (episode.done) {

@@ -1,5 +1,6 @@
 /**
- * The app's real-time replay (src/ui/replay.ts) with a pause, for the widget. Several players
+ * The app's real-time replay (src/ui/replay.ts, which pauses) with a rest while the player is
+ * out of view, for the widget. Several players
  * on a page share one MuJoCo module, so another player compiling its model may grow the
  * WebAssembly heap and detach this player's views; `Sim.views` then reads them anew, and the
  * episode in progress goes on undisturbed.
@@ -7,24 +8,7 @@
 import { Replay } from '../ui/replay.ts';
 
 export class PlayerReplay extends Replay {
-  /** While set, the episode does not advance; the character holds its pose. */
-  paused = false;
-  /** Wall-clock milliseconds spent paused, taken off the clock the replay sees. */
-  private pausedMs = 0;
-  private pausedSince: number | undefined;
   private restingSince: number | undefined;
-
-  override advance(nowMs: number): void {
-    if (this.paused) {
-      this.pausedSince ??= nowMs;
-      return;
-    }
-    if (this.pausedSince !== undefined) {
-      this.pausedMs += nowMs - this.pausedSince;
-      this.pausedSince = undefined;
-    }
-    super.advance(nowMs - this.pausedMs);
-  }
 
   /** The player is out of view from `nowMs`: its episode waits, as while paused, until `wake`. */
   rest(nowMs: number): void {

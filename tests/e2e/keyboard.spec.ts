@@ -113,3 +113,24 @@ test('the view orbits by keyboard once it has the focus: shift and the arrow key
   await expect.poll(async () => Math.abs(Number(await view.getAttribute('data-azimuth')) - before)).toBeGreaterThan(0.05);
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'idle'); // and the keys started nothing
 });
+
+test('the replay pauses and plays on; with reduced motion asked for, it starts paused', async ({ page }) => {
+  const replayTime = () => page.locator('#terms tr', { hasText: 'time (s)' }).locator('td').last().textContent();
+  await openApp(page); // the bare address plays the shipped monoped
+  const pause = page.getByRole('button', { name: 'Pause replay' });
+  await expect.poll(replayTime).not.toBe('–');
+  await pause.click();
+  await expect(page.getByRole('button', { name: 'Play replay' })).toBeVisible();
+  const held = await replayTime();
+  await page.waitForTimeout(600);
+  expect(await replayTime()).toBe(held);
+  await page.getByRole('button', { name: 'Play replay' }).click();
+  await expect.poll(replayTime).not.toBe(held);
+
+  await page.emulateMedia({ reducedMotion: 'reduce' });
+  await page.reload();
+  await expect(page.locator('body')).toHaveAttribute('data-ready', 'true', { timeout: 60_000 });
+  await expect(page.getByRole('button', { name: 'Play replay' })).toBeVisible();
+  await page.waitForTimeout(600);
+  expect(await replayTime()).toMatch(/^(–|0\.0\d)$/);
+});
