@@ -205,7 +205,9 @@ export class EvogaitPlayer extends HTMLElement {
       this.showMessage(`Loading the ${config.value.character}…`);
       if (!(await replay.showCharacter(config.value.character)) || load !== this.loads) return;
       const shared = config.value.shared;
-      replay.paused = !(this.requestedPlay ?? config.value.autoplay);
+      // `autoplay` yields to a system that asks for reduced motion; play() and the Play button do not.
+      const autoplay = config.value.autoplay && !matchMedia('(prefers-reduced-motion: reduce)').matches;
+      replay.paused = !(this.requestedPlay ?? autoplay);
       this.requestedPlay = undefined;
       if (shared) replay.play({ genome: shared.genome, settings: shared.settings, expected: NaN });
       this.note = shared ? modelNotice(shared.settings.character, shared.model) : '';

@@ -240,6 +240,17 @@ test.describe('the embeddable player', () => {
     expect(errors).toEqual([]);
   });
 
+  test('autoplay yields to a system that asks for reduced motion; play() does not', async ({ page }) => {
+    await page.emulateMedia({ reducedMotion: 'reduce' });
+    await openEmbed(page, [{ genome: fragment('monoped', 8), autoplay: true }]);
+    const p = player(page, 0);
+    await expect(p).toHaveAttribute('data-state', 'ready');
+    await page.waitForTimeout(500);
+    expect(await currentTime(p)).toBe(0);
+    await p.evaluate((el) => (el as HTMLElement & { play(): void }).play());
+    await expect.poll(() => currentTime(p)).toBeGreaterThan(0);
+  });
+
   test('a long page of players: each has a scene only while in view, its episode waits out of it, and all are ready', async ({ page }) => {
     const errors = collectErrors(page);
     const warnings: string[] = [];
