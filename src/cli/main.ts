@@ -98,7 +98,9 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     : new NodeWorkerPool({ workers: opts.workers as number, deadlineMs: opts.deadline as number });
   const progress = progressReporter(settings.evolution.maxGenerations, !opts.quiet);
   const abort = new AbortController();
+  // Ctrl-C, or a terminate signal (a job stopped, `kill`): the run stops as it can, writes its file and tells the views.
   process.once('SIGINT', () => abort.abort());
+  process.once('SIGTERM', () => abort.abort());
   try {
     const spec = getCharacter(settings.character);
     // Competing starts report their generations but write no file: there is no run yet to resume.

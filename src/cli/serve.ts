@@ -4,7 +4,9 @@
  * after every generation, as the same messages the app sends its view windows
  * (src/core/view-message.ts), and while competing starts run, how far they are, in words. A view that connects late gets every message sent so far first,
  * so it knows the whole run. Only pages served from this machine (a loopback origin) may
- * connect; other origins are refused with close code 1008.
+ * connect; other origins are refused with close code 1008. Views send nothing that is read: a
+ * client whose frames are malformed or too large is dropped, and the run goes on (an error on
+ * a socket with no listener would end the process, and the run with it).
  */
 import { WebSocketServer, type WebSocket } from 'ws';
 import { modelFingerprintOf } from '../characters/registry.ts';
@@ -15,6 +17,9 @@ import type { Progress } from '../evaluate/evolution.ts';
 
 /** Where the server listens: this machine only. */
 export const SERVE_HOST = '127.0.0.1';
+
+/** The largest message a view may send (it has nothing to say; ws's default is 100 MiB). */
+const MAX_VIEW_MESSAGE_BYTES = 4096;
 
 /** True for a browser origin on this machine (or none: a program that is not a browser page). */
 export function isLoopbackOrigin(origin: string | undefined): boolean {
@@ -36,6 +41,7 @@ export class ViewServer {
     readonly port: number,
   ) {
     server.on('connection', (socket: WebSocket, request) => {
+      socket.on('error', () => socket.terminate());
       if (!isLoopbackOrigin(request.headers.origin)) {
         socket.close(1008, 'only pages on this machine may watch this run');
         return;
@@ -47,7 +53,7 @@ export class ViewServer {
   /** Listens on `port` (0 picks a free one); rejects with a readable reason when it cannot. */
   static start(port: number): Promise<ViewServer> {
     return new Promise((resolve, reject) => {
-      const server = new WebSocketServer({ host: SERVE_HOST, port });
+      const server = new WebSocketServer({ host: SERVE_HOST, port, maxPayload: MAX_VIEW_MESSAGE_BYTES });
       server.once('listening', () => {
         const address = server.address();
         resolve(new ViewServer(server, typeof address === 'object' && address ? address.port : port));

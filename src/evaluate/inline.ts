@@ -1,4 +1,9 @@
-/** Evaluates in the calling thread: for tests, replays and machines without workers. */
+/**
+ * Evaluates in the calling thread: for tests, replays and machines without workers. Each batch
+ * first lets the event loop turn: a run evaluated here is otherwise one unbroken task, in
+ * which no signal is handled (Ctrl-C did not stop `evolve --workers 0` before its end), no view
+ * of `--serve` connects, and no timer fires.
+ */
 import type { Settings } from '../core/settings.ts';
 import type { Mujoco } from '../../wasm/mujoco.ts';
 import { BatchRunner, type CharacterSource } from './batch.ts';
@@ -20,10 +25,16 @@ export class InlineEvaluator implements Evaluator {
 
   async evaluate(settings: Settings, individuals: readonly Individual[], conditions: Conditions = {}): Promise<Evaluation[]> {
     if (individuals.length === 0) return [];
+    await nextTask();
     return this.nominals.evaluate(settings, individuals, conditions, async (hinted) => collect(hinted, [await this.runner.run(packBatch(settings, hinted, conditions))], new Map()));
   }
 
   async close(): Promise<void> {
     this.runner.dispose();
   }
+}
+
+/** Resolves in a later task of the event loop (after pending I/O and signals), not in a microtask. */
+function nextTask(): Promise<void> {
+  return new Promise((resolve) => (typeof setImmediate === 'function' ? setImmediate(resolve) : setTimeout(resolve, 0)));
 }

@@ -51,16 +51,22 @@ async function main(): Promise<void> {
 
   let messages = 0;
   let shownGenome = '';
+  /** The run said it ended: a lost connection after that is no news. */
+  let ended = false;
   /** Messages are handled one at a time: a character may have to load first. */
   let queue = Promise.resolve();
   const onBest = async (m: BestMessage): Promise<void> => {
     messages++;
+    ended = false;
     body.dataset.messages = String(messages);
     status.dataset.generation = String(m.generation);
     body.dataset.bestFitness = String(m.fitness);
     status.textContent = m.generation >= 0 ? `Generation ${m.generation}` : 'A shared genome';
     bestLine.textContent = `best Z = ${Number(m.fitness.toPrecision(6))}${m.summary ? ` · mean ${Number(m.summary.mean.toPrecision(4))} · σ ${Number(m.summary.sigma.toPrecision(3))}` : ''}`;
-    if (m.genome === shownGenome) return;
+    if (m.genome === shownGenome) {
+      errorBox.textContent = ''; // the genome shown is good: an error of a later, bad one is past
+      return;
+    }
     const link = readLink(m.genome);
     if (!link.ok) {
       errorBox.textContent = `The best genome cannot be replayed: ${link.error}`;
@@ -77,7 +83,10 @@ async function main(): Promise<void> {
     const handle = async (): Promise<void> => {
       if (m.kind === 'best') await onBest(m);
       else if (m.kind === 'progress' && Number(status.dataset.generation) < 0) status.textContent = m.text;
-      else if (m.kind === 'end') status.textContent = `The run ended after generation ${status.dataset.generation}: ${m.reasons.join('; ') || 'stopped'}`;
+      else if (m.kind === 'end') {
+        ended = true;
+        status.textContent = `The run ended after generation ${status.dataset.generation}: ${m.reasons.join('; ') || 'stopped'}`;
+      }
     };
     queue = queue.then(handle).catch((err: unknown) => void (errorBox.textContent = messageOf(err)));
   };
@@ -85,7 +94,10 @@ async function main(): Promise<void> {
     message: onMessage,
     status: (text: string, connected: boolean) => {
       body.dataset.connected = String(connected);
-      if (Number(status.dataset.generation) < 0) status.textContent = text;
+      const generation = Number(status.dataset.generation);
+      if (generation < 0) status.textContent = text;
+      // A run that stopped without saying so (its command was killed): say it on screen, not in a tooltip.
+      else if (!connected && !ended) status.textContent = `Generation ${generation}, the last one seen. ${text}`;
       else bestLine.title = text;
     },
   };

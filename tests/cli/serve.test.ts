@@ -1,5 +1,6 @@
 import { spawn } from 'node:child_process';
-import { mkdtempSync } from 'node:fs';
+import { connect, type Socket } from 'node:net';
+import { mkdtempSync, readFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterEach, describe, expect, it } from 'vitest';
@@ -43,6 +44,17 @@ function evogait(...args: string[]): Promise<{ code: number | null; err: string 
   });
 }
 
+/** A WebSocket connection by hand, upgraded, so that it can send what no client library would. */
+function rawUpgrade(port: number): Promise<Socket> {
+  return new Promise((resolve, reject) => {
+    const socket = connect(port, '127.0.0.1', () => {
+      socket.write(`GET / HTTP/1.1\r\nHost: 127.0.0.1:${port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\n\r\n`);
+    });
+    socket.once('data', (d) => (String(d).startsWith('HTTP/1.1 101') ? resolve(socket) : reject(new Error(String(d)))));
+    socket.on('error', reject);
+  });
+}
+
 const best = (generation: number): ViewMessage => ({ kind: 'best', generation, fitness: generation / 2, genome: `genome=G${generation}` });
 
 describe('evolve --serve', () => {
@@ -57,6 +69,22 @@ describe('evolve --serve', () => {
     server.publish({ kind: 'end', reasons: ['reached maxGenerations = 2'] });
     const { messages } = await late;
     expect(messages).toEqual([best(0), best(1), best(2), { kind: 'end', reasons: ['reached maxGenerations = 2'] }]);
+  });
+
+  it('drops a view that sends a malformed or oversized frame, and goes on serving the others', async () => {
+    server = await ViewServer.start(0);
+    server.publish(best(0));
+    // A frame from a client without its mask: ws raises an error on that socket, which used to end the process.
+    const raw = await rawUpgrade(server.port);
+    const rawClosed = new Promise((resolve) => raw.on('close', resolve));
+    raw.write(Buffer.from([0x81, 0x02, 0x68, 0x69]));
+    await rawClosed;
+    const big = new WebSocket(server.url);
+    await new Promise((resolve) => big.on('open', resolve));
+    const bigClosed = new Promise<number>((resolve) => big.on('close', resolve));
+    big.send(new Uint8Array(64 * 1024));
+    expect(await bigClosed).toBe(1009); // message too big
+    expect(await listen(server.url, 1)).toEqual({ messages: [best(0)] });
   });
 
   it('refuses pages of other sites with close code 1008', async () => {
@@ -98,6 +126,34 @@ describe('evolve --serve', () => {
       expect(all.slice(4, 7).map((m) => (m.kind === 'best' ? m.generation : -1))).toEqual([0, 1, 2]);
     } finally {
       cli.kill('SIGTERM');
+    }
+  }, 120_000);
+
+  it('stops on a terminate signal as on Ctrl-C: the views are told and the run file is written', async () => {
+    const probe = await ViewServer.start(0);
+    const port = probe.port;
+    await probe.close();
+    const out = join(dir, 'terminated.json');
+    const cli = spawn(
+      process.execPath,
+      ['--import', 'tsx', 'src/cli/main.ts', 'evolve', '--serve', String(port), '--character', 'monoped', '--no-preset', '--generations', '500', '--stall-window', '500', '--population', '8', '--seconds', '5', '--workers', '0', '--seed', '4', '--out', out, '--quiet'],
+      { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] },
+    );
+    const exited = new Promise<number | null>((resolve) => cli.on('close', resolve));
+    try {
+      await new Promise<void>((resolve) => cli.stdout.on('data', (d: Buffer) => String(d).includes('serving the run') && resolve()));
+      const messages: ViewMessage[] = [];
+      const ws = new WebSocket(`ws://127.0.0.1:${port}`);
+      ws.on('message', (data) => {
+        messages.push(JSON.parse(String(data)) as ViewMessage);
+        if (messages.length === 2) cli.kill('SIGTERM'); // mid-run
+      });
+      expect(await exited).toBe(0);
+      expect(messages.at(-1)).toEqual({ kind: 'end', reasons: ['stopped by the user'] });
+      const run = JSON.parse(readFileSync(out, 'utf8')) as { stopReasons: { reason: string }[] };
+      expect(run.stopReasons.map((r) => r.reason)).toEqual(['aborted']);
+    } finally {
+      cli.kill('SIGKILL');
     }
   }, 120_000);
 

@@ -129,6 +129,23 @@ test('a view page connected to evolve --serve receives the generations of a head
   test.info().annotations.push({ type: 'evolve --serve output', description: output.trim() });
 });
 
+test('a view of evolve --serve says so when the command stops without a word, and waits for the next run', async ({ page }) => {
+  test.setTimeout(120_000);
+  await page.goto(`./view.html?serve=ws://127.0.0.1:${SERVE_PORT}`);
+  const cli = spawn(
+    process.execPath,
+    ['--import', 'tsx', 'src/cli/main.ts', 'evolve', '--serve', String(SERVE_PORT), '--population', '6', '--seconds', '1', '--generations', '400', '--workers', '1', '--seed', '6', '--out', test.info().outputPath('killed.json'), '--quiet'],
+    { stdio: ['ignore', 'ignore', 'ignore'] },
+  );
+  try {
+    await expect.poll(async () => Number(await page.locator('#status').getAttribute('data-generation')), { timeout: 90_000 }).toBeGreaterThanOrEqual(1);
+  } finally {
+    cli.kill('SIGKILL'); // no end message
+  }
+  await expect(page.locator('body')).toHaveAttribute('data-connected', 'false', { timeout: 30_000 });
+  await expect(page.locator('#status')).toContainText(/^Generation \d+, the last one seen\. Waiting for a run at ws:\/\/127\.0\.0\.1:\d+/);
+});
+
 test('Enter VR shows only where WebXR offers immersive VR', async ({ page, context }) => {
   await openApp(page);
   await expect(page.locator('body')).toHaveAttribute('data-vr', 'unsupported'); // the support check is asynchronous
