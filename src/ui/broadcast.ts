@@ -1,11 +1,13 @@
 /**
  * The app's side of the view windows: after every generation and every change of the best (a
  * re-scoring, an opened link) it posts the best to the BroadcastChannel that its view windows
- * (view.html) listen on, and answers a view that opens with the current best.
+ * (view.html) listen on, and answers a view that opens with the current best. A reset, and the
+ * page going away (closed or reloaded), end what the views show, so that none goes on showing
+ * a run that is gone as if it were running.
  */
 import { modelFingerprintOf } from '../characters/registry.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
-import { VIEW_CHANNEL, parseViewMessage, type BestMessage } from '../core/view-message.ts';
+import { VIEW_CHANNEL, parseViewMessage, type BestMessage, type EndMessage } from '../core/view-message.ts';
 import type { AppState } from './state.ts';
 import type { Store } from './store.ts';
 
@@ -34,12 +36,17 @@ export function broadcastBest(store: Store<AppState>): () => void {
     const m = parseViewMessage(e.data);
     if (m.ok && m.value.kind === 'hello') post(store.get());
   };
+  const end = (why: string): void => channel.postMessage({ kind: 'end', reasons: [why] } satisfies EndMessage);
   const unsubscribe = store.subscribe((s, prev) => {
+    if (prev.generation >= 0 && s.generation < 0 && !bestMessage(s)) end('the run was reset in the app');
     // Every generation, so the views count them too, even when the best stays the same.
-    if (s.best !== prev.best || s.bestSettings !== prev.bestSettings || s.generation !== prev.generation) post(s);
+    else if (s.best !== prev.best || s.bestSettings !== prev.bestSettings || s.generation !== prev.generation) post(s);
   });
+  const gone = (): void => end('the app page was closed or reloaded');
+  window.addEventListener('pagehide', gone);
   return () => {
     unsubscribe();
+    window.removeEventListener('pagehide', gone);
     channel.close();
   };
 }

@@ -85,7 +85,9 @@ async function main(): Promise<void> {
       else if (m.kind === 'progress' && Number(status.dataset.generation) < 0) status.textContent = m.text;
       else if (m.kind === 'end') {
         ended = true;
-        status.textContent = `The run ended after generation ${status.dataset.generation}: ${m.reasons.join('; ') || 'stopped'}`;
+        const generation = Number(status.dataset.generation);
+        const why = m.reasons.join('; ') || 'stopped';
+        status.textContent = generation >= 0 ? `The run ended after generation ${generation}: ${why}` : `${why[0].toUpperCase()}${why.slice(1)}.`;
       }
     };
     queue = queue.then(handle).catch((err: unknown) => void (errorBox.textContent = messageOf(err)));

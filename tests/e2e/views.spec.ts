@@ -65,6 +65,15 @@ test('View opens a second window that receives the best genome and replays it', 
   const late = await context.newPage();
   await late.goto('./view.html');
   await expect(late.locator('body')).toHaveAttribute('data-best-fitness', fitness);
+  await late.close();
+
+  // A reset, and the page going away, end what the view shows.
+  await page.locator('#reset').click();
+  await expect(view.locator('#status')).toHaveText(`The run ended after generation ${generation}: the run was reset in the app`);
+  await evolve(page, 1);
+  await expect(view.locator('#status')).not.toContainText('reset');
+  await page.close();
+  await expect(view.locator('#status')).toContainText('the app page was closed or reloaded');
   expect(errors).toEqual([]);
   expect(viewErrors).toEqual([]);
 });
