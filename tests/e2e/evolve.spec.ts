@@ -29,7 +29,7 @@ test('evolves the monoped; the share link replays the same terms, bit for bit, i
 
   await page.getByRole('button', { name: 'Start', exact: true }).click();
   await waitForGeneration(page, 3);
-  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByRole('button', { name: 'Pause', exact: true }).click();
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
   const g = await generation(page);
   expect(g).toBeGreaterThanOrEqual(3);
@@ -71,7 +71,7 @@ test('evolves the quadruped mirror-symmetric, as the query string asks: the shar
   await openApp(page, './?character=quadruped&mirror=antiphase&population=6&seconds=1');
   await page.getByRole('button', { name: 'Start', exact: true }).click();
   await waitForGeneration(page, 2);
-  await page.getByRole('button', { name: 'Pause' }).click();
+  await page.getByRole('button', { name: 'Pause', exact: true }).click();
   await page.getByRole('button', { name: 'Share' }).click();
   const link = await page.locator('#share-url').inputValue();
   const shared = decodeGenomeFragment(link.slice(link.indexOf('#')), characterIds);
