@@ -18,7 +18,7 @@
  *   not spin the body between two frames.
  */
 import { Euler, Quaternion } from 'three';
-import type { MotionFrames, MotionModel } from './motion.ts';
+import { uniqueName, type MotionFrames, type MotionModel } from './motion.ts';
 import { localPoses, rotationToYUp, toYUp, type Vec3 } from './pose.ts';
 
 const ROTATION_CHANNELS = ['Zrotation', 'Xrotation', 'Yrotation'];
@@ -101,14 +101,8 @@ function endOffset(model: MotionModel, b: number): Vec3 {
 
 /** BVH names are single words and must differ; MuJoCo's may hold other characters. */
 function uniqueNames(names: string[]): string[] {
-  const seen = new Set<string>();
-  return names.map((name) => {
-    const base = name.replace(/[^A-Za-z0-9_.-]/g, '_') || 'body';
-    let unique = base;
-    for (let n = 2; seen.has(unique); n++) unique = `${base}_${n}`;
-    seen.add(unique);
-    return unique;
-  });
+  const taken = new Set<string>();
+  return names.map((name) => uniqueName(name.replace(/[^A-Za-z0-9_.-]/g, '_') || 'body', taken));
 }
 
 function vec(v: readonly number[]): string {

@@ -10,7 +10,7 @@
  */
 import { Document, WebIO, type Accessor, type Buffer, type Material, type Node } from '@gltf-transform/core';
 import { Color, SRGBColorSpace } from 'three';
-import type { MotionFrames, MotionModel } from './motion.ts';
+import { uniqueName, type MotionFrames, type MotionModel } from './motion.ts';
 import { Z_UP_TO_Y_UP, localPoses, sameHemisphere, type Quat } from './pose.ts';
 
 /** The name of the animation clip. */
@@ -37,13 +37,6 @@ export async function writeGlb(model: MotionModel, frames: MotionFrames): Promis
   // Names unique over the file: tools that find or retarget nodes by name (Blender renames a copy
   // `head.001`) take the body's node for the body. A geom's node is `<geom or body name>_mesh`.
   const taken = new Set([model.character, ...model.bodies.map((b) => b.name)]);
-  const meshName = (g: (typeof model.geoms)[number]): string => {
-    const base = `${g.name || model.bodies[g.body].name}_mesh`;
-    let name = base;
-    for (let k = 2; taken.has(name); k++) name = `${base}_${k}`;
-    taken.add(name);
-    return name;
-  };
 
   const materials = new Map<string, Material>();
   for (const g of model.geoms) {
@@ -62,7 +55,7 @@ export async function writeGlb(model: MotionModel, frames: MotionFrames): Promis
       .setAttribute('NORMAL', accessor(doc, buffer, g.normals, 'VEC3'))
       .setIndices(accessor(doc, buffer, g.indices, 'SCALAR'))
       .setMaterial(material);
-    const name = meshName(g);
+    const name = uniqueName(`${g.name || model.bodies[g.body].name}_mesh`, taken);
     const mesh = doc.createMesh(name).addPrimitive(primitive);
     bodyNodes[g.body].addChild(doc.createNode(name).setMesh(mesh).setTranslation(g.pos).setRotation(xyzw(g.quat)));
   }

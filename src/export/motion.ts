@@ -173,3 +173,11 @@ function triple(a: ArrayLike<number>, i: number): [number, number, number] {
 function quad(a: ArrayLike<number>, i: number): [number, number, number, number] {
   return [a[4 * i], a[4 * i + 1], a[4 * i + 2], a[4 * i + 3]];
 }
+
+/** `base`, or `base_2`, `base_3` … where it is taken; the name returned is taken from then on. */
+export function uniqueName(base: string, taken: Set<string>): string {
+  let name = base;
+  for (let n = 2; taken.has(name); n++) name = `${base}_${n}`;
+  taken.add(name);
+  return name;
+}
