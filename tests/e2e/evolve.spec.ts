@@ -124,24 +124,21 @@ test("a link's character is shown over the address's, and the page says so", asy
 test('an out-of-range value is refused with its range; space pauses and resumes, backspace resets', async ({ page }) => {
   const errors = collectErrors(page);
   await openApp(page, './?population=6&seconds=1');
-  await typeSetting(page, 'population', '20000');
-  await expect(page.getByRole('alert')).toContainText('population must be an integer from 0 to 10000; got 20000');
-  await expect(page.locator('[data-setting="population"] input')).toHaveValue('6');
-  await typeSetting(page, 'max-steps', '0');
-  await expect(page.getByRole('alert')).toContainText('max-steps must be an integer from 1 to 1000; got 0');
-  // What lil-gui alone would take as 12, put back silently, or clamp to the slider's end.
-  await typeSetting(page, 'population', '12abc');
-  await expect(page.getByRole('alert')).toContainText('population must be an integer from 0 to 10000; got "12abc"');
-  await expect(page.locator('[data-setting="population"] input')).toHaveValue('6');
-  await typeSetting(page, 'seconds', 'abc');
-  await expect(page.getByRole('alert')).toContainText('seconds must be a number from');
-  await expect(page.getByRole('alert')).toContainText('got "abc"');
-  await expect(page.locator('[data-setting="seconds"] input')).toHaveValue('1');
-  await typeSetting(page, 'fall-factor', '3');
-  await expect(page.getByRole('alert')).toContainText('fall-factor must be a number from 0 to 1; got 3');
-  await expect(page.locator('[data-setting="fall-factor"] input')).toHaveValue('0.5');
-  await typeSetting(page, 'workers', '0x2');
-  await expect(page.getByRole('alert')).toContainText('workers must be an integer from 1 to 64; got "0x2"');
+  // Each is refused with its range, and the box shows the value kept; among them what lil-gui
+  // alone would take as 12 (`12abc`), put back silently (`abc`), or clamp to the slider's end (3).
+  const refused: [name: string, typed: string, says: string[], kept?: string][] = [
+    ['population', '20000', ['population must be an integer from 0 to 10000; got 20000'], '6'],
+    ['max-steps', '0', ['max-steps must be an integer from 1 to 1000; got 0']],
+    ['population', '12abc', ['population must be an integer from 0 to 10000; got "12abc"'], '6'],
+    ['seconds', 'abc', ['seconds must be a number from', 'got "abc"'], '1'],
+    ['fall-factor', '3', ['fall-factor must be a number from 0 to 1; got 3'], '0.5'],
+    ['workers', '0x2', ['workers must be an integer from 1 to 64; got "0x2"']],
+  ];
+  for (const [name, typed, says, kept] of refused) {
+    await typeSetting(page, name, typed);
+    for (const text of says) await expect(page.getByRole('alert')).toContainText(text);
+    if (kept !== undefined) await expect(page.locator(`[data-setting="${name}"] input`)).toHaveValue(kept);
+  }
   await typeSetting(page, 'population', '7');
   await expect(page.locator('#error')).toBeEmpty();
   await expect(page.locator('[data-setting="population"] input')).toHaveValue('7');
