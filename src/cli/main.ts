@@ -36,19 +36,19 @@ const program = new Command('evogait')
 // Flags are read as settings are (numberFromText): decimal text only, so not '' (which Number()
 // reads as 0), hex or Infinity.
 const integer = (name: string, min: number, max = Infinity) => (value: string) => {
-  const n = numberFromText(value) as number;
+  const n = numberFromText(value);
   if (!Number.isInteger(n) || n < min || n > max) throw new InvalidArgumentError(`${name} must be an integer ${max === Infinity ? `≥ ${min}` : `from ${min} to ${max}`}; got ${quote(value)}`);
   return n;
 };
 
 const positiveNumber = (name: string) => (value: string) => {
-  const n = numberFromText(value) as number;
+  const n = numberFromText(value);
   if (!Number.isFinite(n) || n <= 0) throw new InvalidArgumentError(`${name} must be a number > 0; got ${quote(value)}`);
   return n;
 };
 
 const port = (name: string) => (value: string) => {
-  const n = numberFromText(value) as number;
+  const n = numberFromText(value);
   if (!Number.isInteger(n) || n < 1 || n > 65535) throw new InvalidArgumentError(`${name} must be a port number from 1 to 65535; got ${quote(value)}`);
   return n;
 };
@@ -191,7 +191,7 @@ program
 async function replayCommand(source: string, opts: { trajectory?: string; export?: string; fps: string }): Promise<void> {
   const format = opts.export === undefined ? undefined : motionFormatOf(opts.export);
   if (format && !format.ok) fail(format.error);
-  const fps = numberFromText(opts.fps) as number;
+  const fps = numberFromText(opts.fps);
   if (!(fps >= 1 && fps <= 1000)) fail(`--fps must be ${FPS_RANGE}; got ${quote(opts.fps)}`);
   const outputs: [string, string][] = [];
   if (opts.trajectory !== undefined) outputs.push(['--trajectory', opts.trajectory]);

@@ -1,8 +1,8 @@
 /**
  * Where a command will write, checked before it does any work: a run of hours must not be lost
- * at its end to a missing folder, and a file the user keeps must not be replaced unasked. The
- * run file is replaced by a rename (atomically), which would put a regular file in the place of
- * a device such as /dev/null, so only regular files are written.
+ * at its end to a missing folder, and a file the user keeps must not be replaced unasked. Files
+ * are replaced by a rename (`writeReplacing`), which would put a regular file in the place of a
+ * device such as /dev/null, so only regular files are written.
  */
 import { accessSync, constants, renameSync, rmSync, statSync, writeFileSync, type Stats } from 'node:fs';
 import { dirname, resolve } from 'node:path';

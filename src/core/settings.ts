@@ -300,6 +300,8 @@ export function getSetting(s: Settings, name: string): unknown {
 const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)(e[+-]?\d+)?$/i;
 
 /** Text read as a person writes a number (not hex, binary or `Infinity`, which Number() also reads: NaN); other values as they are. */
+export function numberFromText(value: string): number;
+export function numberFromText(value: unknown): unknown;
 export function numberFromText(value: unknown): unknown {
   return typeof value === 'string' ? (DECIMAL.test(value.trim()) ? Number(value) : NaN) : value;
 }

@@ -7,6 +7,11 @@ export function byId<T extends HTMLElement>(id: string, type: new () => T = HTML
   return el;
 }
 
+/** `text` as a sentence of its own: its first letter capitalised, a full stop at its end. */
+export function asSentence(text: string): string {
+  return `${text.charAt(0).toUpperCase()}${text.slice(1)}.`;
+}
+
 /** An error's message, for a person: an Error's text, or the thrown value as a string. */
 export function messageOf(err: unknown): string {
   return err instanceof Error ? err.message : String(err);

@@ -46,6 +46,7 @@ export class Gallery {
   private readonly usage = byId('gallery-usage', HTMLElement);
   private readonly input = byId('gallery-import', HTMLInputElement);
   private readonly openButton = byId('gallery-open', HTMLButtonElement);
+  private readonly title = byId('gallery-title', HTMLElement);
   private refreshing: Promise<void> = Promise.resolve();
 
   constructor(
@@ -81,7 +82,7 @@ export class Gallery {
   open(): void {
     this.panel.hidden = false;
     this.openButton.setAttribute('aria-expanded', 'true');
-    byId('gallery-title', HTMLElement).focus();
+    this.title.focus();
     void this.refresh();
   }
 
@@ -206,7 +207,7 @@ export class Gallery {
       const items = [...this.list.children] as HTMLElement[];
       const same = items.find((li) => li.dataset.id === at.id) ?? items[Math.min(at.index, items.length - 1)]; // a deleted one: its neighbour
       const buttons = [...(same?.querySelectorAll('button') ?? [])];
-      (buttons.find((b) => b.textContent === at.label) ?? buttons[0] ?? byId('gallery-title', HTMLElement)).focus();
+      (buttons.find((b) => b.textContent === at.label) ?? buttons[0] ?? this.title).focus();
     }
   }
 

@@ -10,7 +10,7 @@ export interface KeyActions {
 }
 
 /** Elements that take keys themselves: fields, and whatever space or enter activates. */
-const CONTROLS = 'input, textarea, select, button, summary, a[href], [contenteditable=""], [contenteditable="true"], [role="button"], [role="checkbox"], [role="tab"], [role="menuitem"], [role="slider"]';
+const CONTROLS = 'input, textarea, select, button, summary, a[href], [role="button"], [role="checkbox"], [role="tab"], [role="menuitem"], [role="slider"]';
 
 function isOnControl(target: EventTarget | null): boolean {
   return target instanceof Element && (target.closest(CONTROLS) !== null || (target instanceof HTMLElement && target.isContentEditable));

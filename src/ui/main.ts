@@ -32,7 +32,7 @@ import { initialState, type AppState } from './state.ts';
 import { createStore } from './store.ts';
 import { Viewer } from './viewer.ts';
 import { ExportPanel } from './export-panel.ts';
-import { actOnChoice, byId, messageOf } from './dom.ts';
+import { actOnChoice, asSentence, byId, messageOf } from './dom.ts';
 
 
 
@@ -290,7 +290,7 @@ async function main(): Promise<void> {
   for (const gait of DEMO_GAITS) buttons.demo.add(new Option(gait.label, gait.id));
   const playDemo = async (id: string): Promise<void> => {
     const run = await loadDemoGait(id);
-    if (!run.ok) store.set({ error: `${run.error[0].toUpperCase()}${run.error.slice(1)}.` });
+    if (!run.ok) store.set({ error: asSentence(run.error) });
     else await openRun(run.value, run.value.gait.name);
   };
   actOnChoice(buttons.demo);

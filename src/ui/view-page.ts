@@ -17,7 +17,7 @@ import { Replay } from './replay.ts';
 import { readLink } from './share.ts';
 import { checkServeUrl, listenToApp, listenToServer } from './view-source.ts';
 import { Viewer } from './viewer.ts';
-import { byId, messageOf } from './dom.ts';
+import { asSentence, byId, messageOf } from './dom.ts';
 
 
 const status = byId('status', HTMLElement, 'view.html');
@@ -87,7 +87,7 @@ async function main(): Promise<void> {
         ended = true;
         const generation = Number(status.dataset.generation);
         const why = m.reasons.join('; ') || 'stopped';
-        status.textContent = generation >= 0 ? `The run ended after generation ${generation}: ${why}` : `${why[0].toUpperCase()}${why.slice(1)}.`;
+        status.textContent = generation >= 0 ? `The run ended after generation ${generation}: ${why}` : asSentence(why);
       }
     };
     queue = queue.then(handle).catch((err: unknown) => void (errorBox.textContent = messageOf(err)));

@@ -19,7 +19,7 @@ export class PlayerReplay extends Replay {
   wake(nowMs: number): void {
     if (this.restingSince === undefined) return;
     this.pausedMs += nowMs - this.restingSince;
-    if (this.pausedSince !== undefined) this.pausedSince = Math.max(this.pausedSince, nowMs); // a pause's own time is counted once
+    if (this.pausedSince !== undefined) this.pausedSince = nowMs; // paused while away: that time is counted above, once
     this.restingSince = undefined;
   }
 
