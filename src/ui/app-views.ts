@@ -4,6 +4,7 @@
  * and, where the browser runs immersive VR, three.js's "Enter VR" button.
  */
 import { addVrButton } from '../render/vr.ts';
+import { newViewSource } from '../core/view-message.ts';
 import { broadcastBest } from './broadcast.ts';
 import { embedSnippet } from './embed.ts';
 import { NetworkView, replayFrame } from './network-view.ts';
@@ -53,9 +54,13 @@ export function installViews(store: Store<AppState>, replay: Replay, viewer: Vie
   store.subscribe((s) => (embed.disabled = !hasBest(s)));
   embed.disabled = !hasBest(store.get());
 
+  // The view window follows the page whose View opened it (`?app=`), though several pages run.
+  const source = newViewSource();
   byId('view-window', HTMLButtonElement).addEventListener('click', () => {
-    window.open(new URL('view.html', document.baseURI).href, 'evogait-view');
+    const url = new URL('view.html', document.baseURI);
+    url.searchParams.set('app', source);
+    window.open(url.href, 'evogait-view');
   });
-  broadcastBest(store);
+  broadcastBest(store, source);
   void addVrButton(viewer.renderer, document.body);
 }

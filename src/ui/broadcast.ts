@@ -3,7 +3,8 @@
  * re-scoring, an opened link) it posts the best to the BroadcastChannel that its view windows
  * (view.html) listen on, and answers a view that opens with the current best. A reset, and the
  * page going away (closed or reloaded), end what the views show, so that none goes on showing
- * a run that is gone as if it were running.
+ * a run that is gone as if it were running. Every message is signed with the page's `source`,
+ * so that a view follows one page where several run (see view-page.ts).
  */
 import { modelFingerprintOf } from '../characters/registry.ts';
 import { encodeGenomeFragment } from '../core/genome-url.ts';
@@ -24,25 +25,26 @@ export function bestMessage(s: AppState): BestMessage | undefined {
   };
 }
 
-/** Posts the best to the view windows from now on; returns a function that stops it. */
-export function broadcastBest(store: Store<AppState>): () => void {
+/** Posts the best to the view windows from now on, signed `source`; returns a function that stops it. */
+export function broadcastBest(store: Store<AppState>, source: string): () => void {
   if (typeof BroadcastChannel === 'undefined') return () => {};
   const channel = new BroadcastChannel(VIEW_CHANNEL);
   const post = (s: AppState): void => {
     const m = bestMessage(s);
-    if (m) channel.postMessage(m);
+    if (m) channel.postMessage({ ...m, source });
   };
   channel.onmessage = (e: MessageEvent) => {
     const m = parseViewMessage(e.data);
-    if (m.ok && m.value.kind === 'hello') post(store.get());
+    // A view that names a page asks that page only.
+    if (m.ok && m.value.kind === 'hello' && (m.value.source === undefined || m.value.source === source)) post(store.get());
   };
-  const end = (why: string): void => channel.postMessage({ kind: 'end', reasons: [why] } satisfies EndMessage);
+  const end = (why: string, gone = false): void => channel.postMessage({ kind: 'end', reasons: [why], source, ...(gone ? { gone } : {}) } satisfies EndMessage);
   const unsubscribe = store.subscribe((s, prev) => {
     if (prev.generation >= 0 && s.generation < 0 && !bestMessage(s)) end('the run was reset in the app');
     // Every generation, so the views count them too, even when the best stays the same.
     else if (s.best !== prev.best || s.bestSettings !== prev.bestSettings || s.generation !== prev.generation) post(s);
   });
-  const gone = (): void => end('the app page was closed or reloaded');
+  const gone = (): void => end('the app page was closed or reloaded', true);
   window.addEventListener('pagehide', gone);
   return () => {
     unsubscribe();

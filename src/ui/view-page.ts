@@ -3,6 +3,7 @@
  * view, for a beamer, a second screen or a headset. It follows the app's page in another window
  * (BroadcastChannel; the app's "View" button opens it) or, with `?serve=ws://127.0.0.1:PORT`,
  * a headless `evogait evolve --serve PORT`. Each new best plays from the next episode start.
+ * `?app=` names the app page to follow (its View button sets it), where several pages run.
  *
  * For tests: `body[data-ready]` after the first frame, `body[data-source]` (app | serve),
  * `body[data-connected]`, `#status[data-generation]`, `body[data-best-fitness]` and
@@ -15,7 +16,7 @@ import { addVrButton } from '../render/vr.ts';
 import { NetworkView, replayFrame } from './network-view.ts';
 import { Replay } from './replay.ts';
 import { readLink } from './share.ts';
-import { checkServeUrl, listenToApp, listenToServer } from './view-source.ts';
+import { checkAppSource, checkServeUrl, listenToApp, listenToServer } from './view-source.ts';
 import { Viewer } from './viewer.ts';
 import { asSentence, byId, messageOf } from './dom.ts';
 
@@ -27,10 +28,16 @@ const body = document.body;
 
 
 async function main(): Promise<void> {
-  const serve = new URLSearchParams(location.search).get('serve');
+  const query = new URLSearchParams(location.search);
+  const serve = query.get('serve');
   const serveUrl = serve === null ? undefined : checkServeUrl(serve);
   if (serveUrl && !serveUrl.ok) {
     errorBox.textContent = serveUrl.error;
+    return;
+  }
+  const app = checkAppSource(query.get('app'));
+  if (!app.ok) {
+    errorBox.textContent = app.error;
     return;
   }
 
@@ -105,7 +112,7 @@ async function main(): Promise<void> {
   };
   body.dataset.source = serveUrl ? 'serve' : 'app';
   if (serveUrl) listenToServer(serveUrl.value, events);
-  else listenToApp(events);
+  else listenToApp(events, app.value);
 }
 
 void main().catch((err: unknown) => console.error(err));

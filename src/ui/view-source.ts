@@ -21,16 +21,32 @@ export interface ViewSource {
   close(): void;
 }
 
-/** Follows the app's page in this browser. */
-export function listenToApp(events: ViewSourceEvents): ViewSource {
+/**
+ * Follows an app page in this browser: the one whose `source` is `app` (its View button opens the
+ * view so), else the first that posts. Other pages' messages are passed over, so two pages that
+ * run at once do not take turns in one view. Once the page followed is gone (closed or reloaded,
+ * which gives it a new source), the view follows the next page that posts.
+ */
+export function listenToApp(events: ViewSourceEvents, app?: string): ViewSource {
   const channel = new BroadcastChannel(VIEW_CHANNEL);
+  let followed = app;
   channel.onmessage = (e: MessageEvent) => {
     const m = parseViewMessage(e.data);
-    if (m.ok) events.message(m.value);
-    else events.status(`A message from the app was dropped: ${m.error}`, true);
+    if (!m.ok) {
+      events.status(`A message from the app was dropped: ${m.error}`, true);
+      return;
+    }
+    const message = m.value;
+    if (message.kind === 'hello') return; // another view's
+    if (message.source !== undefined) {
+      followed ??= message.source;
+      if (message.source !== followed) return;
+      if (message.kind === 'end' && message.gone) followed = undefined;
+    }
+    events.message(message);
   };
   events.status('Following the app in another window: start a run there.', true);
-  channel.postMessage({ kind: 'hello' } satisfies ViewMessage);
+  channel.postMessage({ kind: 'hello', ...(app === undefined ? {} : { source: app }) } satisfies ViewMessage);
   return { close: () => channel.close() };
 }
 
@@ -44,6 +60,13 @@ export function checkServeUrl(text: string): Result<string> {
   }
   if (url.protocol !== 'ws:' && url.protocol !== 'wss:') return { ok: false, error: `serve must be a ws:// or wss:// address; got ${url.protocol}` };
   return { ok: true, value: url.href };
+}
+
+/** An `?app=` value (absent: undefined, follow the first page that posts): an app page's source. */
+export function checkAppSource(text: string | null): Result<string | undefined> {
+  if (text === null) return { ok: true, value: undefined };
+  if (!/^[0-9a-f]{1,64}$/.test(text)) return { ok: false, error: `app must name an app page by the hex digits its View button gives; got ${JSON.stringify(text.slice(0, 60))}` };
+  return { ok: true, value: text };
 }
 
 /** Follows `evogait evolve --serve` at `url`. */

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { MAX_PROGRESS_TEXT, MAX_VIEW_MESSAGE_LENGTH, parseViewMessage } from '../../src/core/view-message.ts';
+import { MAX_PROGRESS_TEXT, MAX_VIEW_MESSAGE_LENGTH, newViewSource, parseViewMessage } from '../../src/core/view-message.ts';
 
 describe('view messages', () => {
   const best = { kind: 'best', generation: 3, fitness: 1.25, genome: 'genome=AQ', summary: { generation: 3, best: 1.25, mean: 0.5, sigma: 0.1 } };
@@ -10,6 +10,16 @@ describe('view messages', () => {
     expect(parseViewMessage({ kind: 'hello' })).toEqual({ ok: true, value: { kind: 'hello' } });
     expect(parseViewMessage('{"kind":"end","reasons":["done",3]}')).toEqual({ ok: true, value: { kind: 'end', reasons: ['done'] } });
     expect(parseViewMessage('{"kind":"progress","text":"start 1 of 3"}')).toEqual({ ok: true, value: { kind: 'progress', text: 'start 1 of 3' } });
+  });
+
+  it('keep the app page that signed them, and an end that says the page is gone', () => {
+    expect(parseViewMessage({ ...best, source: '0123abcd' })).toEqual({ ok: true, value: { ...best, source: '0123abcd' } });
+    expect(parseViewMessage({ kind: 'hello', source: 'ab' })).toEqual({ ok: true, value: { kind: 'hello', source: 'ab' } });
+    expect(parseViewMessage(JSON.stringify({ kind: 'end', reasons: ['closed'], source: 'ab', gone: true }))).toEqual({ ok: true, value: { kind: 'end', reasons: ['closed'], source: 'ab', gone: true } });
+    expect(parseViewMessage({ kind: 'end', reasons: [], gone: 'yes' })).toEqual({ ok: true, value: { kind: 'end', reasons: [] } });
+    for (const source of [3, '', 'x'.repeat(65)]) expect(parseViewMessage({ kind: 'hello', source })).toEqual({ ok: false, error: 'a message has a malformed source' });
+    expect(newViewSource()).toMatch(/^[0-9a-f]{16}$/);
+    expect(newViewSource()).not.toBe(newViewSource());
   });
 
   it('cut a progress text to the length a view shows', () => {

@@ -78,6 +78,46 @@ test('View opens a second window that receives the best genome and replays it', 
   expect(viewErrors).toEqual([]);
 });
 
+test('where two app pages run, a view follows the page whose View opened it, then the next once that page is gone', async ({ page, context }) => {
+  const biped = await context.newPage();
+  const errors = [...collectErrors(page), ...collectErrors(biped)];
+  await openApp(page, `${QUICK}&character=monoped`);
+  await openApp(biped, `${QUICK}&character=biped`);
+  const best = async (p: Page) => ({
+    generation: (await p.locator('#status').getAttribute('data-generation'))!,
+    fitness: (await p.locator('#terms').getAttribute('data-best-fitness'))!,
+  });
+  const shows = async (view: Page, b: { generation: string; fitness: string }) => {
+    await expect(view.locator('#status')).toHaveAttribute('data-generation', b.generation);
+    await expect(view.locator('body')).toHaveAttribute('data-best-fitness', b.fitness);
+  };
+  const [fromBiped] = await Promise.all([context.waitForEvent('page'), biped.locator('#view-window').click()]);
+  const [fromMonoped] = await Promise.all([context.waitForEvent('page'), page.locator('#view-window').click()]);
+  const viewErrors = [...collectErrors(fromBiped), ...collectErrors(fromMonoped)];
+  await evolve(biped, 1);
+  const bipedBest = await best(biped);
+  await shows(fromBiped, bipedBest);
+  // The monoped's page posts every generation; the biped's view passes them over.
+  await evolve(page, 3);
+  const monopedBest = await best(page);
+  await shows(fromMonoped, monopedBest);
+  await fromBiped.waitForTimeout(300);
+  await shows(fromBiped, bipedBest);
+  expect(Number(await fromBiped.locator('body').getAttribute('data-messages'))).toBe(Number(bipedBest.generation) + 1);
+
+  // The biped's page gone, its view takes the next page that posts.
+  await biped.close();
+  await expect(fromBiped.locator('#status')).toContainText('the app page was closed or reloaded');
+  await page.locator('#step').click();
+  await waitForGeneration(page, Number(monopedBest.generation) + 1);
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
+  const next = await best(page);
+  await shows(fromBiped, next);
+  await shows(fromMonoped, next);
+  expect(errors).toEqual([]);
+  expect(viewErrors).toEqual([]);
+});
+
 test('Embed copies a snippet that plays the genome in a plain page of another origin', async ({ page }) => {
   const errors = collectErrors(page);
   await openApp(page, QUICK);
