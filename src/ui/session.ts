@@ -28,7 +28,15 @@ export interface SessionOptions {
   createEvaluator(workers: number, onProgress: (done: number, total: number) => void): Evaluator;
   /** Called whenever the run's state changed (a generation, a re-scoring, a resume): the moment to save it. */
   onRunChanged?(run: EvolutionRun): void;
+  /** Milliseconds on a monotonic clock (tests give their own); `performance.now` by default. */
+  now?(): number;
 }
+
+/**
+ * How long a notice stays before a generation with nothing to say may clear it: a short
+ * generation (a small population, short episodes) would otherwise wipe it before it is read.
+ */
+export const NOTICE_HOLD_MS = 8000;
 
 
 /** A worker count from a control or the address, or the reason it is refused. */
@@ -60,8 +68,18 @@ export class EvolutionSession {
   /** A note from before the generation (a re-evaluation), shown with its result. */
   private pendingNotice = '';
 
+  /** When the store's notice last changed (`options.now`). */
+  private noticeSince = -Infinity;
+
   constructor(private readonly options: SessionOptions) {
     this.store = options.store;
+    this.store.subscribe((s, prev) => {
+      if (s.notice !== prev.notice) this.noticeSince = this.now();
+    });
+  }
+
+  private now(): number {
+    return this.options.now?.() ?? performance.now();
   }
 
   get running(): boolean {
@@ -312,7 +330,7 @@ export class EvolutionSession {
       this.stepsWanted = 0;
       error = `Every evaluation of generation ${run.state.generation} failed, so the run stopped: ${report.failure}`;
     } else if (report.failed > 0) {
-      notice = `${report.failed} of ${report.evaluations} evaluations failed and rank last: ${report.failure}`;
+      notice = `In generation ${run.state.generation}, ${report.failed} of ${report.evaluations} evaluations failed and rank last: ${report.failure}`;
     }
     const reasons = run.stopReasons().filter((r) => !this.acknowledged.has(r.reason));
     const stopped = reasons.length > 0 && this.wantRunning;
@@ -321,6 +339,8 @@ export class EvolutionSession {
       for (const r of reasons) this.acknowledged.add(r.reason);
       notice = `Paused: ${reasons.map((r) => r.message).join('; ')}. Start goes on regardless.`;
     }
+    // A generation with nothing to say leaves a recent notice up (a changed setting's, a link's).
+    if (!notice && this.now() - this.noticeSince < NOTICE_HOLD_MS) notice = this.store.get().notice;
     this.publishRun({ notice, ...(error ? { error } : {}), evaluationsPerSecond: report.seconds > 0 ? report.evaluations / report.seconds : NaN });
     // A change of s_max or the fall cost made while the generation ran applies now.
     if (this.pendingChanges().length && this.canRescore()) this.rescore();
