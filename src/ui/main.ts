@@ -28,7 +28,7 @@ import { genomeFileText, readRunFile, type LoadedRun } from './run-files.ts';
 import { SavedRuns, type SavedEntry } from './saved-runs.ts';
 import { EvolutionSession } from './session.ts';
 import { copyText, modelNotice, readLink, shareLink } from './share.ts';
-import { initialState, type AppState } from './state.ts';
+import { initialState, replacedRunNote, type AppState } from './state.ts';
 import { createStore } from './store.ts';
 import { Viewer } from './viewer.ts';
 import { ExportPanel } from './export-panel.ts';
@@ -178,6 +178,7 @@ async function main(): Promise<void> {
     try {
       if (!(await replay.showCharacter(settings.character))) return;
       const result = replay.evaluate(best.genome, settings);
+      const before = store.get();
       session.showShared({ genome: best.genome, fitness: result.fitness, terms: result.terms }, settings);
       // The replay is the nominal episode; with several trials the file's fitness is their mean,
       // so the page's evaluation is compared with the score of the file's nominal terms.
@@ -189,8 +190,8 @@ async function main(): Promise<void> {
         shared: { settings, genome: best.genome },
         sharedFrom: label,
         error: '',
-        // The status line names the file; a notice only where its model or its score differs from this page's.
-        notice: [changed, differs].filter(Boolean).join(' '),
+        // The status line names the file; a notice only where a run was replaced, or its model or its score differs from this page's.
+        notice: [replacedRunNote(before, `to replay ${label}`), changed, differs].filter(Boolean).join(' '),
       });
       gallery.close();
     } catch (err) {
@@ -254,7 +255,7 @@ async function main(): Promise<void> {
       const notices = [
         modelNotice(settings.character, link.value.model),
         linkOverAddress(settings.character),
-        before.generation >= 0 && before.bestSource === 'run' ? stoppedForLink(before) : '',
+        replacedRunNote(before, 'to replay this link'),
       ].filter(Boolean);
       store.set({ shared: link.value, sharedFrom: 'the link', error: '', ...(notices.length ? { notice: notices.join(' ') } : {}) });
     } catch (err) {
@@ -312,12 +313,6 @@ async function main(): Promise<void> {
 function linkOverAddress(character: string): string {
   const asked = new URLSearchParams(location.search).getAll('character').at(-1);
   return asked && asked !== character ? `The link is for the ${character}, so the ${character} is shown, not the address's ${asked}.` : '';
-}
-
-/** A run that a link replaced: where it is kept, if it is. */
-function stoppedForLink({ generation, saved }: AppState): string {
-  const kept = saved.generation >= 0 && !saved.failed ? `; Saved runs keeps it as of generation ${saved.generation}` : '';
-  return `The run was stopped at generation ${generation} to replay this link${kept}.`;
 }
 
 /**

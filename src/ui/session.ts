@@ -19,7 +19,7 @@ import { MAX_WORKERS, type Evaluation, type Evaluator } from '../evaluate/types.
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
 import { applyPreset } from './presets.ts';
 import { runAround } from './seeded.ts';
-import type { AppState } from './state.ts';
+import { replacedRunNote, type AppState } from './state.ts';
 import type { Store } from './store.ts';
 
 export interface SessionOptions {
@@ -204,8 +204,9 @@ export class EvolutionSession {
     this.store.set({ settings: next });
     if (!this.run) return { ok: true, value: note };
     if (name === 'neurons') {
+      const before = this.store.get();
       this.reset();
-      return { ok: true, value: 'The CPG size changes the genome: the run was reset.' };
+      return { ok: true, value: replacedRunNote(before, 'as the CPG size changes the genome') || 'The CPG size changes the genome: the run was reset.' };
     }
     // The controller's settings shape the genome or its ties: the run keeps its own until reset.
     if (!EPISODE_SETTING_NAMES.includes(name) || SETTINGS_SCHEMA[name].section === 'controller') return { ok: true, value: `${name} takes effect when the run is reset.` };
@@ -225,10 +226,11 @@ export class EvolutionSession {
     next.character = id;
     const p = applyPreset(next);
     if (!p.ok) return p;
+    const before = this.store.get();
     this.sharedBest = undefined;
     this.store.set({ settings: p.value, shared: undefined });
     this.reset();
-    return { ok: true, value: '' };
+    return { ok: true, value: replacedRunNote(before, `to switch to the ${id}`) };
   }
 
   /** Re-applies the preset of the current character × command. */

@@ -56,3 +56,14 @@ export function initialState(settings: Settings, workers: number): AppState {
     saved: { generation: -1, note: '', failed: false },
   };
 }
+
+/**
+ * What became of the run going on in `state` (none: '') when something else replaced it
+ * (`why`: "to replay this link"): where it is kept, if it is.
+ */
+export function replacedRunNote(state: AppState, why: string): string {
+  const { generation, bestSource, saved } = state;
+  if (generation < 0 || bestSource !== 'run') return '';
+  const kept = saved.generation >= 0 && !saved.failed ? `; Saved runs keeps it as of generation ${saved.generation}` : '';
+  return `The run was stopped at generation ${generation} ${why}${kept}.`;
+}

@@ -12,7 +12,7 @@ import { decodeGenomeFragment, encodeGenomeFragment } from '../../src/core/genom
 import { mirrorGenome } from '../../src/core/mirror.ts';
 import { mirrorFor } from '../../src/evaluate/evolution.ts';
 import { controllerShape } from '../../src/sim/sensors.ts';
-import { collectErrors, generation, openApp, typeSetting, waitForGeneration } from './helpers.ts';
+import { collectErrors, generation, openApp, pickSetting, typeSetting, waitForGeneration } from './helpers.ts';
 
 const terms = (page: Page) => page.locator('#terms');
 
@@ -111,6 +111,18 @@ test('a malformed, truncated, tampered or oversized link says why, and the app s
   await page.evaluate((f) => (location.hash = f), shipped);
   await expect(page.locator('#notice')).toContainText(/The run was stopped at generation \d+ to replay this link; Saved runs keeps it as of generation \d+\./);
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'idle');
+  // So do another character and a shipped gait.
+  await typeSetting(page, 'seconds', '1');
+  await page.getByRole('button', { name: 'Start', exact: true }).click();
+  await waitForGeneration(page, 1);
+  await expect(page.locator('#saved')).toContainText('Saved in this browser after generation');
+  await pickSetting(page, 'character', 'Biped');
+  await expect(page.locator('#notice')).toContainText(/The run was stopped at generation \d+ to switch to the biped; Saved runs keeps it as of generation \d+\./);
+  await page.getByRole('button', { name: 'Start', exact: true }).click();
+  await waitForGeneration(page, 1);
+  await expect(page.locator('#saved')).toContainText('Saved in this browser after generation');
+  await page.locator('#demo').selectOption('monoped');
+  await expect(page.locator('#notice')).toContainText(/The run was stopped at generation \d+ to replay the evolved monoped; Saved runs keeps it as of generation \d+\./);
   expect(errors).toEqual([]);
 });
 
