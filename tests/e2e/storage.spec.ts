@@ -180,6 +180,14 @@ test('the gallery imports a CLI run file, replays its best, resumes and exports 
     await expect(items).toHaveCount(1);
     await expect(terms(page)).toHaveAttribute('data-best-fitness', String(fixture.best.fitness));
   }
+  // The message covers none of the gallery's buttons: a click at each one's centre meets it.
+  for (const b of await page.locator('#gallery button').all()) {
+    const reached = await b.evaluate((el) => {
+      const r = el.getBoundingClientRect();
+      return el.contains(document.elementFromPoint(r.x + r.width / 2, r.y + r.height / 2));
+    });
+    expect(reached, `${await b.textContent()} is covered`).toBe(true);
+  }
 
   // Export gives back the same run file.
   const exported = await exportEntry(page, 'run-monoped');
