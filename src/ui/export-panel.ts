@@ -8,12 +8,13 @@
  * `#export-status[data-state]` ('recording', 'done' or 'failed').
  */
 import { score } from '../core/fitness.ts';
-import type { Result } from '../core/settings.ts';
+import { quote } from '../core/quote.ts';
+import { numberFromText, type Result } from '../core/settings.ts';
 import { MOTION_FORMATS, writeMotion, type MotionFormat } from '../export/format.ts';
 import { formatBytes } from './bytes.ts';
 import { PushControl } from './push.ts';
 import type { Replay } from './replay.ts';
-import { VIDEO_SIZES, recordVideo, videoProblem } from './video.ts';
+import { MAX_VIDEO_SECONDS, VIDEO_SIZES, recordVideo, videoProblem } from './video.ts';
 import type { Viewer } from './viewer.ts';
 import './export-panel.css';
 
@@ -131,6 +132,7 @@ export class ExportPanel {
       this.push.release();
       const recorded = this.replay.record();
       if (!recorded) return;
+      this.report({ ok: true, value: '' });
       const bytes = await writeMotion(format, recorded.model, recorded.frames);
       const { settings } = this.replay.item!;
       const name = `evogait-${settings.character}-${settings.fitness.command}.${format}`;
@@ -145,12 +147,15 @@ export class ExportPanel {
 
   private async recordVideo(): Promise<void> {
     const [width, height] = this.size.value.split('x').map(Number);
-    const options = { seconds: Number(this.seconds.value), width, height, hud: this.hud.checked ? () => this.hudLines() : undefined };
-    const problem = videoProblem(options);
+    // A number box holds '' for no number (emptied, or text it could not read).
+    const text = this.seconds.value;
+    const options = { seconds: numberFromText(text), width, height, hud: this.hud.checked ? () => this.hudLines() : undefined };
+    const problem = Number.isFinite(options.seconds) ? videoProblem(options) : `the video length must be a number of seconds, more than 0 and at most ${MAX_VIDEO_SECONDS}; the box holds ${quote(text)}`;
     if (problem) {
       this.report({ ok: false, error: `No video recorded: ${problem}.` });
       return;
     }
+    this.report({ ok: true, value: '' }); // an earlier refusal no longer stands
     this.recording = true;
     this.setStatus('recording', `Recording ${options.seconds} s at ${width} × ${height}…`);
     try {

@@ -72,6 +72,10 @@ test('records a WebM video of the chosen length and size, with the HUD', async (
   const errors = collectErrors(page);
   await openApp(page, standing(3).link);
   await page.locator('#export summary').click();
+  // An emptied length box is refused, and says so; the recording that follows clears that.
+  await page.locator('#video-seconds').fill('');
+  await page.getByRole('button', { name: 'Record WebM' }).click();
+  await expect(page.getByRole('alert')).toHaveText('No video recorded: the video length must be a number of seconds, more than 0 and at most 120; the box holds "".');
   await page.locator('#video-seconds').fill('1');
   await page.locator('#video-size').selectOption('640x360');
   await expect(page.locator('#video-hud')).toBeChecked();
@@ -80,6 +84,7 @@ test('records a WebM video of the chosen length and size, with the HUD', async (
   expect(video.bytes.length).toBeGreaterThan(1000);
   expect(video.bytes.subarray(0, 4).toString('hex')).toBe('1a45dfa3'); // the EBML header of Matroska/WebM
   await expect(page.locator('#export-status')).toHaveAttribute('data-state', 'done');
+  await expect(page.locator('#error')).toBeEmpty();
 
   // The size the file declares for its frames (the page's Content-Security-Policy keeps blob: videos from playing there).
   expect(webmFrameSize(video.bytes)).toEqual({ width: 640, height: 360 });
