@@ -27,25 +27,25 @@ const errorBox = byId('error', HTMLElement, 'view.html');
 const body = document.body;
 
 
+/** Shows why the view follows nothing; the status no longer says it is loading. */
+function stop(error: string): void {
+  errorBox.textContent = error;
+  status.textContent = 'Following no run: see the message.';
+}
+
 async function main(): Promise<void> {
   const query = new URLSearchParams(location.search);
   const serve = query.get('serve');
   const serveUrl = serve === null ? undefined : checkServeUrl(serve);
-  if (serveUrl && !serveUrl.ok) {
-    errorBox.textContent = serveUrl.error;
-    return;
-  }
+  if (serveUrl && !serveUrl.ok) return stop(serveUrl.error);
   const app = checkAppSource(query.get('app'));
-  if (!app.ok) {
-    errorBox.textContent = app.error;
-    return;
-  }
+  if (!app.ok) return stop(app.error);
 
   let replay: Replay;
   try {
     replay = new Replay(await loadMujocoInBrowser(), browserCharacterSource(modelsBaseOf(document.baseURI)));
   } catch (err) {
-    errorBox.textContent = messageOf(err);
+    stop(messageOf(err));
     throw err;
   }
   const network = new NetworkView();

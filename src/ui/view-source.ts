@@ -6,6 +6,7 @@
  * `parseViewMessage`; one that does not parse is reported and dropped.
  */
 import { VIEW_CHANNEL, parseViewMessage, type ViewMessage } from '../core/view-message.ts';
+import { quote } from '../core/quote.ts';
 import type { Result } from '../core/settings.ts';
 
 /** Seconds between connection attempts to a server that is not (or no longer) there. */
@@ -50,22 +51,31 @@ export function listenToApp(events: ViewSourceEvents, app?: string): ViewSource 
   return { close: () => channel.close() };
 }
 
-/** A `?serve=` value: a ws: or wss: URL. */
+/** The hosts a view may connect to: those its Content-Security-Policy (view.html) allows, this machine's. */
+export const SERVE_HOSTS: readonly string[] = ['127.0.0.1', 'localhost'];
+
+/**
+ * A `?serve=` value: a ws: URL on this machine, as `evogait evolve --serve` prints it. Any other
+ * the page's policy would block without a word, and the view would wait for nothing.
+ */
 export function checkServeUrl(text: string): Result<string> {
   let url: URL;
   try {
     url = new URL(text);
   } catch {
-    return { ok: false, error: `serve must be a WebSocket address such as ws://127.0.0.1:8765; got ${JSON.stringify(text.slice(0, 60))}` };
+    return { ok: false, error: `serve must be a WebSocket address such as ws://127.0.0.1:8765; got ${quote(text)}` };
   }
-  if (url.protocol !== 'ws:' && url.protocol !== 'wss:') return { ok: false, error: `serve must be a ws:// or wss:// address; got ${url.protocol}` };
+  if (url.protocol !== 'ws:') return { ok: false, error: `serve must be a ws:// address, such as ws://127.0.0.1:8765; got ${quote(url.protocol)}` };
+  if (!SERVE_HOSTS.includes(url.hostname)) {
+    return { ok: false, error: `serve must be an address on this machine (${SERVE_HOSTS.join(' or ')}), where evogait evolve --serve listens; got ${quote(url.hostname)}` };
+  }
   return { ok: true, value: url.href };
 }
 
 /** An `?app=` value (absent: undefined, follow the first page that posts): an app page's source. */
 export function checkAppSource(text: string | null): Result<string | undefined> {
   if (text === null) return { ok: true, value: undefined };
-  if (!/^[0-9a-f]{1,64}$/.test(text)) return { ok: false, error: `app must name an app page by the hex digits its View button gives; got ${JSON.stringify(text.slice(0, 60))}` };
+  if (!/^[0-9a-f]{1,64}$/.test(text)) return { ok: false, error: `app must name an app page by the hex digits its View button gives; got ${quote(text)}` };
   return { ok: true, value: text };
 }
 

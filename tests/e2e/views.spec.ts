@@ -28,6 +28,18 @@ async function evolve(page: Page, generations: number): Promise<void> {
 const networkState = (page: Page, root = '#network-panel') =>
   page.locator(`${root} .network-view`).evaluate((v: HTMLElement) => ({ frames: Number(v.dataset.frames ?? 0), neurons: v.dataset.neurons ?? '', terms: v.dataset.terms ?? '' }));
 
+test("a view page whose address it cannot follow says why, and stops saying it is loading", async ({ page }) => {
+  for (const [query, why] of [
+    ['serve=ws://[::1]:8765', 'serve must be an address on this machine (127.0.0.1 or localhost)'],
+    ['serve=garbage', 'serve must be a WebSocket address'],
+    ['app=<b>', 'app must name an app page'],
+  ]) {
+    await page.goto(`./view.html?${query}`);
+    await expect(page.getByRole('alert')).toContainText(why);
+    await expect(page.getByRole('status')).toHaveText('Following no run: see the message.');
+  }
+});
+
 test('the Network button shows the controller, which updates while the replay runs', async ({ page }) => {
   const errors = collectErrors(page);
   await openApp(page, QUICK);
