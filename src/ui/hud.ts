@@ -120,7 +120,8 @@ export class Hud {
         this.table.dataset.replayTerms = termsJson(finished.result.terms);
         const expected = finished.item.expected;
         const same = Object.is(finished.result.fitness, expected);
-        const which = best && finished.item.genome !== best.genome ? 'replay of an earlier best' : 'replay';
+        // A new best (or a run started over a link's genome) plays from the next episode start.
+        const which = best && finished.item.genome !== best.genome ? 'replay of the genome shown before' : 'replay';
         this.check.dataset.matches = String(same);
         this.check.dataset.perturbed = String(finished.perturbed);
         this.check.textContent = finished.perturbed
@@ -128,8 +129,9 @@ export class Hud {
           : Number.isNaN(expected)
           ? `${which} ended: Z = ${finished.result.fitness}`
           : same
-            ? `${which} ended: Z = ${finished.result.fitness}, equal to its evaluation`
-            : `${which} ended: Z = ${finished.result.fitness}, but its evaluation gave ${expected}`;
+            ? `${which} ended: Z = ${Number(expected.toPrecision(6))}, its evaluation's, bit for bit`
+            : // In full: the two may differ in their last digits only.
+              `${which} ended: Z = ${finished.result.fitness}, but its evaluation gave ${expected}`;
       } else {
         delete this.table.dataset.replayFitness;
         delete this.table.dataset.replayTerms;

@@ -156,6 +156,7 @@ test('the gallery imports a CLI run file, replays its best, resumes and exports 
   await expect(page.locator('#notice')).toBeEmpty(); // no disagreement with the file to report
   await expect(terms(page)).toHaveAttribute('data-replay-fitness', String(fixture.best.fitness), { timeout: 30_000 });
   await expect(page.locator('#check')).toHaveAttribute('data-matches', 'true');
+  await expect(page.locator('#check')).toHaveText(`replay ended: Z = ${Number(fixture.best.fitness.toPrecision(6))}, its evaluation's, bit for bit`);
   await expect(page.locator('#error')).toBeEmpty();
 
   await openGallery(page);
