@@ -1,8 +1,9 @@
 /**
  * Keeps the page's run in browser storage: after every generation (and every re-scoring) the
- * run is written as a run file, so a reload or a crash loses at most the generation in flight.
- * Each run has one entry, rewritten in place; writes are serialised and coalesced, so a slow
- * disk holds back at most one pending text.
+ * run is written as a run file, so a reload or a crash loses at most the generation in flight,
+ * and those whose write is under way. Each run has one entry, rewritten in place; writes are
+ * serialised and coalesced, so a slow disk holds back at most one pending text (and skips the
+ * generations that came between).
  *
  * `unsaved` says whether leaving now would lose completed work: a write still pending, or the
  * latest one failed, or there is no storage at all. The page asks before unloading then.
