@@ -7,7 +7,8 @@
  *
  * For tests: `body[data-ready]` after the first frame, `body[data-source]` (app | serve),
  * `body[data-connected]`, `#status[data-generation]`, `body[data-best-fitness]` and
- * `body[data-messages]` (best messages received).
+ * `body[data-messages]` (best messages received), `body[data-handled]` (of them, those handled) and
+ * `body[data-playing-fitness]` (the evaluation's fitness of the genome playing).
  */
 import { loadMujocoInBrowser } from '../../wasm/browser.ts';
 import { browserCharacterSource, modelsBaseOf } from '../characters/model-xml-browser.ts';
@@ -52,6 +53,7 @@ async function main(): Promise<void> {
   byId('network', HTMLElement, 'view.html').append(network.element);
   const viewer = new Viewer(byId('view', HTMLElement, 'view.html') as HTMLCanvasElement, replay, () => {
     body.dataset.ready = 'true';
+    body.dataset.playingFitness = String(replay.item?.expected);
     network.update(replayFrame(replay), performance.now());
   });
   void addVrButton(viewer.renderer, byId('vr', HTMLElement, 'view.html'));
@@ -64,6 +66,8 @@ async function main(): Promise<void> {
   let queue = Promise.resolve();
   const onBest = async (m: BestMessage): Promise<void> => {
     messages++;
+    // After an end (a reset, or the page followed gone), the best is another run's: it plays at once.
+    const anotherRun = ended;
     ended = false;
     body.dataset.messages = String(messages);
     status.dataset.generation = String(m.generation);
@@ -84,11 +88,12 @@ async function main(): Promise<void> {
     if (!(await replay.showCharacter(settings.character))) return;
     shownGenome = m.genome;
     errorBox.textContent = '';
-    replay.play({ genome, settings, expected: m.fitness }, changed || !replay.item);
+    replay.play({ genome, settings, expected: m.fitness }, changed || anotherRun || !replay.item);
+    body.dataset.playingFitness = String(replay.item?.expected);
   };
   const onMessage = (m: ViewMessage): void => {
     const handle = async (): Promise<void> => {
-      if (m.kind === 'best') await onBest(m);
+      if (m.kind === 'best') await onBest(m).finally(() => (body.dataset.handled = String(messages)));
       else if (m.kind === 'progress' && Number(status.dataset.generation) < 0) status.textContent = m.text;
       else if (m.kind === 'end') {
         ended = true;

@@ -130,6 +130,32 @@ test('where two app pages run, a view follows the page whose View opened it, the
   expect(viewErrors).toEqual([]);
 });
 
+test("a view whose page is gone plays the next page's best at once, not after the episode it was playing", async ({ page, context }) => {
+  const shipped = (JSON.parse(readFileSync('public/genomes/monoped-forward.json', 'utf8')) as { best: { url: string } }).best.url;
+  const other = await context.newPage();
+  const errors = [...collectErrors(page), ...collectErrors(other)];
+  // A 10 s episode of the same character, so that only the change of page can cut it short.
+  await openApp(page, `./${shipped}`);
+  await openApp(other, `${QUICK}&character=monoped`);
+  const [view] = await Promise.all([context.waitForEvent('page'), page.locator('#view-window').click()]);
+  const viewErrors = collectErrors(view);
+  const linkFitness = (await page.locator('#terms').getAttribute('data-best-fitness'))!;
+  await expect(view.locator('body')).toHaveAttribute('data-playing-fitness', linkFitness, { timeout: MUJOCO_LOAD_MS });
+
+  await page.close();
+  await expect(view.locator('#status')).toContainText(/the app page was closed or reloaded/i);
+  // Generation 0 only: a later best of the same run waits for the episode's end, as it should.
+  await other.locator('#step').click();
+  await expect(other.locator('#status')).toHaveAttribute('data-generation', '0');
+  const fitness = (await other.locator('#terms').getAttribute('data-best-fitness'))!;
+  await expect(view.locator('body')).toHaveAttribute('data-best-fitness', fitness);
+  await expect.poll(async () => (await view.locator('body').getAttribute('data-handled')) === (await view.locator('body').getAttribute('data-messages'))).toBe(true);
+  // Read once, as the message was handled: the new best plays already.
+  expect(await view.locator('body').getAttribute('data-playing-fitness')).toBe(fitness);
+  expect(errors).toEqual([]);
+  expect(viewErrors).toEqual([]);
+});
+
 test('Embed copies a snippet that plays the genome in a plain page of another origin', async ({ page }) => {
   const errors = collectErrors(page);
   await openApp(page, QUICK);
