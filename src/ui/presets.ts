@@ -6,7 +6,7 @@
  * minutes with the chart still; the page starts once, and `?starts=K` asks for more.
  */
 import { applyPreset as applyFullPreset } from '../characters/presets.ts';
-import type { Result, Settings } from '../core/settings.ts';
+import { SETTINGS_SCHEMA, getSetting, type Result, type Settings } from '../core/settings.ts';
 
 /** Settings the page leaves at their own value when it applies a preset. */
 const NOT_IN_THE_PAGE = new Set(['starts']);
@@ -14,4 +14,26 @@ const NOT_IN_THE_PAGE = new Set(['starts']);
 /** `settings` with the preset of its character and command applied, less the independent starts. */
 export function applyPreset(settings: Settings): Result<Settings> {
   return applyFullPreset(settings, (name) => !NOT_IN_THE_PAGE.has(name));
+}
+
+/**
+ * What applying a preset changed, by schema name ("population 50 (was 8), seconds 10 (was 3)"),
+ * less `skip` (the setting whose change applied it); '' for nothing. A preset overwrites values
+ * the person typed: the page names them.
+ */
+export function presetChanges(before: Settings, after: Settings, skip: readonly string[] = []): string {
+  const changes: string[] = [];
+  for (const name of Object.keys(SETTINGS_SCHEMA)) {
+    if (skip.includes(name)) continue;
+    const was = getSetting(before, name);
+    const now = getSetting(after, name);
+    if (!Object.is(was, now)) changes.push(`${name} ${String(now)} (was ${String(was)})`);
+  }
+  return changes.join(', ');
+}
+
+/** The page's line on a preset applied over `before`: what it changed, if anything. */
+export function presetNote(before: Settings, after: Settings, skip: readonly string[] = []): string {
+  const changes = presetChanges(before, after, skip);
+  return `Preset ${after.character} × ${after.fitness.command} applied${changes ? `: ${changes}` : ', which changed nothing'}.`;
 }

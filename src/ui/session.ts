@@ -17,7 +17,7 @@ import { EPISODE_SETTING_NAMES, SETTINGS_SCHEMA, cloneSettings, getSetting, numb
 import { EvolutionRun, conditionsAt, evaluationSettingsAt, type Best, type EvolutionResult, type Progress, type SavedRun } from '../evaluate/evolution.ts';
 import { MAX_WORKERS, type Evaluation, type Evaluator } from '../evaluate/types.ts';
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
-import { applyPreset } from './presets.ts';
+import { applyPreset, presetNote } from './presets.ts';
 import { runAround } from './seeded.ts';
 import { replacedRunNote, type AppState } from './state.ts';
 import type { Store } from './store.ts';
@@ -198,8 +198,8 @@ export class EvolutionSession {
     if (name === 'command') {
       const p = applyPreset(next);
       if (!p.ok) return p;
+      note = `${presetNote(next, p.value)} `;
       next = p.value;
-      note = `Preset ${next.character} × ${next.fitness.command} applied. `;
     }
     this.store.set({ settings: next });
     if (!this.run) return { ok: true, value: note };
@@ -230,15 +230,17 @@ export class EvolutionSession {
     this.sharedBest = undefined;
     this.store.set({ settings: p.value, shared: undefined });
     this.reset();
-    return { ok: true, value: replacedRunNote(before, `to switch to the ${id}`) };
+    return { ok: true, value: [replacedRunNote(before, `to switch to the ${id}`), presetNote(next, p.value)].filter(Boolean).join(' ') };
   }
 
   /** Re-applies the preset of the current character × command. */
   loadPreset(): Result<string> {
-    const p = applyPreset(this.store.get().settings);
+    const before = this.store.get().settings;
+    const p = applyPreset(before);
     if (!p.ok) return p;
     this.store.set({ settings: p.value });
-    return { ok: true, value: this.run && this.pendingChanges().length ? this.applyOrDefer('the preset') : '' };
+    const note = presetNote(before, p.value);
+    return { ok: true, value: this.run && this.pendingChanges().length ? `${note} ${this.applyOrDefer('the preset')}` : note };
   }
 
   /** After a change of episode settings: re-scores now where the terms allow, else says when it applies. */

@@ -2,7 +2,7 @@
 import { describe, expect, it } from 'vitest';
 import { PRESETS } from '../../src/characters/presets.ts';
 import { DEFAULT_SETTINGS, cloneSettings, getSetting } from '../../src/core/settings.ts';
-import { applyPreset } from '../../src/ui/presets.ts';
+import { applyPreset, presetChanges, presetNote } from '../../src/ui/presets.ts';
 import { settingsFromQuery } from '../../src/ui/query.ts';
 
 describe("the page's presets", () => {
@@ -21,5 +21,22 @@ describe("the page's presets", () => {
     expect(q.errors).toEqual([]);
     expect(q.settings.evolution.starts).toBe(3);
     expect(q.settings.evolution.startsGenerations).toBe(PRESETS.monoped.forward['starts-generations']);
+  });
+
+  it('say what they changed of what was there, by schema name, and nothing else', () => {
+    const typed = cloneSettings(DEFAULT_SETTINGS);
+    typed.evolution.populationSize = 8;
+    typed.fitness.command = 'left';
+    const preset = PRESETS.monoped.left;
+    expect(preset.population).not.toBe(8);
+    const r = applyPreset(typed);
+    if (!r.ok) throw new Error(r.error);
+    const changes = presetChanges(typed, r.value).split(', ');
+    expect(changes).toContain(`population ${preset.population} (was 8)`);
+    // Exactly the settings whose value moved.
+    const moved = Object.keys(preset).filter((name) => name !== 'starts' && !Object.is(getSetting(typed, name), preset[name as keyof typeof preset]));
+    expect(changes.map((c) => c.split(' ')[0]).sort()).toEqual(moved.sort());
+    expect(presetNote(typed, r.value)).toBe(`Preset monoped × left applied: ${changes.join(', ')}.`);
+    expect(presetNote(r.value, r.value)).toBe('Preset monoped × left applied, which changed nothing.');
   });
 });
