@@ -103,7 +103,8 @@ async function main(): Promise<void> {
     if (body.dataset.ready !== 'true') {
       const mark = performance.mark('evogait:first-frame');
       body.dataset.ready = 'true';
-      byId('subtitle', HTMLElement).textContent = `first frame after ${Math.round(mark.startTime)} ms`;
+      // For the curious (and the Performance panel's mark), not the header's text.
+      byId('subtitle', HTMLElement).title = `first frame after ${Math.round(mark.startTime)} ms`;
     }
     body.dataset.character = frame.character;
     if (Number.isFinite(frame.fps)) body.dataset.fps = frame.fps.toFixed(1);
