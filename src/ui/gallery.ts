@@ -271,6 +271,9 @@ export class Gallery {
   }
 
   private async deleteEntry(entry: SavedEntry): Promise<void> {
+    // No undo: storage keeps no copy, so a slip of the mouse would lose a run for good.
+    const what = entry.origin === 'genome' ? 'genome' : 'run';
+    if (!window.confirm(`Delete the ${what} “${entry.name}” from this browser? Unless you exported it, it is gone for good.`)) return;
     try {
       await this.storage?.delete(entry.id);
     } catch (err) {

@@ -231,6 +231,13 @@ test('a genome saved in the gallery replays after a reload; a deleted entry is g
   await expect(page.locator('#gallery')).toBeHidden();
 
   await openGallery(page);
+  // Delete asks first: dismissed, the entry stays; accepted, it goes.
+  const asked: string[] = [];
+  page.once('dialog', (d) => void (asked.push(d.message()), d.dismiss()));
+  await genome.getByRole('button', { name: 'Delete', exact: true }).click();
+  await expect.poll(() => asked).toEqual([expect.stringMatching(/^Delete the genome “monoped-forward-Z.*” from this browser\? Unless you exported it, it is gone for good\.$/)]);
+  await expect(genome).toHaveCount(1);
+  page.once('dialog', (d) => void d.accept());
   await genome.getByRole('button', { name: 'Delete', exact: true }).click();
   await expect(genome).toHaveCount(0);
   await expect(page.locator('#gallery-list > li')).toHaveCount(1); // the run itself stays
