@@ -9,23 +9,9 @@ import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { EvolutionSession, NOTICE_HOLD_MS } from '../../src/ui/session.ts';
 import { initialState, type AppState } from '../../src/ui/state.ts';
-import { createStore, type Store } from '../../src/ui/store.ts';
+import { createStore } from '../../src/ui/store.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
-
-/** Steps one generation and waits until the session has paused after it. */
-async function step(s: EvolutionSession, store: Store<AppState>, generation: number): Promise<void> {
-  const done = new Promise<void>((resolve, reject) => {
-    const off = store.subscribe((state) => {
-      if (state.error) reject(new Error(state.error));
-      if (state.phase === 'paused' && state.generation === generation) {
-        off();
-        resolve();
-      }
-    });
-  });
-  s.step();
-  await done;
-}
+import { step } from './session-step.ts';
 
 describe('notices during a run', () => {
   it('stay up for NOTICE_HOLD_MS across generations with nothing to say, then go', async () => {

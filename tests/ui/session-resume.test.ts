@@ -16,6 +16,7 @@ import { EvolutionSession } from '../../src/ui/session.ts';
 import { initialState, type AppState } from '../../src/ui/state.ts';
 import { createStore, type Store } from '../../src/ui/store.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
+import { step } from './session-step.ts';
 
 function settings(): Settings {
   const s = cloneSettings(DEFAULT_SETTINGS);
@@ -28,21 +29,6 @@ async function session(): Promise<{ session: EvolutionSession; store: Store<AppS
   const mj = await loadMujoco();
   const store = createStore<AppState>({ ...initialState(settings(), 1), phase: 'idle' });
   return { session: new EvolutionSession({ store, createEvaluator: () => new InlineEvaluator(mj, nodeCharacterSource) }), store };
-}
-
-/** Steps one generation and waits until the session has paused after it. */
-async function step(s: EvolutionSession, store: Store<AppState>, generation: number): Promise<void> {
-  const done = new Promise<void>((resolve, reject) => {
-    const off = store.subscribe((state) => {
-      if (state.error) reject(new Error(state.error));
-      if (state.phase === 'paused' && state.generation === generation) {
-        off();
-        resolve();
-      }
-    });
-  });
-  s.step();
-  await done;
 }
 
 function fileOf(s: EvolutionSession): string {
