@@ -195,7 +195,8 @@ export class Gallery {
       return;
     }
     const [entries, use] = await Promise.all([this.storage.list(), storageUse()]);
-    this.usage.textContent = use ? describeStorageUse(use) : '';
+    // The estimate is the site's whole storage (the database's own pages too): with nothing saved it would mislead.
+    this.usage.textContent = use && entries.length > 0 ? describeStorageUse(use) : '';
     this.empty.textContent = 'Nothing saved yet. Runs are saved here as they evolve; import run files written by evogait evolve --out.';
     this.empty.hidden = entries.length > 0;
     // The list is rebuilt at every save (each generation of a run): focus on an entry's button stays on it.

@@ -148,6 +148,7 @@ test('the gallery imports a CLI run file, replays its best, resumes and exports 
   await openApp(page, APP);
   await openGallery(page);
   await expect(page.locator('#gallery-empty')).toContainText('Nothing saved yet');
+  await expect(page.locator('#gallery-usage')).toBeEmpty(); // no figure for storage that holds none of ours
 
   await page.locator('#gallery-import').setInputFiles({ name: 'run-monoped.json', mimeType: 'application/json', buffer: Buffer.from(fixtureText) });
   // Replayed at once, evaluated in this page: the very fitness the CLI computed.
