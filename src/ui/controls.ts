@@ -21,30 +21,30 @@ import type { ViewOptions } from './viewer.ts';
 import type { AppState } from './state.ts';
 import type { Store } from './store.ts';
 import { actOnChoice } from './dom.ts';
+import { labelOf } from './setting-labels.ts';
 
 /** Windows this narrow start with the panel closed (index.html lays the page out to match). */
 const NARROW = '(max-width: 720px)';
 
 interface SettingControl {
   name: string;
-  label: string;
   slider?: boolean;
 }
 
 const FITNESS: SettingControl[] = [
-  { name: 'eta', label: 'η (energy weight)' },
-  { name: 'radius', label: 'r (target radius, m)', slider: true },
-  { name: 'max-steps', label: 's_max (step cap)' },
-  { name: 'speed', label: 'v (target speed, m/s)', slider: true },
-  { name: 'seconds', label: 'episode length (s)' },
-  { name: 'fall-factor', label: 'fall cost (× score)', slider: true },
+  { name: 'eta' },
+  { name: 'radius', slider: true },
+  { name: 'max-steps' },
+  { name: 'speed', slider: true },
+  { name: 'seconds' },
+  { name: 'fall-factor', slider: true },
 ];
 
 const EVOLUTION: SettingControl[] = [
-  { name: 'population', label: 'population μ' },
-  { name: 'mutation-probability', label: 'mutation probability', slider: true },
-  { name: 'tournament-size', label: 'tournament size' },
-  { name: 'seed', label: 'seed' },
+  { name: 'population' },
+  { name: 'mutation-probability', slider: true },
+  { name: 'tournament-size' },
+  { name: 'seed' },
 ];
 
 export class Controls {
@@ -88,9 +88,9 @@ export class Controls {
     for (const c of EVOLUTION) this.addSetting(evolution, c);
     this.population = this.bySetting.get('population')!;
     this.values.neurons = s.controller.neurons;
-    this.track('neurons', evolution.add(this.values, 'neurons', [...CPG_SIZES]).name('CPG neurons')).onFinishChange((v: number) => this.apply('neurons', () => session.setSetting('neurons', v)));
+    this.track('neurons', evolution.add(this.values, 'neurons', [...CPG_SIZES]).name(labelOf('neurons'))).onFinishChange((v: number) => this.apply('neurons', () => session.setSetting('neurons', v)));
     this.values.workers = store.get().workers;
-    this.addNumberBox('workers', evolution.add(this.values, 'workers').name('workers (Web Workers)'), (v) => session.setWorkers(v));
+    this.addNumberBox('workers', evolution.add(this.values, 'workers').name(labelOf('workers')), (v) => session.setWorkers(v));
 
     const viewFolder = this.gui.addFolder('view').close();
     viewFolder.add(view, 'followCamera').name('follow camera');
@@ -108,7 +108,7 @@ export class Controls {
     const { settings, workers } = this.store.get();
     for (const name of this.bySetting.keys()) this.values[name] = this.read(settings, name, workers);
     this.values.fallHeight = this.spec().fallHeight;
-    this.population.name(`population μ (0 = ${this.spec().defaultPopulation})`);
+    this.population.name(`${labelOf('population')} (0 = ${this.spec().defaultPopulation})`);
     for (const c of [...this.bySetting.values(), this.fallHeight]) c.updateDisplay();
   }
 
@@ -116,7 +116,7 @@ export class Controls {
     const spec = SETTINGS_SCHEMA[c.name];
     this.values[c.name] = getSetting(this.store.get().settings, c.name);
     const controller = c.slider && spec.kind === 'number' ? folder.add(this.values, c.name, spec.min, spec.max) : folder.add(this.values, c.name);
-    this.addNumberBox(c.name, controller.name(c.label), (v) => this.session.setSetting(c.name, v));
+    this.addNumberBox(c.name, controller.name(labelOf(c.name)), (v) => this.session.setSetting(c.name, v));
   }
 
   /** A number box (and slider) whose edits go to `change`: a drag or arrow key as a number, typed text as text. */

@@ -19,6 +19,7 @@ import { MAX_WORKERS, type Evaluation, type Evaluator } from '../evaluate/types.
 import { RESCORABLE, TermsLedger, rescored, withFitness } from './ledger.ts';
 import { applyPreset, presetNote } from './presets.ts';
 import { runAround } from './seeded.ts';
+import { labelOf } from './setting-labels.ts';
 import { replacedRunNote, type AppState } from './state.ts';
 import type { Store } from './store.ts';
 
@@ -209,8 +210,8 @@ export class EvolutionSession {
       return { ok: true, value: replacedRunNote(before, 'as the CPG size changes the genome') || 'The CPG size changes the genome: the run was reset.' };
     }
     // The controller's settings shape the genome or its ties: the run keeps its own until reset.
-    if (!EPISODE_SETTING_NAMES.includes(name) || SETTINGS_SCHEMA[name].section === 'controller') return { ok: true, value: `${name} takes effect when the run is reset.` };
-    return { ok: true, value: note + this.applyOrDefer(name) };
+    if (!EPISODE_SETTING_NAMES.includes(name) || SETTINGS_SCHEMA[name].section === 'controller') return { ok: true, value: `${labelOf(name)} takes effect when the run is reset.` };
+    return { ok: true, value: note + this.applyOrDefer(labelOf(name)) };
   }
 
   /** Switches the character (and applies its preset); resets the run. */
@@ -258,7 +259,7 @@ export class EvolutionSession {
     const n = checkWorkers(value);
     if (!n.ok) return n;
     this.store.set({ workers: n.value });
-    return { ok: true, value: this.run ? 'workers takes effect when the run is reset.' : '' };
+    return { ok: true, value: this.run ? `${labelOf('workers')} takes effect when the run is reset.` : '' };
   }
 
   /** Stops the workers; the session cannot run afterwards. */
@@ -432,7 +433,7 @@ export class EvolutionSession {
     const run = this.run!;
     const ledger = this.ledger!;
     ledger.settings = this.wantedSettings();
-    this.progressLabel = `re-evaluating the population (${changes.join(', ')} changed)`;
+    this.progressLabel = `re-evaluating the population (${changes.map(labelOf).join(', ')} changed)`;
     const population = run.state.population;
     // Under the conditions the parents' scores were earned in (trials, assist, series of starts).
     const g = run.state.generation;
@@ -445,7 +446,7 @@ export class EvolutionSession {
     const top = bestOf(population, results);
     run.dropPick();
     if (top) run.best = top;
-    this.pendingNotice = `Re-evaluated the population under the new ${changes.join(', ')}, then ran the generation.`;
+    this.pendingNotice = `Re-evaluated the population under the new ${changes.map(labelOf).join(', ')}, then ran the generation.`;
     this.publishRun({ notice: this.pendingNotice });
   }
 

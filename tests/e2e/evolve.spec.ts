@@ -185,7 +185,7 @@ test('s_max re-scores the population at once; η applies from the next generatio
   await page.getByRole('button', { name: 'Step' }).click();
   await expect(page.locator('#status')).toHaveAttribute('data-generation', '1');
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
-  await expect(page.locator('#notice')).toContainText('Re-evaluated the population under the new eta');
+  await expect(page.locator('#notice')).toContainText('Re-evaluated the population under the new η (energy weight)');
   expect(errors).toEqual([]);
 });
 

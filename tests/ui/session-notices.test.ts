@@ -31,7 +31,7 @@ describe('notices during a run', () => {
     expect(store.get().notice).toContain('takes effect from the next generation');
     await step(session, store, 1);
     const reevaluated = store.get().notice;
-    expect(reevaluated).toContain('Re-evaluated the population under the new eta');
+    expect(reevaluated).toContain('Re-evaluated the population under the new η (energy weight)');
 
     clock += NOTICE_HOLD_MS - 1;
     await step(session, store, 2);

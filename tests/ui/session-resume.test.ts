@@ -77,9 +77,9 @@ describe('saving and resuming the page run', () => {
     const { session: s, store } = await session();
     s.resume(saved.value.resume!);
     const note = s.setSetting('max-steps', 1);
-    expect(note).toEqual({ ok: true, value: 'max-steps takes effect from the next generation (the population is re-evaluated under it first).' });
+    expect(note).toEqual({ ok: true, value: 's_max (step cap) takes effect from the next generation (the population is re-evaluated under it first).' });
     await step(s, store, 1);
-    expect(store.get().notice).toContain('Re-evaluated the population under the new max-steps');
+    expect(store.get().notice).toContain('Re-evaluated the population under the new s_max (step cap)');
     const snapshot = s.snapshot()!;
     expect(snapshot.settings.fitness.maxSteps).toBe(1);
     expect(Array.from(snapshot.state.fitness).every(Number.isFinite)).toBe(true);
@@ -100,9 +100,9 @@ describe('saving and resuming the page run', () => {
     const { session: s, store } = await session();
     store.set({ settings: { ...settings(), evolution: { ...settings().evolution, trials: 2, trialsFrom: 0 } } });
     await step(s, store, 0);
-    expect(s.setSetting('max-steps', 1)).toEqual({ ok: true, value: 'max-steps takes effect from the next generation (the population is re-evaluated under it first).' });
+    expect(s.setSetting('max-steps', 1)).toEqual({ ok: true, value: 's_max (step cap) takes effect from the next generation (the population is re-evaluated under it first).' });
     await step(s, store, 1);
-    expect(store.get().notice).toContain('Re-evaluated the population under the new max-steps');
+    expect(store.get().notice).toContain('Re-evaluated the population under the new s_max (step cap)');
     expect(Array.from(s.snapshot()!.state.fitness).every(Number.isFinite)).toBe(true);
     await s.close();
   });
