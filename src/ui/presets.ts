@@ -7,6 +7,7 @@
  */
 import { applyPreset as applyFullPreset } from '../characters/presets.ts';
 import { SETTINGS_SCHEMA, getSetting, type Result, type Settings } from '../core/settings.ts';
+import { labelOf } from './setting-labels.ts';
 
 /** Settings the page leaves at their own value when it applies a preset. */
 const NOT_IN_THE_PAGE = new Set(['starts']);
@@ -17,7 +18,7 @@ export function applyPreset(settings: Settings): Result<Settings> {
 }
 
 /**
- * What applying a preset changed, by schema name ("population 50 (was 8), seconds 10 (was 3)"),
+ * What applying a preset changed, named as the panel labels it ("population μ 50 (was 8)"),
  * less `skip` (the setting whose change applied it); '' for nothing. A preset overwrites values
  * the person typed: the page names them.
  */
@@ -27,7 +28,7 @@ export function presetChanges(before: Settings, after: Settings, skip: readonly 
     if (skip.includes(name)) continue;
     const was = getSetting(before, name);
     const now = getSetting(after, name);
-    if (!Object.is(was, now)) changes.push(`${name} ${String(now)} (was ${String(was)})`);
+    if (!Object.is(was, now)) changes.push(`${labelOf(name)} ${String(now)} (was ${String(was)})`);
   }
   return changes.join(', ');
 }

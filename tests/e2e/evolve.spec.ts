@@ -119,7 +119,7 @@ test('a malformed, truncated, tampered or oversized link says why, and the app s
   await pickSetting(page, 'character', 'Biped');
   await expect(page.locator('#notice')).toContainText(/The run was stopped at generation \d+ to switch to the biped; Saved runs keeps it as of generation \d+\./);
   // The biped's preset overwrites the population the address gave, and says so.
-  await expect(page.locator('#notice')).toContainText(/Preset biped × forward applied: .*population 0 \(was 6\)/);
+  await expect(page.locator('#notice')).toContainText(/Preset biped × forward applied: .*population μ 0 \(was 6\)/);
   await page.getByRole('button', { name: 'Start', exact: true }).click();
   await waitForGeneration(page, 1);
   await expect(page.locator('#saved')).toContainText('Saved in this browser after generation');

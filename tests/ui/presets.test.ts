@@ -3,6 +3,7 @@ import { describe, expect, it } from 'vitest';
 import { PRESETS } from '../../src/characters/presets.ts';
 import { DEFAULT_SETTINGS, cloneSettings, getSetting } from '../../src/core/settings.ts';
 import { applyPreset, presetChanges, presetNote } from '../../src/ui/presets.ts';
+import { labelOf } from '../../src/ui/setting-labels.ts';
 import { settingsFromQuery } from '../../src/ui/query.ts';
 
 describe("the page's presets", () => {
@@ -23,7 +24,7 @@ describe("the page's presets", () => {
     expect(q.settings.evolution.startsGenerations).toBe(PRESETS.monoped.forward['starts-generations']);
   });
 
-  it('say what they changed of what was there, by schema name, and nothing else', () => {
+  it('say what they changed of what was there, as the panel names it, and nothing else', () => {
     const typed = cloneSettings(DEFAULT_SETTINGS);
     typed.evolution.populationSize = 8;
     typed.fitness.command = 'left';
@@ -32,10 +33,10 @@ describe("the page's presets", () => {
     const r = applyPreset(typed);
     if (!r.ok) throw new Error(r.error);
     const changes = presetChanges(typed, r.value).split(', ');
-    expect(changes).toContain(`population ${preset.population} (was 8)`);
-    // Exactly the settings whose value moved.
+    expect(changes).toContain(`population μ ${preset.population} (was 8)`);
+    // Exactly the settings whose value moved, each with its new and old value.
     const moved = Object.keys(preset).filter((name) => name !== 'starts' && !Object.is(getSetting(typed, name), preset[name as keyof typeof preset]));
-    expect(changes.map((c) => c.split(' ')[0]).sort()).toEqual(moved.sort());
+    expect([...changes].sort()).toEqual(moved.map((name) => `${labelOf(name)} ${String(getSetting(r.value, name))} (was ${String(getSetting(typed, name))})`).sort());
     expect(presetNote(typed, r.value)).toBe(`Preset monoped × left applied: ${changes.join(', ')}.`);
     expect(presetNote(r.value, r.value)).toBe('Preset monoped × left applied, which changed nothing.');
   });
