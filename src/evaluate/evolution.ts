@@ -259,7 +259,9 @@ export class EvolutionRun {
     // A start whose every evaluation failed (NaN) loses to any that scored.
     let chosen = 0;
     for (let k = 1; k < runs.length; k++) if (best[k] > best[chosen] || (Number.isNaN(best[chosen]) && !Number.isNaN(best[k]))) chosen = k;
-    runs[chosen].startsRecord = { best, chosen };
+    // Stopped within the first start, nothing was compared: the run is that start alone (and a
+    // record of one start is no record, which a run file refuses).
+    if (runs.length > 1) runs[chosen].startsRecord = { best, chosen };
     return runs[chosen];
   }
 

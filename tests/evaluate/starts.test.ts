@@ -124,6 +124,18 @@ describe('independent starts', () => {
     await inline.close();
   });
 
+  it('stopped within its first start, it writes a run file that reads back, with no starts record (none were compared)', async () => {
+    const inline = new InlineEvaluator(await loadMujoco(), nodeCharacterSource);
+    const stop = new AbortController();
+    const run = await EvolutionRun.start(multiStart(), getCharacter('monoped'), inline, { signal: stop.signal, onGeneration: () => stop.abort() });
+    await inline.close();
+    expect(run.startIndex).toBe(0);
+    const result = run.result([]);
+    expect(result.starts).toBeUndefined();
+    const { file } = throughRunFile(result, 4); // threw before: "starts must list … at least 2 starts"
+    expect(file.best.fitness).toBe(result.best.fitness);
+  });
+
   it('refuses a damaged starts record with a reason', () => {
     const text = (starts: unknown) => parseRunFile(JSON.stringify({ ...baseFile(), starts }), characterIds);
     expect(text({ best: [1, 2], chosen: 1 }).ok).toBe(true);
