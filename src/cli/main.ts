@@ -17,7 +17,7 @@ import { EvolutionRun, continueRun, type Progress, type RunStopReason, type Save
 import { NodeWorkerPool } from '../evaluate/node-pool.ts';
 import { InlineEvaluator } from '../evaluate/inline.ts';
 import { MAX_WORKERS } from '../evaluate/types.ts';
-import { nodeCharacterSource } from '../characters/model-xml-node.ts';
+import { nodeCharacterSource, readModelXml } from '../characters/model-xml-node.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { progressReporter } from './progress.ts';
 import { ViewServer, generationMessage, startsMessage, untilStopped } from './serve.ts';
@@ -84,6 +84,12 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   const inPlace = opts.resume !== undefined && sameFile(out, opts.resume as string);
   const outProblem = outputProblem('--out', out, inPlace || opts.overwrite === true, `evolve would replace it: give another --out, --resume ${out} to go on with that run, or --overwrite to replace it`);
   if (outProblem) fail(outProblem);
+  // The model as the spec records it, here: a worker that finds it changed fails every evaluation, and a run of those says nothing.
+  try {
+    readModelXml(getCharacter(settings.character));
+  } catch (err) {
+    fail(err instanceof Error ? err.message : String(err));
+  }
   let server: ViewServer | undefined;
   if (opts.serve !== undefined) {
     try {
@@ -142,6 +148,11 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     }
     console.log(`best: travelled ${result.best.terms.distance.toFixed(2)} m, ${result.best.terms.fell ? 'fell' : 'did not fall'}, ${result.best.terms.steps} steps`);
     console.log(`wrote ${out}`);
+    const failed = result.stopReasons.find((r) => r.reason === 'allFailed');
+    if (failed) {
+      process.stderr.write(`error: the run stopped: ${failed.message}\n`);
+      process.exitCode = 1;
+    }
   } finally {
     progress.stop();
     await evaluator.close();

@@ -88,7 +88,7 @@ export interface EvolutionResult {
 export type SavedRun = Pick<EvolutionResult, 'settings' | 'state' | 'history' | 'best' | 'stats'> & Partial<Pick<EvolutionResult, 'hallOfFame' | 'starts'>>;
 
 /** Why a run ended: the strategy's reasons, or the user's (an abort, a wall-time cap). */
-export type RunStopReason = StopReason | { reason: 'aborted' | 'wallTime'; message: string };
+export type RunStopReason = StopReason | { reason: 'aborted' | 'wallTime' | 'allFailed'; message: string };
 
 export interface EvolveOptions {
   onGeneration?: (progress: Progress) => void;
@@ -212,6 +212,8 @@ export class EvolutionRun {
   /** How the independent starts ended, once they were compared. */
   private startsRecord: Starts | undefined;
   private lastFailed = 0;
+  /** Why the latest generation's first failed evaluation failed ('' when none did). */
+  private lastFailure = '';
 
   private constructor(
     readonly settings: Settings,
@@ -312,6 +314,11 @@ export class EvolutionRun {
   /** Whether every evaluation of the latest generation failed. */
   get allFailed(): boolean {
     return this.lastFailed === this.config.populationSize;
+  }
+
+  /** A reason to stop where every evaluation of the latest generation failed (no generation can rank anything). */
+  failedReasons(): RunStopReason[] {
+    return this.allFailed ? [{ reason: 'allFailed', message: `every evaluation of generation ${this.state.generation} failed: ${this.lastFailure}` }] : [];
   }
 
   /** The strategy's reasons to stop now; empty while the run should go on. */
@@ -425,6 +432,7 @@ export class EvolutionRun {
     this.stats.evaluations += results.length;
     for (const r of results) this.stats.physicsSteps += r.steps;
     this.lastFailed = results.filter((r) => r.failed).length;
+    this.lastFailure = results.find((r) => r.failed)?.failed ?? '';
     return results;
   }
 }
@@ -440,15 +448,15 @@ export async function continueRun(run: EvolutionRun, options: EvolveOptions = {}
   const cap = options.maxWallSeconds ?? Infinity;
   const overCap = (): RunStopReason[] =>
     run.stats.wallSeconds >= cap ? [{ reason: 'wallTime', message: `wall-time cap of ${(cap / 60).toPrecision(3)} min reached (${run.stats.wallSeconds.toFixed(0)} s)` }] : [];
-  let reasons: RunStopReason[] = [...run.stopReasons(), ...overCap()];
+  let reasons: RunStopReason[] = [...run.stopReasons(), ...overCap(), ...run.failedReasons()];
   while (reasons.length === 0 && !options.signal?.aborted) {
     // Not `onGeneration?.(await run.next())`: optional chaining would skip the generation itself.
     const progress = await run.next();
     options.onGeneration?.(progress);
-    reasons = [...run.stopReasons(), ...overCap()];
+    reasons = [...run.stopReasons(), ...overCap(), ...run.failedReasons()];
   }
   if (options.signal?.aborted) reasons = [...reasons, { reason: 'aborted', message: 'stopped by the user' }];
-  else await run.validate();
+  else if (!run.allFailed) await run.validate();
   return run.result(reasons);
 }
 
