@@ -295,6 +295,10 @@ function loadRun(path: string, opts: Record<string, unknown>, cmd: Command): Sav
   if (opts.generations !== undefined) {
     const next = withSetting(saved.settings, 'generations', opts.generations);
     if (!next.ok) cmd.error(`error: --${next.error}`, { exitCode: 2 });
+    const reached = saved.state.generation;
+    if (next.value.evolution.maxGenerations < reached) {
+      cmd.error(`error: --generations ${next.value.evolution.maxGenerations} is below the generation the run in ${path} has reached (${reached}): give more to go on, or replay the file`, { exitCode: 2 });
+    }
     saved.settings = next.value;
   }
   return saved;

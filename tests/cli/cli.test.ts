@@ -53,8 +53,10 @@ describe('evogait CLI', () => {
     const withStarts = evogait('evolve', '--character', 'monoped', '--starts', '3', '--population', '8', '--generations', '50', '--seconds', '1', '--workers', '1', '--max-minutes', '0.0001', '--out', startsCapped);
     expect(withStarts.code, withStarts.err).toBe(0);
     const started = JSON.parse(readFileSync(startsCapped, 'utf8'));
-    expect(started.starts.best).toHaveLength(1);
+    // One start begun: none were compared, so the file has no starts record, and replay reads it.
+    expect(started.starts).toBeUndefined();
     expect(started.history).toHaveLength(1);
+    expect(evogait('replay', startsCapped)).toMatchObject({ code: 0, err: '' });
     expect(evogait('evolve', '--max-minutes', '0').err).toMatch(/^error: .*--max-minutes must be a number > 0/);
   });
 
@@ -192,6 +194,12 @@ describe('evogait CLI', () => {
     for (const key of ['history', 'best', 'state', 'settings']) expect(b[key], key).toEqual(a[key]);
     expect(b.stats.evaluations).toBe(a.stats.evaluations);
     expect(b.stats.steps).toBe(a.stats.steps);
+    // A cap below the generation reached would rewrite the file as a run that went past its cap.
+    expect(evogait('evolve', '--resume', split, '--generations', '3', '--quiet')).toMatchObject({
+      code: 2,
+      err: `error: --generations 3 is below the generation the run in ${split} has reached (4): give more to go on, or replay the file\n(run with --help for usage)\n`,
+    });
+    expect(JSON.parse(readFileSync(split, 'utf8'))).toEqual(b);
     const refused = evogait('evolve', '--resume', split, '--eta', '0.5');
     expect(refused.code).toBe(2);
     expect(refused.err).toMatch(/a resumed run keeps its settings; drop --eta/);
