@@ -28,6 +28,10 @@ import { motionFormatOf } from '../export/format.ts';
 import { DEFAULT_MOTION_FPS } from '../export/motion.ts';
 import { checkedRun, parseRunFile, stringifyRunFile, toRunFile } from '../evaluate/run-file.ts';
 
+// npm runs a package's scripts in the package's folder, and says where it was called from: a
+// path typed after `npm run evogait --` means the folder it was typed in, as for any command.
+if (process.env.INIT_CWD && ['evogait', 'evolve'].includes(process.env.npm_lifecycle_event ?? '')) process.chdir(process.env.INIT_CWD);
+
 const program = new Command('evogait')
   .description('Evolve locomotion for simulated characters (MuJoCo, CPG networks, an evolution strategy).')
   .showHelpAfterError('(run with --help for usage)')

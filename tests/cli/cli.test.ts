@@ -218,6 +218,16 @@ describe('evogait CLI', () => {
     expect(JSON.parse(readFileSync(out, 'utf8')).history).toHaveLength(3); // the file is kept as it was
   });
 
+  it('through npm run, reads and writes paths from the folder it was called in', () => {
+    const here = mkdtempSync(join(tmpdir(), 'evogait-cwd-'));
+    writeFileSync(join(here, 'gait.json'), readFileSync(join(root, 'public/genomes/monoped-forward.json')));
+    const npm = (...args: string[]) => spawnSync('npm', ['run', '-s', '--prefix', root, ...args], { cwd: here, encoding: 'utf8', timeout: 120_000 });
+    const r = npm('evogait', '--', 'replay', 'gait.json', '--trajectory', 'motion.json');
+    expect(r.status, r.stderr).toBe(0);
+    expect(existsSync(join(here, 'motion.json'))).toBe(true);
+    expect(existsSync(join(root, 'motion.json'))).toBe(false);
+  });
+
   it('has --help', () => {
     const r = evogait('evolve', '--help');
     expect(r.code).toBe(0);
