@@ -32,6 +32,14 @@ import { checkedRun, parseRunFile, stringifyRunFile, toRunFile } from '../evalua
 // path typed after `npm run evogait --` means the folder it was typed in, as for any command.
 if (process.env.INIT_CWD && ['evogait', 'evolve'].includes(process.env.npm_lifecycle_event ?? '')) process.chdir(process.env.INIT_CWD);
 
+// Output piped into a reader that stops early (`| head`): the reader has what it wanted; stop quietly.
+for (const stream of [process.stdout, process.stderr]) {
+  stream.on('error', (err: NodeJS.ErrnoException) => {
+    if (err.code === 'EPIPE') process.exit(0);
+    throw err;
+  });
+}
+
 const program = new Command('evogait')
   .description('Evolve locomotion for simulated characters (MuJoCo, CPG networks, an evolution strategy).')
   .showHelpAfterError('(run with --help for usage)')

@@ -228,6 +228,12 @@ describe('evogait CLI', () => {
     expect(existsSync(join(root, 'motion.json'))).toBe(false);
   });
 
+  it('piped into a reader that stops early, stops quietly', () => {
+    const r = spawnSync('bash', ['-c', `"${process.execPath}" --import tsx src/cli/main.ts replay public/genomes/monoped-forward.json | head -1`], { cwd: root, encoding: 'utf8', timeout: 120_000 });
+    expect(r.stdout).toMatch(/^monoped · forward/);
+    expect(r.stderr).toBe(''); // no "Unhandled 'error' event … EPIPE"
+  });
+
   it('has --help', () => {
     const r = evogait('evolve', '--help');
     expect(r.code).toBe(0);
