@@ -8,8 +8,7 @@ import { getCharacter } from '../../src/characters/registry.ts';
 import { evolve, type EvolutionResult } from '../../src/evaluate/evolution.ts';
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { NodeWorkerPool } from '../../src/evaluate/node-pool.ts';
-import type { Evaluator } from '../../src/evaluate/types.ts';
-import { emptyTerms } from '../../src/core/fitness.ts';
+import { failingEvaluator } from '../fixtures/failing-evaluator.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
 import { testSettings } from '../fixtures/settings.ts';
 
@@ -66,17 +65,9 @@ describe('worker faults', () => {
   });
 
   it('a generation whose every evaluation failed stops the run, saying why, rather than going on blind', async () => {
-    let batches = 0;
-    const failing: Evaluator = {
-      workers: 0,
-      evaluate: async (_settings, individuals) => {
-        batches++;
-        return individuals.map(({ id }) => ({ id, fitness: NaN, terms: emptyTerms(), steps: 0, failed: 'public/models/monoped.xml has changed' }));
-      },
-      close: async () => {},
-    };
+    const failing = failingEvaluator('public/models/monoped.xml has changed');
     const run = await evolve({ ...settings, evolution: { ...settings.evolution, maxGenerations: 50 } }, getCharacter('monoped'), failing);
-    expect(batches).toBe(1);
+    expect(failing.batches).toBe(1);
     expect(run.history).toHaveLength(1); // generation 0 only
     expect(run.stopReasons).toEqual([{ reason: 'allFailed', message: 'every evaluation of generation 0 failed: public/models/monoped.xml has changed' }]);
   });

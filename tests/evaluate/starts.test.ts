@@ -6,8 +6,7 @@ import { EvolutionRun, continueRun, evolve, initialPopulation, type Progress } f
 import { InlineEvaluator } from '../../src/evaluate/inline.ts';
 import { parseRunFile } from '../../src/evaluate/run-file.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
-import { emptyTerms } from '../../src/core/fitness.ts';
-import type { Evaluator } from '../../src/evaluate/types.ts';
+import { failingEvaluator } from '../fixtures/failing-evaluator.ts';
 import { evolvedAlike } from '../fixtures/evolved-alike.ts';
 import { throughRunFile } from '../fixtures/resume.ts';
 import { testSettings } from '../fixtures/settings.ts';
@@ -95,17 +94,9 @@ describe('independent starts', () => {
   }, 240_000);
 
   it('stops at a generation whose every evaluation failed, without evolving the other starts', async () => {
-    let batches = 0;
-    const failing: Evaluator = {
-      workers: 0,
-      evaluate: async (_settings, individuals) => {
-        batches++;
-        return individuals.map(({ id }) => ({ id, fitness: NaN, terms: emptyTerms(), steps: 0, failed: 'a worker could not load MuJoCo' }));
-      },
-      close: async () => {},
-    };
+    const failing = failingEvaluator('a worker could not load MuJoCo');
     const run = await EvolutionRun.start(multiStart(), getCharacter('monoped'), failing);
-    expect(batches).toBe(1);
+    expect(failing.batches).toBe(1);
     expect(run.allFailed).toBe(true);
     expect(run.startIndex).toBe(0);
     expect(run.state.generation).toBe(0);
