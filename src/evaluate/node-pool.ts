@@ -10,7 +10,7 @@ import workerpool from 'workerpool';
 import type { Settings } from '../core/settings.ts';
 import { NominalCache } from './nominal-cache.ts';
 import { guidedBatches, packBatch, type BatchResult } from './protocol.ts';
-import { collect } from './results.ts';
+import { collect, failed } from './results.ts';
 import type { Conditions, Evaluation, Evaluator, Individual } from './types.ts';
 
 export interface NodePoolOptions {
@@ -30,6 +30,7 @@ export class NodeWorkerPool implements Evaluator {
   private readonly options: Required<NodePoolOptions>;
   private closed = false;
   private readonly nominals = new NominalCache();
+  private started: Promise<string> | undefined;
   /**
    * Seconds the workers have spent evaluating, summed over them (the batches that came back):
    * against workers × wall time, what the pool's scheduling and messages leave idle.
@@ -53,6 +54,8 @@ export class NodeWorkerPool implements Evaluator {
   }
 
   private async evaluateInBatches(settings: Settings, individuals: readonly Individual[], conditions: Conditions): Promise<Evaluation[]> {
+    const cannotStart = await this.startProblem();
+    if (cannotStart) return individuals.map((ind) => failed(ind.id, cannotStart));
     // Shrinking batches: in 32 equal ones per worker (1–2 individuals each), 2 workers sat idle
     // for 4 % of a monoped generation, mostly between batches; in these, 2.4 % (session 42).
     const batches = guidedBatches(individuals, this.workers);
@@ -67,6 +70,20 @@ export class NodeWorkerPool implements Evaluator {
     const ok = results.filter((r): r is BatchResult => r !== undefined);
     for (const r of ok) this.busySeconds += r.seconds;
     return collect(individuals, ok, failures);
+  }
+
+  /**
+   * Why the worker threads cannot start ('' once one has answered). Asked once, before the first
+   * batch: where a worker's script fails to load, workerpool rejects the task it was given and
+   * leaves every other queued task waiting for ever, so a generation of batches would hang.
+   * `methods` is workerpool's own, which every worker answers.
+   */
+  private startProblem(): Promise<string> {
+    this.started ??= this.pool.exec('methods', []).then(
+      () => '',
+      (err: unknown) => `the worker threads cannot start: ${err instanceof Error ? err.message : String(err)}`,
+    );
+    return this.started;
   }
 
   /** Memory of one worker (whichever is free first), after a full garbage collection. */

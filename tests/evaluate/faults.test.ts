@@ -50,15 +50,35 @@ describe('worker faults', () => {
     });
   }
 
-  it('an individual whose batch keeps failing comes back failed, ranked last, and the run goes on', async () => {
-    // A worker entry that does not exist: every attempt fails.
-    const pool = new NodeWorkerPool({ workers: 1, script: join(dir, 'missing-worker.mjs'), retries: 1 });
+  it('an individual whose batch keeps failing comes back failed, ranked last, and the others are evaluated', async () => {
+    // The first batch throws, and no retry is allowed.
+    process.env.EVOGAIT_FAULT = 'throw';
+    process.env.EVOGAIT_FAULT_MARKER = join(dir, 'no-retry');
+    const pool = new NodeWorkerPool({ workers: 1, script, retries: 0 });
     try {
-      const results = await pool.evaluate(settings, [{ id: 7, genome: new Float32Array(reference.population[0]) }]);
-      expect(results).toHaveLength(1);
-      expect(results[0].id).toBe(7);
-      expect(results[0].fitness).toBeNaN();
-      expect(results[0].failed).toMatch(/evaluation failed 2 times/);
+      const individuals = reference.population.slice(0, 4).map((g, id) => ({ id, genome: new Float32Array(g) }));
+      const results = await pool.evaluate(settings, individuals);
+      expect(results.map((r) => r.id)).toEqual([0, 1, 2, 3]);
+      const failedOnes = results.filter((r) => r.failed);
+      expect(failedOnes.length).toBeGreaterThan(0);
+      expect(failedOnes.length).toBeLessThan(4);
+      for (const r of failedOnes) {
+        expect(r.fitness).toBeNaN();
+        expect(r.failed).toBe('evaluation failed 1 times: injected fault');
+      }
+      for (const r of results.filter((x) => !x.failed)) expect(Number.isFinite(r.fitness)).toBe(true);
+    } finally {
+      await pool.close();
+    }
+  });
+
+  it('a worker script that cannot start fails every individual at once, saying why, rather than hanging', async () => {
+    const pool = new NodeWorkerPool({ workers: 1, script: join(dir, 'missing-worker.mjs') });
+    try {
+      const individuals = reference.population.slice(0, 4).map((g, id) => ({ id, genome: new Float32Array(g) }));
+      const results = await pool.evaluate(settings, individuals); // hung before: workerpool left the other batches queued
+      expect(results.map((r) => r.id)).toEqual([0, 1, 2, 3]);
+      for (const r of results) expect(r.failed).toMatch(/^the worker threads cannot start: .*Cannot find module/);
     } finally {
       await pool.close();
     }
