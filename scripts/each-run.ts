@@ -13,11 +13,18 @@ import { loadMujoco } from '../wasm/mujoco.ts';
  * instead of its own (a mirrored turner with a turn input, told to turn the other way).
  */
 export async function eachRun(sources: readonly string[], use: (source: string, runner: EpisodeRunner, genome: Float32Array, model?: string) => void, command?: Command): Promise<void> {
+  // A source that cannot be read is said on stderr and fails the script (exit 2), after the others ran.
+  if (sources.length === 0) {
+    console.error('give one or more run files or genome links');
+    process.exitCode = 2;
+    return;
+  }
   const mj = await loadMujoco();
   for (const source of sources) {
     const read = readGenomeSource(source);
     if (!read.ok) {
-      console.log(`${source}: ${read.error}`);
+      console.error(`${source}: ${read.error}`);
+      process.exitCode = 2;
       continue;
     }
     const { settings, genome, model } = read.value;

@@ -234,6 +234,12 @@ describe('evogait CLI', () => {
     expect(r.stderr).toBe(''); // no "Unhandled 'error' event … EPIPE"
   });
 
+  it("the analysis scripts refuse a source they cannot read, on stderr, exiting 2", () => {
+    const script = (...args: string[]) => spawnSync(process.execPath, ['--import', 'tsx', 'scripts/assess.ts', ...args], { cwd: root, encoding: 'utf8', timeout: 120_000 });
+    expect(script(join(dir, 'nope.json'))).toMatchObject({ status: 2, stderr: expect.stringContaining('nope.json: no such file') });
+    expect(script()).toMatchObject({ status: 2, stderr: 'give one or more run files or genome links\n' });
+  });
+
   it('has --help', () => {
     const r = evogait('evolve', '--help');
     expect(r.code).toBe(0);
