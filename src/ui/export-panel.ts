@@ -5,7 +5,7 @@
  *
  * Built here rather than in index.html. For tests: `#view[data-perturbed]` while the episode
  * shown was pushed, `#view[data-pushing]` (the body's name) while a body is held, and
- * `#export-status[data-state]` ('recording', 'done' or 'failed').
+ * `#export-status[data-state]` ('recording', 'done' or 'failed'); `#export-nothing` shows while nothing is replayed.
  */
 import { score } from '../core/fitness.ts';
 import { quote } from '../core/quote.ts';
@@ -22,6 +22,7 @@ const DEFAULT_VIDEO_SECONDS = 5;
 
 export class ExportPanel {
   private readonly status: HTMLElement;
+  private readonly nothingShown: HTMLElement;
   private readonly perturbedLine: HTMLElement;
   private readonly restart: HTMLButtonElement;
   private readonly pause: HTMLButtonElement;
@@ -85,9 +86,12 @@ export class ExportPanel {
     this.videoButton = button('Record WebM', 'export-video');
     this.videoButton.addEventListener('click', () => void this.recordVideo());
     video.append(label('Video'), secondsLabel, this.size, hudLabel, this.videoButton);
+    // Before anything is replayed the view holds a still figure: no motion or video to give.
+    this.nothingShown = element('p', { id: 'export-nothing' });
+    this.nothingShown.textContent = 'Nothing is replayed yet: evolve, open a genome link or pick one of the evolved gaits, then export its motion or a video.';
     this.status = element('p', { id: 'export-status' });
     this.status.setAttribute('aria-live', 'polite');
-    menu.append(summary, motion, video, this.status);
+    menu.append(summary, this.nothingShown, motion, video, this.status);
     this.perturbedLine.after(menu);
 
     this.push = new PushControl(canvas, () => this.viewer.shown, (spring) => {
@@ -118,8 +122,9 @@ export class ExportPanel {
     this.pause.disabled = !playing;
     const label = this.replay.paused ? 'Play replay' : 'Pause replay';
     if (this.pause.textContent !== label) this.pause.textContent = label;
+    if (this.nothingShown.hidden !== playing) this.nothingShown.hidden = playing;
     for (const b of this.motionButtons) b.disabled = !playing || this.recording;
-    this.videoButton.disabled = this.recording;
+    this.videoButton.disabled = !playing || this.recording;
   }
 
   private restartReplay(): void {

@@ -40,6 +40,19 @@ async function download(page: Page, click: () => Promise<void>): Promise<{ name:
   return { name: file.suggestedFilename(), bytes: readFileSync(path) };
 }
 
+test('before anything is replayed the exports are off and say why; a gait picked turns them on', async ({ page }) => {
+  const errors = collectErrors(page);
+  await openApp(page, './?character=monoped'); // settings in the address: no gait plays by itself
+  await page.locator('#export summary').click();
+  await expect(page.locator('#export-nothing')).toBeVisible();
+  for (const name of ['glTF (.glb)', 'BVH (.bvh)', 'Record WebM']) await expect(page.getByRole('button', { name })).toBeDisabled();
+  await page.locator('#demo').selectOption({ index: 1 });
+  await expect(page.locator('#export-nothing')).toBeHidden();
+  for (const name of ['glTF (.glb)', 'BVH (.bvh)', 'Record WebM']) await expect(page.getByRole('button', { name })).toBeEnabled();
+  await expect(page.locator('#error')).toBeEmpty();
+  expect(errors).toEqual([]);
+});
+
 test('downloads the replayed motion as glTF and BVH, the same files the CLI writes', async ({ page }) => {
   const errors = collectErrors(page);
   const { settings, genome, link } = standing(2);
