@@ -40,6 +40,8 @@ export interface BestMessage extends Signed {
   /** `genome=…` as in a share link. */
   genome: string;
   summary?: GenerationSummary;
+  /** Where a genome shown outside a run came from, as the app names it: "the link", "the run file “x.json”". */
+  from?: string;
 }
 
 /** A view that opens asks for the current best: of the app page `source` only, if it names one. */
@@ -66,7 +68,7 @@ export interface ProgressMessage extends Signed {
 
 export type ViewMessage = BestMessage | HelloMessage | EndMessage | ProgressMessage;
 
-/** The longest progress text a view shows. */
+/** The longest progress text a view shows, and the longest name of where a genome came from. */
 export const MAX_PROGRESS_TEXT = 200;
 
 const isNumber = (x: unknown): x is number => typeof x === 'number';
@@ -112,6 +114,7 @@ export function parseViewMessage(data: unknown): Result<ViewMessage> {
       if (fitness === undefined) return { ok: false, error: 'a best message has no fitness' };
       if (typeof m.genome !== 'string' || m.genome.length > MAX_FRAGMENT_LENGTH + 8) return { ok: false, error: 'a best message has no genome fragment' };
       const out: BestMessage = { kind: 'best', generation, fitness, genome: m.genome, ...signed };
+      if (typeof m.from === 'string' && m.from.length > 0) out.from = m.from.slice(0, MAX_PROGRESS_TEXT);
       if (m.summary !== undefined) {
         const s = m.summary as Record<string, unknown> | null;
         const fields = s && typeof s === 'object' ? [s.generation, s.best, s.mean, s.sigma].map(numberOrNaN) : [];

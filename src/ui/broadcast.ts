@@ -22,6 +22,7 @@ export function bestMessage(s: AppState): BestMessage | undefined {
     fitness: s.best.fitness,
     genome: encodeGenomeFragment(s.bestSettings, s.best.genome, modelFingerprintOf(s.bestSettings.character)),
     ...(s.bestSource === 'run' && last ? { summary: { ...last } } : {}),
+    ...(s.bestSource === 'link' ? { from: s.sharedFrom } : {}),
   };
 }
 

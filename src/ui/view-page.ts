@@ -72,7 +72,7 @@ async function main(): Promise<void> {
     body.dataset.messages = String(messages);
     status.dataset.generation = String(m.generation);
     body.dataset.bestFitness = String(m.fitness);
-    status.textContent = m.generation >= 0 ? `Generation ${m.generation}` : 'A shared genome';
+    status.textContent = m.generation >= 0 ? `Generation ${m.generation}` : `Replaying the genome of ${m.from ?? 'a link'}`;
     bestLine.textContent = `best Z = ${Number(m.fitness.toPrecision(6))}${m.summary ? ` · mean ${Number(m.summary.mean.toPrecision(4))} · σ ${Number(m.summary.sigma.toPrecision(3))}` : ''}`;
     if (m.genome === shownGenome) {
       errorBox.textContent = ''; // the genome shown is good: an error of a later, bad one is past

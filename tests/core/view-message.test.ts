@@ -22,6 +22,14 @@ describe('view messages', () => {
     expect(newViewSource()).not.toBe(newViewSource());
   });
 
+  it('keep where a genome shown outside a run came from, cut to the length a view shows', () => {
+    const shared = { kind: 'best', generation: -1, fitness: 2, genome: 'genome=AQ', from: 'the run file “x.json”' };
+    expect(parseViewMessage(shared)).toEqual({ ok: true, value: shared });
+    const long = parseViewMessage({ ...shared, from: 'y'.repeat(MAX_PROGRESS_TEXT + 9) });
+    expect(long.ok && long.value.kind === 'best' && long.value.from).toBe('y'.repeat(MAX_PROGRESS_TEXT));
+    for (const from of [3, '', null]) expect(parseViewMessage({ ...shared, from })).toEqual({ ok: true, value: { kind: 'best', generation: -1, fitness: 2, genome: 'genome=AQ' } });
+  });
+
   it('cut a progress text to the length a view shows', () => {
     const r = parseViewMessage({ kind: 'progress', text: 'x'.repeat(MAX_PROGRESS_TEXT + 50) });
     expect(r.ok && r.value.kind === 'progress' && r.value.text.length).toBe(MAX_PROGRESS_TEXT);

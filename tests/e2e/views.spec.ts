@@ -59,6 +59,20 @@ test('the Network button shows the controller, which updates while the replay ru
   expect(errors).toEqual([]);
 });
 
+test('a view of a page that replays a genome outside a run says where the genome came from', async ({ page, context }) => {
+  const errors = collectErrors(page);
+  await openApp(page); // the bare address plays the default character's evolved gait
+  await expect(page.locator('#status')).toHaveText(/^Replaying the genome of the evolved monoped\./);
+  const fitness = (await page.locator('#terms').getAttribute('data-best-fitness'))!;
+  const [view] = await Promise.all([context.waitForEvent('page'), page.locator('#view-window').click()]);
+  const viewErrors = collectErrors(view);
+  await expect(view.locator('body')).toHaveAttribute('data-best-fitness', fitness);
+  await expect(view.locator('#status')).toHaveText('Replaying the genome of the evolved monoped');
+  await expect(view.locator('#status')).toHaveAttribute('data-generation', '-1');
+  expect(errors).toEqual([]);
+  expect(viewErrors).toEqual([]);
+});
+
 test('View opens a second window that receives the best genome and replays it', async ({ page, context }) => {
   const errors = collectErrors(page);
   await openApp(page, QUICK);
