@@ -43,7 +43,10 @@ for (const stream of [process.stdout, process.stderr]) {
 const program = new Command('evogait')
   .description('Evolve locomotion for simulated characters (MuJoCo, CPG networks, an evolution strategy).')
   .showHelpAfterError('(run with --help for usage)')
-  .configureOutput({ outputError: (text, write) => write(text) });
+  .configureOutput({ outputError: (text, write) => write(text) })
+  // Every input refused before any work exits 2, commander's own refusals (an unknown option, a
+  // bad value) as ours; 1 is kept for a run or replay that failed.
+  .exitOverride((err) => process.exit(err.exitCode === 0 ? 0 : 2));
 
 // Flags are read as settings are (numberFromText): decimal text only, so not '' (which Number()
 // reads as 0), hex or Infinity.

@@ -133,13 +133,14 @@ describe('evogait CLI', () => {
     // A pasted link's stray space or line break is no part of it.
     expect(evogait('replay', ` ${run.best.url}\n`).out).toBe(evogait('replay', run.best.url).out);
     const flag = evogait('evolve', '--eta', '-3', '--out', join(dir, 'x.json'));
-    expect(flag.code).not.toBe(0);
+    expect(flag.code).toBe(2);
     expect(flag.err).toMatch(/eta must be a number from 0 to 10; got -3/);
     const unknown = evogait('evolve', '--bogus', '1');
-    expect(unknown.code).not.toBe(0);
+    expect(unknown.code).toBe(2);
     expect(unknown.err).toMatch(/unknown option '--bogus'/);
     const choice = evogait('evolve', '--character', 'hexapod');
     expect(choice.err).toMatch(/Allowed choices are monoped, biped, quadruped/);
+    expect(choice.code).toBe(2);
   });
 
   it('refuses, before any work, to write where it cannot or should not, and keeps the file it would replace', () => {
