@@ -5,7 +5,13 @@
 import * as THREE from 'three';
 
 export function createRenderer(canvas: HTMLCanvasElement): THREE.WebGLRenderer {
-  const renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+  let renderer: THREE.WebGLRenderer;
+  try {
+    renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+  } catch (err) {
+    // three.js says "Error creating WebGL context.": a reader needs what it means and what to do.
+    throw new Error(`This browser cannot draw the 3-D view: WebGL is turned off or unavailable here (${err instanceof Error ? err.message : String(err)}). Turn on hardware acceleration in the browser's settings, or try another browser.`);
+  }
   renderer.setPixelRatio(Math.min(globalThis.devicePixelRatio ?? 1, 2));
   renderer.shadowMap.enabled = true;
   renderer.shadowMap.type = THREE.PCFShadowMap;

@@ -30,7 +30,7 @@ import { EvolutionSession } from './session.ts';
 import { copyText, modelNotice, readLink, shareLink } from './share.ts';
 import { initialState, replacedRunNote, type AppState } from './state.ts';
 import { createStore } from './store.ts';
-import { Viewer } from './viewer.ts';
+import { Viewer, type FrameInfo } from './viewer.ts';
 import { ExportPanel } from './export-panel.ts';
 import { actOnChoice, asSentence, byId, messageOf } from './dom.ts';
 
@@ -98,7 +98,7 @@ async function main(): Promise<void> {
 
   const hud = new Hud();
   const chart = new FitnessChart(byId('chart', HTMLElement));
-  const viewer = new Viewer(byId('view', HTMLCanvasElement), replay, (frame) => {
+  const onFrame = (frame: FrameInfo): void => {
     const body = document.body;
     if (body.dataset.ready !== 'true') {
       const mark = performance.mark('evogait:first-frame');
@@ -109,7 +109,14 @@ async function main(): Promise<void> {
     body.dataset.character = frame.character;
     if (Number.isFinite(frame.fps)) body.dataset.fps = frame.fps.toFixed(1);
     hud.renderReplay(replay, performance.now(), store.get().best);
-  });
+  };
+  let viewer: Viewer;
+  try {
+    viewer = new Viewer(byId('view', HTMLCanvasElement), replay, onFrame);
+  } catch (err) {
+    store.set({ error: messageOf(err) }); // no WebGL, say: the page cannot show what it is for
+    throw err;
+  }
 
   const report = (r: Result<string>): void => {
     if (r.ok) store.set({ error: '', ...(r.value ? { notice: r.value } : {}) });

@@ -51,11 +51,17 @@ async function main(): Promise<void> {
   }
   const network = new NetworkView();
   byId('network', HTMLElement, 'view.html').append(network.element);
-  const viewer = new Viewer(byId('view', HTMLElement, 'view.html') as HTMLCanvasElement, replay, () => {
-    body.dataset.ready = 'true';
-    body.dataset.playingFitness = String(replay.item?.expected);
-    network.update(replayFrame(replay), performance.now());
-  });
+  let viewer: Viewer;
+  try {
+    viewer = new Viewer(byId('view', HTMLElement, 'view.html') as HTMLCanvasElement, replay, () => {
+      body.dataset.ready = 'true';
+      body.dataset.playingFitness = String(replay.item?.expected);
+      network.update(replayFrame(replay), performance.now());
+    });
+  } catch (err) {
+    stop(messageOf(err)); // no WebGL, say
+    throw err;
+  }
   void addVrButton(viewer.renderer, byId('vr', HTMLElement, 'view.html'));
 
   let messages = 0;

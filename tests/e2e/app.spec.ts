@@ -3,7 +3,7 @@
  * and shows load failures as text.
  */
 import { expect, test } from './test.ts';
-import { canvasStats, collectErrors, openApp, pickSetting } from './helpers.ts';
+import { canvasStats, collectErrors, MUJOCO_LOAD_MS, openApp, pickSetting, withoutWebGL } from './helpers.ts';
 
 // Software rendering is slow, screenshots of its canvas more so: fewer pixels, quicker tests.
 test.use({ viewport: { width: 800, height: 500 } });
@@ -61,6 +61,13 @@ test('shows why a model failed to load, and recovers on the next pick', async ({
   await pickSetting(page, 'character', 'Monoped');
   await expect(page.locator('body')).toHaveAttribute('data-character', 'monoped');
   await expect(page.locator('#error')).toBeEmpty(); // an empty alert is hidden, so not found by role
+});
+
+test('a browser without WebGL is told why nothing is drawn, and what to do', async ({ page }) => {
+  await withoutWebGL(page);
+  await page.goto('./');
+  await expect(page.getByRole('alert')).toContainText('This browser cannot draw the 3-D view: WebGL is turned off or unavailable here', { timeout: MUJOCO_LOAD_MS });
+  await expect(page.getByRole('alert')).toContainText("Turn on hardware acceleration in the browser's settings, or try another browser.");
 });
 
 test('shows an error when the MuJoCo WebAssembly cannot be loaded', async ({ page }) => {

@@ -69,3 +69,13 @@ export async function generation(page: Page): Promise<number> {
 export async function waitForGeneration(page: Page, g: number, timeout = 60_000): Promise<void> {
   await expect.poll(() => generation(page), { timeout }).toBeGreaterThanOrEqual(g);
 }
+
+/** Makes the page's canvases refuse every WebGL context, as a browser with WebGL turned off does. */
+export async function withoutWebGL(page: Page): Promise<void> {
+  await page.addInitScript(() => {
+    const getContext = HTMLCanvasElement.prototype.getContext;
+    HTMLCanvasElement.prototype.getContext = function (this: HTMLCanvasElement, type: string, ...rest: unknown[]) {
+      return /webgl/i.test(type) ? null : (getContext as (...a: unknown[]) => unknown).call(this, type, ...rest);
+    } as typeof getContext;
+  });
+}
