@@ -2,7 +2,7 @@ import type { Plugin } from 'vite';
 import { defineConfig } from 'vitest/config';
 import { CONTENT_SECURITY_POLICY } from './src/ui/csp.ts';
 import { mujocoWithoutEval } from './wasm/vite-no-eval.ts';
-import { widgetBuild } from './vite.widget.ts';
+import { widgetBuild, widgetDevServer } from './vite.widget.ts';
 
 /**
  * Ships the app's Content-Security-Policy in the built index.html, first in <head> (build only:
@@ -24,8 +24,8 @@ export default defineConfig({
   // The MuJoCo module locates its .wasm next to itself; pre-bundling would move it.
   optimizeDeps: { exclude: ['@mujoco/mujoco'] },
   worker: { format: 'es' },
-  // The page's MuJoCo runs under a strict CSP (no 'unsafe-eval'); `vite build` also writes the widget, evogait-player.js.
-  plugins: [mujocoWithoutEval(), widgetBuild(), contentSecurityPolicy()],
+  // The page's MuJoCo runs under a strict CSP (no 'unsafe-eval'); `vite build` also writes the widget, evogait-player.js (the dev server serves its source there).
+  plugins: [mujocoWithoutEval(), widgetBuild(), widgetDevServer(), contentSecurityPolicy()],
   build: {
     target: 'es2022',
     sourcemap: true,

@@ -14,6 +14,25 @@ import { mujocoWithoutEval } from './wasm/vite-no-eval.ts';
 export const WIDGET_ENTRY = 'src/widget/index.ts';
 export const WIDGET_FILE = 'evogait-player.js';
 
+/**
+ * Under the dev server the widget is its source module, served at the address the build would
+ * give it, so that the app's Embed snippet works there too (the dev server answered that address
+ * with index.html, which a page cannot run as a module: the player stayed empty and silent).
+ */
+export function widgetDevServer(): Plugin {
+  return {
+    name: 'evogait:widget-dev',
+    apply: 'serve',
+    configureServer(server) {
+      server.middlewares.use((req, _res, next) => {
+        const [path, query] = (req.url ?? '').split('?');
+        if (path === `/${WIDGET_FILE}`) req.url = `/${WIDGET_ENTRY}${query ? `?${query}` : ''}`;
+        next();
+      });
+    },
+  };
+}
+
 export function widgetBuild(): Plugin {
   let root = '';
   let outDir = '';

@@ -8,5 +8,7 @@ import { loadMujoco, type Mujoco } from './mujoco.ts';
 
 /** Loads MuJoCo once for this browser thread; later calls return the same module. */
 export function loadMujocoInBrowser(): Promise<Mujoco> {
-  return loadMujoco({ wasmUrl });
+  // The dev server's URL is root-relative ('/node_modules/…'): resolved against this module, not
+  // the page, so that a widget embedded in a page of another origin finds it (a built one is absolute).
+  return loadMujoco({ wasmUrl: new URL(wasmUrl, import.meta.url).href });
 }

@@ -137,7 +137,7 @@ export class EvogaitPlayer extends HTMLElement {
   }
 
   private setPlaying(playing: boolean): void {
-    if (this.state === 'loading') {
+    if (this.state === 'loading' || this.state === 'idle') {
       this.requestedPlay = playing; // for the replay to come
       if (this.replay) this.replay.paused = !playing; // or the one being set up
       return;
@@ -167,7 +167,8 @@ export class EvogaitPlayer extends HTMLElement {
   }
 
   get state(): PlayerState {
-    return (this.dataset.state as PlayerState | undefined) ?? 'loading';
+    // None set yet: made but never put in a document (a constructor may not set attributes).
+    return (this.dataset.state as PlayerState | undefined) ?? 'idle';
   }
 
   /** The latest error's message, '' when there was none since the last load. */

@@ -5,7 +5,7 @@
  * (`::part(scene|message|controls|network)`).
  */
 const CSS = `
-:host { display: inline-block; position: relative; width: 480px; height: 320px; vertical-align: top;
+:host { display: inline-block; position: relative; width: 480px; max-width: 100%; height: 320px; vertical-align: top;
   font: 13px/1.35 system-ui, sans-serif; color: #1d232a; contain: content; }
 :host([hidden]) { display: none; }
 .frame { display: flex; flex-direction: column; width: 100%; height: 100%; background: #dde6ee;

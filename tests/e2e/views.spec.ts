@@ -177,16 +177,18 @@ test('Embed copies a snippet that plays the genome in a plain page of another or
   await evolve(page, 1);
   await page.locator('#embed').click();
   const snippet = await page.locator('#share-url').inputValue();
-  expect(snippet).toMatch(new RegExp(`^<script type="module" src="http://localhost:${APP_PORT}/evogait-player\\.js"></script> <evogait-player genome="genome=[A-Za-z0-9_-]+" autoplay controls="minimal"></evogait-player>$`));
-  const genome = /genome="([^"]+)"/.exec(snippet)![1];
+  expect(snippet).toMatch(new RegExp(`^<script type="module" src="http://localhost:${APP_PORT}/evogait-player\\.js"></script> <evogait-player genome="genome=[A-Za-z0-9_-]+" autoplay controls="minimal">Loading the evolved gait… [^<]+</evogait-player>$`));
   const fitness = Number(await page.locator('#terms').getAttribute('data-best-fitness'));
   // The snippet goes elsewhere, as a teacher's would; the app's live replay stops rendering.
   const context = page.context();
   await page.close();
 
   const embedded = await context.newPage();
-  await embedded.goto(`${EMBED}?players=${encodeURIComponent(JSON.stringify([{ genome, autoplay: true, controls: 'minimal' }]))}`);
+  // The page's own script tag loads the same module (the snippet's address): the element goes in as given.
+  await embedded.goto(`${EMBED}?paste=${encodeURIComponent(snippet.slice(snippet.indexOf('<evogait-player')))}`);
   await expect(embedded.locator('evogait-player')).toHaveAttribute('data-state', 'ready', { timeout: MUJOCO_LOAD_MS });
+  // Upgraded, it draws its shadow root: the fallback text inside it is no longer rendered.
+  expect(await embedded.locator('evogait-player').evaluate((el) => [el.textContent?.startsWith('Loading the evolved gait…'), (el as HTMLElement).innerText])).toEqual([true, '']);
   await expect(embedded.locator('#log')).toHaveText('ready #0\n');
   // The player's episode is the app's evaluation, bit for bit.
   await expect

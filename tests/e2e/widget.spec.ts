@@ -12,7 +12,8 @@ import { centerCrossingGenome } from '../../src/core/init.ts';
 import { createRng } from '../../src/core/random.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { characterShape } from '../../src/sim/sensors.ts';
-import { collectErrors } from './helpers.ts';
+import { EMBED_FALLBACK } from '../../src/ui/embed.ts';
+import { collectErrors, withoutWebGL } from './helpers.ts';
 
 const APP_PORT = Number(process.env.E2E_PORT ?? 4173);
 const EMBED = `http://localhost:${APP_PORT + 1}/`;
@@ -237,7 +238,37 @@ test.describe('the embeddable player', () => {
     })).toEqual(['idle', null]);
     await page.evaluate(() => document.body.prepend((window as { kept?: Element }).kept!));
     await expect(player(page, 0)).toHaveAttribute('data-state', 'ready');
+
+    // Made but never put in a document, it is idle too; play() called then is kept for when it is.
+    type Made = HTMLElement & { state: string; play(): void };
+    expect(await page.evaluate(() => {
+      const made = document.createElement('evogait-player') as Made;
+      made.play();
+      (window as { made?: Made }).made = made;
+      return made.state;
+    })).toBe('idle');
+    await page.evaluate((genome) => {
+      const made = (window as { made?: Made }).made!;
+      made.setAttribute('genome', genome);
+      document.body.prepend(made);
+    }, fragment('monoped', 7));
+    await expect(player(page, 0)).toHaveAttribute('data-state', 'ready');
+    await expect.poll(() => currentTime(player(page, 0))).toBeGreaterThan(0);
     expect(errors).toEqual([]);
+  });
+
+  test("a page that cannot load the module shows the snippet's fallback text, not an empty box", async ({ page }) => {
+    await page.route('**/evogait-player.js', (route) => route.fulfill({ status: 404, body: 'not here' }));
+    await page.goto(`${EMBED}?paste=${encodeURIComponent(`<evogait-player genome="${fragment('monoped', 5)}" autoplay>${EMBED_FALLBACK}</evogait-player>`)}`);
+    await expect(page.getByText(EMBED_FALLBACK)).toBeVisible();
+    expect(await player(page, 0).evaluate((el) => [el.shadowRoot, (el as HTMLElement).innerText])).toEqual([null, EMBED_FALLBACK]);
+  });
+
+  test('a browser without WebGL gets a message that says so inside the element', async ({ page }) => {
+    await withoutWebGL(page);
+    await openEmbed(page, [{ genome: fragment('monoped', 5), autoplay: true }]);
+    await expect(player(page, 0)).toHaveAttribute('data-state', 'error');
+    expect(await shadowText(player(page, 0))).toMatch(/^This browser cannot draw the 3-D view: WebGL is turned off or unavailable here/);
   });
 
   test('autoplay yields to a system that asks for reduced motion; play() does not', async ({ page }) => {

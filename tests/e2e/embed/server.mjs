@@ -1,7 +1,8 @@
 // The embed tests' "other site": a plain static server on a second port, for pages that load
 // <evogait-player> from the app's server (another origin). `node server.mjs PORT APP_ORIGIN`.
 // index.html is a template: {{APP}} becomes the app's origin, {{PLAYERS}} the players given as
-// JSON in the `players` query parameter ([{attribute: value}, …]), every value HTML-escaped.
+// JSON in the `players` query parameter ([{attribute: value}, …]), every value HTML-escaped, or
+// the HTML of the `paste` parameter as it is.
 import { createServer } from 'node:http';
 import { readFile } from 'node:fs/promises';
 import { extname, join } from 'node:path';
@@ -39,7 +40,9 @@ createServer(async (req, res) => {
   }
   try {
     let body = await readFile(join(here, name), 'utf8');
-    if (name === 'index.html') body = body.replaceAll('{{APP}}', app).replace('{{PLAYERS}}', players(url.searchParams.get('players')));
+    // `paste`: HTML put in as it is, as a teacher pastes the app's Embed snippet (a local test server only).
+    const paste = url.searchParams.get('paste');
+    if (name === 'index.html') body = body.replaceAll('{{APP}}', app).replace('{{PLAYERS}}', () => paste ?? players(url.searchParams.get('players')));
     res.writeHead(200, { 'content-type': TYPES[extname(name)], 'cache-control': 'no-store' }).end(body);
   } catch (err) {
     res.writeHead(err?.code === 'ENOENT' ? 404 : 400, { 'content-type': 'text/plain' }).end(String(err?.message ?? err));
