@@ -8,6 +8,13 @@ import * as THREE from 'three';
 /** Time constant of the smoothing (s): short enough to keep up, long enough to hide hops. */
 const SMOOTHING_SECONDS = 0.35;
 
+/**
+ * A jump farther than this (m) from the point followed is a cut, not motion: an episode that
+ * starts over, or another genome. It is taken at once; smoothed, the view swung back for half a
+ * second with the character at its edge. (At 3 m/s the smoothing lags 1.05 m behind.)
+ */
+export const CUT_METRES = 1.5;
+
 export interface Orbit {
   target: THREE.Vector3;
   update(): unknown;
@@ -35,7 +42,8 @@ export class FollowCamera {
       this.started = true;
       return;
     }
-    const k = 1 - Math.exp(-Math.max(0, dt) / SMOOTHING_SECONDS);
+    const cut = Math.hypot(x - this.focus.x, y - this.focus.y) > CUT_METRES;
+    const k = cut ? 1 : 1 - Math.exp(-Math.max(0, dt) / SMOOTHING_SECONDS);
     const dx = (x - this.focus.x) * k;
     const dy = (y - this.focus.y) * k;
     this.focus.x += dx;
