@@ -241,7 +241,7 @@ export class EvogaitPlayer extends HTMLElement {
     canvas.className = 'scene';
     canvas.setAttribute('part', 'scene');
     canvas.setAttribute('role', 'img');
-    canvas.setAttribute('aria-label', shown.label);
+    canvas.setAttribute('aria-label', this.getAttribute('aria-label')?.trim() || shown.label);
     // Taken when a page has more contexts than the browser allows (Chromium takes the oldest).
     canvas.addEventListener('webglcontextlost', () => {
       if (this.canvas === canvas) this.fail(`The browser took this player's WebGL context: the page shows more 3-D views at once than it allows (about 16 in Chromium). Show fewer players side by side, or reload the page.`);
@@ -313,7 +313,9 @@ export class EvogaitPlayer extends HTMLElement {
     const hasGenome = Boolean(this.replay?.item);
     this.shownPlaying = this.playing;
     this.playButton.textContent = this.shownPlaying ? 'Pause' : 'Play';
-    const who = this.shown ? ` the ${this.shown.character}` : '';
+    // The page's own name for the player, where it gives one: two monopeds on a page are told apart.
+    const named = this.getAttribute('aria-label')?.trim();
+    const who = named ? ` ${named}` : this.shown ? ` the ${this.shown.character}` : '';
     this.playButton.setAttribute('aria-label', `${this.playButton.textContent}${who}`);
     this.resetButton.setAttribute('aria-label', `Reset${who}`);
     this.playButton.disabled = !hasGenome || this.state !== 'ready';

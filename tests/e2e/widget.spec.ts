@@ -257,6 +257,17 @@ test.describe('the embeddable player', () => {
     expect(errors).toEqual([]);
   });
 
+  test("the page's aria-label names a player's scene and buttons, so two of one character are told apart", async ({ page }) => {
+    const errors = collectErrors(page);
+    await openEmbed(page, [{ genome: fragment('monoped', 5), autoplay: true, 'aria-label': "Ada's hopper" }, { genome: fragment('monoped', 6), autoplay: true }]);
+    for (const i of [0, 1]) await expect(player(page, i)).toHaveAttribute('data-state', 'ready');
+    await expect(page.getByRole('button', { name: "Pause Ada's hopper" })).toBeVisible();
+    await expect(page.getByRole('img', { name: "Ada's hopper" })).toBeVisible();
+    await expect(player(page, 1).locator('button.play')).toHaveAttribute('aria-label', 'Pause the monoped');
+    await expect(player(page, 1).locator('canvas.scene')).toHaveAttribute('aria-label', "the monoped's evolved gait");
+    expect(errors).toEqual([]);
+  });
+
   test("a page that cannot load the module shows the snippet's fallback text, not an empty box", async ({ page }) => {
     await page.route('**/evogait-player.js', (route) => route.fulfill({ status: 404, body: 'not here' }));
     await page.goto(`${EMBED}?paste=${encodeURIComponent(`<evogait-player genome="${fragment('monoped', 5)}" autoplay>${EMBED_FALLBACK}</evogait-player>`)}`);

@@ -15,7 +15,7 @@ if (!Number.isInteger(port) || !/^http:\/\/localhost:\d+$/.test(app ?? '')) {
 }
 const here = fileURLToPath(new URL('.', import.meta.url));
 const TYPES = { '.html': 'text/html; charset=utf-8', '.js': 'text/javascript', '.css': 'text/css' };
-const ATTRIBUTES = new Set(['id', 'genome', 'character', 'autoplay', 'controls', 'camera']);
+const ATTRIBUTES = new Set(['id', 'genome', 'character', 'autoplay', 'controls', 'camera', 'aria-label']);
 const escape = (v) => String(v).replace(/&/g, '&amp;').replace(/"/g, '&quot;').replace(/</g, '&lt;').replace(/>/g, '&gt;');
 
 function players(query) {
