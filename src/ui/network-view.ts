@@ -128,6 +128,8 @@ export class NetworkView {
     this.termsLine.style.margin = '0';
     this.termsLine.style.fontVariantNumeric = 'tabular-nums';
     this.termsLine.textContent = 'no episode';
+    // The letters are the paper's (equations 1–5); a reader who has not read it is told here.
+    this.termsLine.title = "The episode's fitness terms so far: d, the time near the moving target (s, Σ d(t)); e, the energy of the joint accelerations (Σ e(t)); p, the time in a penalty state, fallen or touching the floor (s); steps, the steps counted toward s_max; t, the simulated time.";
     this.element.append(this.canvas, this.termsLine);
   }
 

@@ -200,6 +200,8 @@ test.describe('the embeddable player', () => {
     const terms = JSON.parse(b.terms) as { d: number; e: number; p: number; steps: number };
     expect(Object.keys(terms)).toEqual(['d', 'e', 'p', 'steps']);
     expect(b.text).toMatch(/^d \d+\.\d\d s · e \d+\.\d · p \d+\.\d\d s · steps \d+ · t \d+\.\d\d s$/);
+    // The letters say what they are to a reader who has not read the paper.
+    expect(await p.evaluate((el) => (el.shadowRoot!.querySelector('.live-terms') as HTMLElement).title)).toMatch(/^The episode's fitness terms so far: d, the time near the moving target .*; e, .*; p, .*; steps, .*; t, the simulated time\.$/);
     expect(errors).toEqual([]);
   });
   test('play() and pause() before ready are kept; camera and controls apply without a reload; a removed player is idle', async ({ page }) => {
