@@ -448,12 +448,13 @@ export async function continueRun(run: EvolutionRun, options: EvolveOptions = {}
   const cap = options.maxWallSeconds ?? Infinity;
   const overCap = (): RunStopReason[] =>
     run.stats.wallSeconds >= cap ? [{ reason: 'wallTime', message: `wall-time cap of ${(cap / 60).toPrecision(3)} min reached (${run.stats.wallSeconds.toFixed(0)} s)` }] : [];
-  let reasons: RunStopReason[] = [...run.stopReasons(), ...overCap(), ...run.failedReasons()];
+  const reasonsNow = (): RunStopReason[] => [...run.stopReasons(), ...overCap(), ...run.failedReasons()];
+  let reasons = reasonsNow();
   while (reasons.length === 0 && !options.signal?.aborted) {
     // Not `onGeneration?.(await run.next())`: optional chaining would skip the generation itself.
     const progress = await run.next();
     options.onGeneration?.(progress);
-    reasons = [...run.stopReasons(), ...overCap(), ...run.failedReasons()];
+    reasons = reasonsNow();
   }
   if (options.signal?.aborted) reasons = [...reasons, { reason: 'aborted', message: 'stopped by the user' }];
   else if (!run.allFailed) await run.validate();

@@ -18,14 +18,12 @@ export function applyPreset(settings: Settings): Result<Settings> {
 }
 
 /**
- * What applying a preset changed, named as the panel labels it ("population μ 50 (was 8)"),
- * less `skip` (the setting whose change applied it); '' for nothing. A preset overwrites values
- * the person typed: the page names them.
+ * What applying a preset changed, named as the panel labels it ("population μ 50 (was 8)");
+ * '' for nothing. A preset overwrites values the person typed: the page names them.
  */
-export function presetChanges(before: Settings, after: Settings, skip: readonly string[] = []): string {
+export function presetChanges(before: Settings, after: Settings): string {
   const changes: string[] = [];
   for (const name of Object.keys(SETTINGS_SCHEMA)) {
-    if (skip.includes(name)) continue;
     const was = getSetting(before, name);
     const now = getSetting(after, name);
     if (!Object.is(was, now)) changes.push(`${labelOf(name)} ${String(now)} (was ${String(was)})`);
@@ -34,7 +32,7 @@ export function presetChanges(before: Settings, after: Settings, skip: readonly 
 }
 
 /** The page's line on a preset applied over `before`: what it changed, if anything. */
-export function presetNote(before: Settings, after: Settings, skip: readonly string[] = []): string {
-  const changes = presetChanges(before, after, skip);
+export function presetNote(before: Settings, after: Settings): string {
+  const changes = presetChanges(before, after);
   return `Preset ${after.character} × ${after.fitness.command} applied${changes ? `: ${changes}` : ', which changed nothing'}.`;
 }

@@ -65,7 +65,8 @@ export class EvogaitPlayer extends HTMLElement {
   });
   private onScreen = true;
   /** What the current load shows, once its replay is ready for a scene. */
-  private shown: { load: number; character: string; label: string; camera: CameraMode } | undefined;
+  /** `label` names the scene, `who` the player in its buttons ("Pause the monoped"). */
+  private shown: { load: number; label: string; who: string; camera: CameraMode } | undefined;
 
   constructor() {
     super();
@@ -213,7 +214,10 @@ export class EvogaitPlayer extends HTMLElement {
       if (shared) replay.play({ genome: shared.genome, settings: shared.settings, expected: NaN });
       this.note = shared ? modelNotice(shared.settings.character, shared.model) : '';
       const { character, camera } = config.value;
-      this.shown = { load, character, camera, label: shared ? `the ${character}'s evolved gait` : `the ${character}, standing` };
+      // The page's own name for the player, where it gives one: two monopeds on a page are told apart.
+      const named = this.getAttribute('aria-label')?.trim();
+      const label = named || (shared ? `the ${character}'s evolved gait` : `the ${character}, standing`);
+      this.shown = { load, camera, label, who: named || `the ${character}` };
       this.showView();
     } catch (err) {
       if (load === this.loads) this.fail(messageOf(err));
@@ -241,7 +245,7 @@ export class EvogaitPlayer extends HTMLElement {
     canvas.className = 'scene';
     canvas.setAttribute('part', 'scene');
     canvas.setAttribute('role', 'img');
-    canvas.setAttribute('aria-label', this.getAttribute('aria-label')?.trim() || shown.label);
+    canvas.setAttribute('aria-label', shown.label);
     // Taken when a page has more contexts than the browser allows (Chromium takes the oldest).
     canvas.addEventListener('webglcontextlost', () => {
       if (this.canvas === canvas) this.fail(`The browser took this player's WebGL context: the page shows more 3-D views at once than it allows (about 16 in Chromium). Show fewer players side by side, or reload the page.`);
@@ -313,9 +317,7 @@ export class EvogaitPlayer extends HTMLElement {
     const hasGenome = Boolean(this.replay?.item);
     this.shownPlaying = this.playing;
     this.playButton.textContent = this.shownPlaying ? 'Pause' : 'Play';
-    // The page's own name for the player, where it gives one: two monopeds on a page are told apart.
-    const named = this.getAttribute('aria-label')?.trim();
-    const who = named ? ` ${named}` : this.shown ? ` the ${this.shown.character}` : '';
+    const who = this.shown ? ` ${this.shown.who}` : '';
     this.playButton.setAttribute('aria-label', `${this.playButton.textContent}${who}`);
     this.resetButton.setAttribute('aria-label', `Reset${who}`);
     this.playButton.disabled = !hasGenome || this.state !== 'ready';
