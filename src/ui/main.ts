@@ -29,7 +29,7 @@ import { SavedRuns, type SavedEntry } from './saved-runs.ts';
 import { EvolutionSession } from './session.ts';
 import { copyText, modelNotice, readLink, shareLink } from './share.ts';
 import { initialState, replacedRunNote, type AppState } from './state.ts';
-import { createStore } from './store.ts';
+import { createStore, type Store } from './store.ts';
 import { Viewer, type FrameInfo } from './viewer.ts';
 import { ExportPanel } from './export-panel.ts';
 import { actOnChoice, asSentence, byId, messageOf } from './dom.ts';
@@ -49,6 +49,13 @@ const buttons = {
 const savedLine = byId('saved', HTMLElement);
 const shareBox = byId('share-box', HTMLElement);
 const shareUrl = byId('share-url', HTMLInputElement);
+
+/** Says why the page cannot run, in the message box and in place of the status line's “Loading MuJoCo…”, and stops it. */
+function cannotStart(store: Store<AppState>, err: unknown): never {
+  store.set({ error: messageOf(err) });
+  byId('status', HTMLElement).textContent = 'evogait cannot start in this browser: the reason is in the message box.';
+  throw err;
+}
 
 async function main(): Promise<void> {
   const query = settingsFromQuery(location.search, DEFAULT_SETTINGS);
@@ -92,8 +99,7 @@ async function main(): Promise<void> {
     // A visitor whose system asks for reduced motion sees the character hold its pose until Play replay.
     replay.paused = matchMedia('(prefers-reduced-motion: reduce)').matches;
   } catch (err) {
-    store.set({ error: messageOf(err) });
-    throw err;
+    cannotStart(store, err);
   }
 
   const hud = new Hud();
@@ -114,8 +120,7 @@ async function main(): Promise<void> {
   try {
     viewer = new Viewer(byId('view', HTMLCanvasElement), replay, onFrame);
   } catch (err) {
-    store.set({ error: messageOf(err) }); // no WebGL, say: the page cannot show what it is for
-    throw err;
+    cannotStart(store, err); // no WebGL: the page cannot show what it is for
   }
 
   const report = (r: Result<string>): void => {

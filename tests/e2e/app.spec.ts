@@ -68,11 +68,13 @@ test('a browser without WebGL is told why nothing is drawn, and what to do', asy
   await page.goto('./');
   await expect(page.getByRole('alert')).toContainText('This browser cannot draw the 3-D view: WebGL is turned off or unavailable here', { timeout: MUJOCO_LOAD_MS });
   await expect(page.getByRole('alert')).toContainText("Turn on hardware acceleration in the browser's settings, or try another browser.");
+  await expect(page.locator('#status')).toHaveText('evogait cannot start in this browser: the reason is in the message box.');
 });
 
 test('shows an error when the MuJoCo WebAssembly cannot be loaded', async ({ page }) => {
   await page.route('**/*.wasm', (route) => route.fulfill({ status: 404, body: 'not here' }));
   await page.goto('./');
   await expect(page.getByRole('alert')).toContainText('Could not load MuJoCo');
+  await expect(page.locator('#status')).toHaveText('evogait cannot start in this browser: the reason is in the message box.');
   await expect(page.locator('body')).not.toHaveAttribute('data-ready', 'true');
 });
