@@ -246,6 +246,9 @@ export class EvogaitPlayer extends HTMLElement {
     canvas.setAttribute('part', 'scene');
     canvas.setAttribute('role', 'img');
     canvas.setAttribute('aria-label', shown.label);
+    // The viewer's camera takes keys (shift and the arrows orbit, the arrows pan), as the app's view does: the scene must take the focus for them.
+    canvas.tabIndex = 0;
+    canvas.setAttribute('aria-description', 'shift and the arrow keys orbit, the arrow keys pan, drag to orbit, wheel to zoom');
     // Taken when a page has more contexts than the browser allows (Chromium takes the oldest).
     canvas.addEventListener('webglcontextlost', () => {
       if (this.canvas === canvas) this.fail(`The browser took this player's WebGL context: the page shows more 3-D views at once than it allows (about 16 in Chromium). Show fewer players side by side, or reload the page.`);

@@ -12,6 +12,7 @@ const CSS = `
   border-radius: 6px; overflow: hidden; box-sizing: border-box; }
 .stage { position: relative; flex: 1 1 auto; min-height: 0; }
 .scene { display: block; width: 100%; height: 100%; touch-action: none; }
+.scene:focus-visible { outline: 2px solid #2a6fdb; outline-offset: -2px; }
 .message { position: absolute; inset: 0; margin: 0; padding: 1em; display: flex; align-items: center;
   justify-content: center; text-align: center; white-space: pre-wrap; overflow-wrap: anywhere; overflow: auto; }
 .message[hidden], .bar[hidden], .network[hidden] { display: none; }

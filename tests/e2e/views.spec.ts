@@ -69,6 +69,14 @@ test('a view of a page that replays a genome outside a run says where the genome
   await expect(view.locator('body')).toHaveAttribute('data-best-fitness', fitness);
   await expect(view.locator('#status')).toHaveText('Replaying the genome of the evolved monoped');
   await expect(view.locator('#status')).toHaveAttribute('data-generation', '-1');
+  // Its scene takes the focus from Tab and orbits by keyboard, as the app's does.
+  const scene = view.getByRole('img', { name: /the character, simulated/ });
+  await view.keyboard.press('Tab');
+  await expect(scene).toBeFocused();
+  await expect(scene).toHaveAttribute('data-azimuth', /\d/);
+  const before = Number(await scene.getAttribute('data-azimuth'));
+  for (let i = 0; i < 10; i++) await view.keyboard.press('Shift+ArrowLeft');
+  await expect.poll(async () => Math.abs(Number(await scene.getAttribute('data-azimuth')) - before)).toBeGreaterThan(0.05);
   expect(errors).toEqual([]);
   expect(viewErrors).toEqual([]);
 });

@@ -270,6 +270,24 @@ test.describe('the embeddable player', () => {
     expect(errors).toEqual([]);
   });
 
+  test('the scene takes the keyboard focus, and the arrow keys move its camera as in the app', async ({ page }) => {
+    const errors = collectErrors(page);
+    await openEmbed(page, [{ genome: fragment('monoped', 5), camera: 'fixed' }]);
+    const p = player(page, 0);
+    await expect(p).toHaveAttribute('data-state', 'ready');
+    const scene = p.locator('canvas.scene');
+    // Tab from the page's start reaches the scene first, before the player's buttons.
+    await page.keyboard.press('Tab');
+    await expect(scene).toBeFocused();
+    await expect(page.getByRole('img', { name: "the monoped's evolved gait" })).toHaveAccessibleDescription(/arrow keys/);
+    await expect(scene).toHaveAttribute('data-azimuth', /\d/);
+    const before = Number(await scene.getAttribute('data-azimuth'));
+    for (let i = 0; i < 4; i++) await page.keyboard.press('Shift+ArrowLeft');
+    await expect.poll(async () => Math.abs(Number(await scene.getAttribute('data-azimuth')) - before), { message: 'the camera orbits' }).toBeGreaterThan(0.05);
+    expect(await currentTime(p), 'the episode stays paused').toBe(0);
+    expect(errors).toEqual([]);
+  });
+
   test("a page that cannot load the module shows the snippet's fallback text, not an empty box", async ({ page }) => {
     await page.route('**/evogait-player.js', (route) => route.fulfill({ status: 404, body: 'not here' }));
     await page.goto(`${EMBED}?paste=${encodeURIComponent(`<evogait-player genome="${fragment('monoped', 5)}" autoplay>${EMBED_FALLBACK}</evogait-player>`)}`);
