@@ -1,5 +1,5 @@
 /** What the browser tests share: error collection, canvas statistics, and handles on the page's controls. */
-import { expect, type Page } from '@playwright/test';
+import { expect, type Locator, type Page } from '@playwright/test';
 
 /** Collects console errors and uncaught exceptions from the moment it is called. */
 export function collectErrors(page: Page): string[] {
@@ -78,4 +78,12 @@ export async function withoutWebGL(page: Page): Promise<void> {
       return /webgl/i.test(type) ? null : (getContext as (...a: unknown[]) => unknown).call(this, type, ...rest);
     } as typeof getContext;
   });
+}
+
+/** Presses shift + ← on the focused `scene` until its camera has turned (the viewer's `data-azimuth`, in rad). */
+export async function expectKeyboardOrbit(page: Page, scene: Locator, presses = 10): Promise<void> {
+  await expect(scene).toHaveAttribute('data-azimuth', /\d/);
+  const before = Number(await scene.getAttribute('data-azimuth'));
+  for (let i = 0; i < presses; i++) await page.keyboard.press('Shift+ArrowLeft');
+  await expect.poll(async () => Math.abs(Number(await scene.getAttribute('data-azimuth')) - before), { message: 'the camera orbits' }).toBeGreaterThan(0.05);
 }

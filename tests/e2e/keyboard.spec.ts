@@ -4,7 +4,7 @@
  * gallery takes the focus and gives it back, and the error message can be dismissed.
  */
 import { expect, test } from './test.ts';
-import { collectErrors, openApp, waitForGeneration } from './helpers.ts';
+import { collectErrors, openApp, waitForGeneration, expectKeyboardOrbit } from './helpers.ts';
 
 test.use({ viewport: { width: 800, height: 500 } });
 
@@ -107,10 +107,7 @@ test('the view orbits by keyboard once it has the focus: shift and the arrow key
   await openApp(page, './?population=4&seconds=1');
   const view = page.locator('#view');
   await view.focus();
-  await expect(view).toHaveAttribute('data-azimuth', /\d/);
-  const before = Number(await view.getAttribute('data-azimuth'));
-  for (let i = 0; i < 10; i++) await page.keyboard.press('Shift+ArrowLeft');
-  await expect.poll(async () => Math.abs(Number(await view.getAttribute('data-azimuth')) - before)).toBeGreaterThan(0.05);
+  await expectKeyboardOrbit(page, view);
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'idle'); // and the keys started nothing
 });
 

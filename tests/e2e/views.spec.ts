@@ -8,7 +8,7 @@ import { spawn } from 'node:child_process';
 import { readFileSync } from 'node:fs';
 import type { Page } from '@playwright/test';
 import { expect, test } from './test.ts';
-import { collectErrors, MUJOCO_LOAD_MS, openApp, waitForGeneration } from './helpers.ts';
+import { collectErrors, MUJOCO_LOAD_MS, openApp, waitForGeneration, expectKeyboardOrbit } from './helpers.ts';
 
 const APP_PORT = Number(process.env.E2E_PORT ?? 4173);
 const EMBED = `http://localhost:${APP_PORT + 1}/`;
@@ -73,10 +73,7 @@ test('a view of a page that replays a genome outside a run says where the genome
   const scene = view.getByRole('img', { name: /the character, simulated/ });
   await view.keyboard.press('Tab');
   await expect(scene).toBeFocused();
-  await expect(scene).toHaveAttribute('data-azimuth', /\d/);
-  const before = Number(await scene.getAttribute('data-azimuth'));
-  for (let i = 0; i < 10; i++) await view.keyboard.press('Shift+ArrowLeft');
-  await expect.poll(async () => Math.abs(Number(await scene.getAttribute('data-azimuth')) - before)).toBeGreaterThan(0.05);
+  await expectKeyboardOrbit(view, scene);
   expect(errors).toEqual([]);
   expect(viewErrors).toEqual([]);
 });

@@ -13,7 +13,7 @@ import { createRng } from '../../src/core/random.ts';
 import { DEFAULT_SETTINGS, cloneSettings } from '../../src/core/settings.ts';
 import { characterShape } from '../../src/sim/sensors.ts';
 import { EMBED_FALLBACK } from '../../src/ui/embed.ts';
-import { collectErrors, withoutWebGL } from './helpers.ts';
+import { collectErrors, withoutWebGL, expectKeyboardOrbit } from './helpers.ts';
 
 const APP_PORT = Number(process.env.E2E_PORT ?? 4173);
 const EMBED = `http://localhost:${APP_PORT + 1}/`;
@@ -280,10 +280,7 @@ test.describe('the embeddable player', () => {
     await page.keyboard.press('Tab');
     await expect(scene).toBeFocused();
     await expect(page.getByRole('img', { name: "the monoped's evolved gait" })).toHaveAccessibleDescription(/arrow keys/);
-    await expect(scene).toHaveAttribute('data-azimuth', /\d/);
-    const before = Number(await scene.getAttribute('data-azimuth'));
-    for (let i = 0; i < 4; i++) await page.keyboard.press('Shift+ArrowLeft');
-    await expect.poll(async () => Math.abs(Number(await scene.getAttribute('data-azimuth')) - before), { message: 'the camera orbits' }).toBeGreaterThan(0.05);
+    await expectKeyboardOrbit(page, scene, 4);
     expect(await currentTime(p), 'the episode stays paused').toBe(0);
     expect(errors).toEqual([]);
   });
