@@ -6,10 +6,9 @@
 import { addVrButton } from '../render/vr.ts';
 import { newViewSource } from '../core/view-message.ts';
 import { broadcastBest } from './broadcast.ts';
-import { embedSnippet } from './embed.ts';
 import { NetworkView, replayFrame } from './network-view.ts';
 import type { Replay } from './replay.ts';
-import { copyText } from './share.ts';
+import type { ShareBox } from './share-box.ts';
 import type { AppState } from './state.ts';
 import type { Store } from './store.ts';
 import type { Viewer } from './viewer.ts';
@@ -18,7 +17,7 @@ import { byId } from './dom.ts';
 
 const hasBest = (s: AppState): boolean => Boolean(s.best && s.bestSettings && Number.isFinite(s.best.fitness));
 
-export function installViews(store: Store<AppState>, replay: Replay, viewer: Viewer): void {
+export function installViews(store: Store<AppState>, replay: Replay, viewer: Viewer, shareBox: ShareBox): void {
   const panel = byId('network-panel', HTMLElement);
   const toggle = byId('network-toggle', HTMLButtonElement);
   const network = new NetworkView();
@@ -37,19 +36,9 @@ export function installViews(store: Store<AppState>, replay: Replay, viewer: Vie
   });
 
   const embed = byId('embed', HTMLButtonElement);
-  const shareBox = byId('share-box', HTMLElement);
-  const shareUrl = byId('share-url', HTMLInputElement);
   embed.addEventListener('click', async () => {
-    const { best, bestSettings } = store.get();
-    if (!best || !bestSettings) return;
-    const snippet = embedSnippet(document.baseURI, bestSettings, best.genome);
-    // One line in the box (an input drops line breaks); the clipboard gets both lines.
-    shareUrl.value = snippet.replace(/\n/g, ' ');
-    shareUrl.setAttribute('aria-label', 'embed code');
-    shareBox.hidden = false;
-    const copied = await copyText(snippet);
-    store.set({ notice: copied ? 'Embed code copied: paste it into any page to show this genome.' : 'Copy the embed code below into any page.' });
-    if (!copied) shareUrl.select();
+    const copied = await shareBox.offer('embed');
+    if (copied !== undefined) store.set({ notice: copied ? 'Embed code copied: paste it into any page to show this genome.' : 'Copy the embed code below into any page.' });
   });
   store.subscribe((s) => (embed.disabled = !hasBest(s)));
   embed.disabled = !hasBest(store.get());

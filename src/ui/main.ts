@@ -26,8 +26,9 @@ import { Replay } from './replay.ts';
 import { DEMO_GAITS, loadDemoGait } from './demo-gaits.ts';
 import { genomeFileText, readRunFile, type LoadedRun } from './run-files.ts';
 import { SavedRuns, type SavedEntry } from './saved-runs.ts';
+import { ShareBox } from './share-box.ts';
 import { EvolutionSession } from './session.ts';
-import { copyText, modelNotice, readLink, shareLink } from './share.ts';
+import { modelNotice, readLink } from './share.ts';
 import { initialState, replacedRunNote, type AppState } from './state.ts';
 import { createStore, type Store } from './store.ts';
 import { Viewer, type FrameInfo } from './viewer.ts';
@@ -47,8 +48,6 @@ const buttons = {
   demo: byId('demo', HTMLSelectElement),
 };
 const savedLine = byId('saved', HTMLElement);
-const shareBox = byId('share-box', HTMLElement);
-const shareUrl = byId('share-url', HTMLInputElement);
 
 /** Says why the page cannot run, in the message box and in place of the status line's “Loading MuJoCo…”, and stops it. */
 function cannotStart(store: Store<AppState>, err: unknown): never {
@@ -288,18 +287,12 @@ async function main(): Promise<void> {
   });
   buttons.share.addEventListener('click', () => void share());
   const share = async (): Promise<void> => {
-    const { best, bestSettings } = store.get();
-    if (!best || !bestSettings) return;
-    const link = shareLink(location.href, bestSettings, best.genome);
-    shareUrl.value = link;
-    shareUrl.setAttribute('aria-label', 'share link');
-    shareBox.hidden = false;
-    const copied = await copyText(link);
-    store.set({ notice: copied ? 'Link copied: it replays this genome exactly.' : 'Copy the link below: it replays this genome exactly.' });
-    if (!copied) shareUrl.select();
+    const copied = await shareBox.offer('link');
+    if (copied !== undefined) store.set({ notice: copied ? 'Link copied: it replays this genome exactly.' : 'Copy the link below: it replays this genome exactly.' });
   };
   installKeys({ toggle: () => session.toggle(), reset: () => session.reset() });
-  installViews(store, replay, viewer);
+  const shareBox = new ShareBox(store, byId('share-box', HTMLElement), byId('share-url', HTMLInputElement));
+  installViews(store, replay, viewer, shareBox);
 
   for (const gait of DEMO_GAITS) buttons.demo.add(new Option(gait.label, gait.id));
   const playDemo = async (id: string): Promise<void> => {

@@ -74,3 +74,28 @@ test('a missing shipped gait is reported, and the app stays usable', async ({ pa
   await expect(page.getByRole('alert')).toContainText('Could not fetch the evolved monoped (HTTP 404)');
   await expect(page.getByRole('button', { name: 'Start', exact: true })).toBeEnabled();
 });
+
+test('the share box follows the genome shown: its link or embed code is never an earlier gait’s', async ({ page, context }) => {
+  await context.grantPermissions(['clipboard-read', 'clipboard-write']);
+  await openApp(page);
+  const box = page.locator('#share-url');
+  await page.getByRole('button', { name: 'Share' }).click();
+  const monoped = await box.inputValue();
+  expect(monoped).toMatch(/#genome=/);
+  await page.locator('#demo').selectOption('biped');
+  await expect(page.locator('body')).toHaveAttribute('data-character', 'biped');
+  // The box now holds the biped's link, as Share would give it.
+  await expect(box).not.toHaveValue(monoped);
+  const followed = await box.inputValue();
+  await page.getByRole('button', { name: 'Share' }).click();
+  await expect(box).toHaveValue(followed);
+
+  await page.getByRole('button', { name: 'Embed' }).click();
+  await expect(box).toHaveValue(/^<script type="module"/);
+  const bipedEmbed = await box.inputValue();
+  await page.locator('#demo').selectOption('quadruped');
+  await expect(page.locator('body')).toHaveAttribute('data-character', 'quadruped');
+  await expect(box).toHaveValue(/^<script type="module"/); // still embed code, of the quadruped now
+  await expect(box).not.toHaveValue(bipedEmbed);
+  await expect(box).toHaveAttribute('aria-label', 'embed code');
+});
