@@ -32,11 +32,13 @@ import { checkedRun, parseRunFile, stringifyRunFile, toRunFile } from '../evalua
 // path typed after `npm run evogait --` means the folder it was typed in, as for any command.
 if (process.env.INIT_CWD && ['evogait', 'evolve'].includes(process.env.npm_lifecycle_event ?? '')) process.chdir(process.env.INIT_CWD);
 
-// Output piped into a reader that stops early (`| head`): the reader has what it wanted; stop quietly.
+// Output piped into a reader that stops early (`| head`): the reader has what it wanted. The
+// command goes on without that stream, to its end: an evolution's product is its run file, a
+// replay's the files it was asked for, not the lines on the screen.
 for (const stream of [process.stdout, process.stderr]) {
   stream.on('error', (err: NodeJS.ErrnoException) => {
-    if (err.code === 'EPIPE') process.exit(0);
-    throw err;
+    if (err.code !== 'EPIPE' && err.code !== 'ERR_STREAM_DESTROYED') throw err; // (the second: a write that followed it)
+    stream.write = (() => true) as typeof stream.write;
   });
 }
 
@@ -120,8 +122,9 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   const progress = progressReporter(settings.evolution.maxGenerations, !opts.quiet);
   const abort = new AbortController();
   // Ctrl-C, or a terminate signal (a job stopped, `kill`): the run stops as it can, writes its file and tells the views.
-  process.once('SIGINT', () => abort.abort());
-  process.once('SIGTERM', () => abort.abort());
+  // `on`, not `once`: a second Ctrl-C while the run winds down must not find the signal's default (death, no file).
+  process.on('SIGINT', () => abort.abort());
+  process.on('SIGTERM', () => abort.abort());
   try {
     const spec = getCharacter(settings.character);
     // Competing starts report their generations but write no file: there is no run yet to resume.

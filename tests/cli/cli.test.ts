@@ -1,4 +1,4 @@
-import { spawnSync } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -229,11 +229,50 @@ describe('evogait CLI', () => {
     expect(existsSync(join(root, 'motion.json'))).toBe(false);
   });
 
-  it('piped into a reader that stops early, stops quietly', () => {
-    const r = spawnSync('bash', ['-c', `"${process.execPath}" --import tsx src/cli/main.ts replay public/genomes/monoped-forward.json | head -1`], { cwd: root, encoding: 'utf8', timeout: 120_000 });
+  it('piped into a reader that stops early, goes on quietly to its end: the files asked for are written', () => {
+    const motion = join(dir, 'piped-motion.json');
+    const r = spawnSync('bash', ['-c', `"${process.execPath}" --import tsx src/cli/main.ts replay public/genomes/monoped-forward.json --trajectory ${motion} | head -1; exit \${PIPESTATUS[0]}`], { cwd: root, encoding: 'utf8', timeout: 120_000 });
     expect(r.stdout).toMatch(/^monoped · forward/);
     expect(r.stderr).toBe(''); // no "Unhandled 'error' event … EPIPE"
+    expect(r.status).toBe(0);
+    expect(existsSync(motion)).toBe(true);
+    // An evolution whose progress reader has gone evolves to the end, and its file says so.
+    const piped = join(dir, 'piped.json');
+    const run = spawnSync('bash', ['-c', `"${process.execPath}" --import tsx src/cli/main.ts evolve --character monoped --starts 1 --population 4 --generations 6 --seconds 0.5 --workers 0 --out ${piped} 2>&1 | head -1; exit \${PIPESTATUS[0]}`], { cwd: root, encoding: 'utf8', timeout: 120_000 });
+    expect(run.status, run.stderr).toBe(0);
+    const file = JSON.parse(readFileSync(piped, 'utf8')) as { history: unknown[]; stopReasons: { reason: string }[] };
+    expect(file.history).toHaveLength(7);
+    expect(file.stopReasons.map((x) => x.reason)).toEqual(['maxGenerations']);
   });
+
+  it('through npm run, Ctrl-C pressed twice still stops the run as it can and writes its file', async () => {
+    const out = join(dir, 'interrupted.json');
+    // Its own process group, as a terminal's foreground job: Ctrl-C signals every process in it (npm, the shell, node).
+    const cli = spawn('npm', ['run', '-s', '--prefix', root, 'evolve', '--', '--character', 'monoped', '--no-preset', '--generations', '500', '--stall-window', '500', '--population', '32', '--seconds', '5', '--workers', '0', '--out', out], { cwd: root, detached: true, stdio: ['ignore', 'pipe', 'pipe'] });
+    let output = '';
+    cli.stdout.on('data', (d: Buffer) => (output += String(d)));
+    cli.stderr.on('data', (d: Buffer) => (output += String(d)));
+    // Once its output closes: node, the last of the group, has ended.
+    const closed = new Promise<void>((resolve) => cli.on('close', () => resolve()));
+    try {
+      await new Promise<void>((resolve) => cli.stderr.on('data', (d: Buffer) => /gen 1\//.test(String(d)) && resolve()));
+      process.kill(-cli.pid!, 'SIGINT');
+      // Pressed again while the generation in flight (32 episodes, about a second) is finished.
+      await new Promise((resolve) => setTimeout(resolve, 50));
+      process.kill(-cli.pid!, 'SIGINT');
+      await closed;
+      // (npm itself ends by the signal, as a shell reports Ctrl-C: status 130.)
+      expect(output).toMatch(/stopped: stopped by the user/);
+      const run = JSON.parse(readFileSync(out, 'utf8')) as { stopReasons: { reason: string }[] };
+      expect(run.stopReasons.map((r) => r.reason)).toEqual(['aborted']);
+    } finally {
+      try {
+        process.kill(-cli.pid!, 'SIGKILL');
+      } catch {
+        // gone already
+      }
+    }
+  }, 120_000);
 
   it("the analysis scripts refuse a source they cannot read, on stderr, exiting 2", () => {
     const script = (...args: string[]) => spawnSync(process.execPath, ['--import', 'tsx', 'scripts/assess.ts', ...args], { cwd: root, encoding: 'utf8', timeout: 120_000 });
