@@ -33,8 +33,23 @@ export function outputProblem(flag: string, path: string, replace: boolean, exis
   } catch {
     return `${flag} ${path}: cannot write in ${folder}`;
   }
+  // The folder may still refuse the file (a name too long, /proc, a read-only mount): make the
+  // temporary file `writeReplacing` will write, and take it away, so that it is said now.
+  const temporary = temporaryOf(path);
+  if (!statOf(temporary)) {
+    try {
+      writeFileSync(temporary, '', { flag: 'wx' });
+      rmSync(temporary);
+    } catch (err) {
+      const e = err as NodeJS.ErrnoException;
+      return `${flag} ${path}: cannot write a file there: ${e.code ?? ''}${e.code ? ': ' : ''}${e.message.replace(/^\w+: /, '').replace(/, \w+ '.*'$/, '')}`;
+    }
+  }
   return undefined;
 }
+
+/** The file `writeReplacing` writes before its rename. */
+const temporaryOf = (path: string): string => `${path}.tmp`;
 
 /** Whether two paths name one file: the same path, or (both existing) the same inode. */
 export function sameFile(a: string, b: string): boolean {
@@ -49,7 +64,7 @@ export function sameFile(a: string, b: string): boolean {
  * of the new one.
  */
 export function writeReplacing(path: string, data: string | Uint8Array): void {
-  const temporary = `${path}.tmp`;
+  const temporary = temporaryOf(path);
   try {
     writeFileSync(temporary, data);
     renameSync(temporary, path);

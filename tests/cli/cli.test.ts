@@ -157,6 +157,9 @@ describe('evogait CLI', () => {
       [join(dir, 'no-such-folder', 'run.json'), /^error: --out .*run\.json: there is no folder .*no-such-folder\n$/],
       [dir, /^error: --out .* is a folder; give a file name\n$/],
       ['/dev/null', /^error: --out \/dev\/null is not a regular file; give a file name\n$/],
+      // A name the file system refuses, and a folder that takes no files: found before the run, not at its first save.
+      [join(dir, `${'a'.repeat(250)}.json`), /^error: --out .*\.json: cannot write a file there: ENAMETOOLONG/],
+      ['/proc/evogait-run.json', /^error: --out \/proc\/evogait-run\.json: cannot write a file there: /],
     ];
     for (const [path, reason] of cases) {
       const r = evogait('evolve', ...tiny, '--out', path, '--overwrite');
