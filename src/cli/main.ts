@@ -116,6 +116,8 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     }
     console.log(`serving the run to views at ${server.url}`);
   }
+  const refused = EvolutionRun.refusal(settings, getCharacter(settings.character), resumed);
+  if (refused) fail(refused);
   const evaluator = opts.workers === 0
     ? new InlineEvaluator(await loadMujoco(), nodeCharacterSource)
     : new NodeWorkerPool({ workers: opts.workers as number, deadlineMs: opts.deadline as number });

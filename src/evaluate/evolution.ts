@@ -193,6 +193,13 @@ export function initialPopulation(settings: Settings, shape: NetworkShape, confi
   return Array.from({ length: config.populationSize }, () => centerCrossingGenome(shape, rng, { targetPeriod: settings.controller.cpgPeriod, tie, accept }));
 }
 
+/** For `EvolutionRun.refusal`, whose runs evaluate nothing. */
+const NO_EVALUATOR: Evaluator = {
+  workers: 0,
+  evaluate: () => Promise.reject(new Error('a run made only to be checked evaluates nothing')),
+  close: () => Promise.resolve(),
+};
+
 /**
  * A run, one generation at a time, so a page can pause, step and resume it; `evolve` drives
  * one to its end. The state is plain data (`state`, `history`, `best`, `stats`).
@@ -281,6 +288,21 @@ export class EvolutionRun {
       run.history.push({ generation: 0, best: run.state.bestFitness, mean: meanOf(results), sigma: run.state.stepSize });
     });
     return run;
+  }
+
+  /**
+   * Why these settings make no run of `spec` (a mirror the CPG size cannot take, a weight with
+   * nothing to score), or, given `saved`, why that run cannot go on; undefined where it can. The
+   * checks of the constructor and of `resume`, for a caller to say before any worker starts.
+   */
+  static refusal(settings: Settings, spec: CharacterSpec, saved?: SavedRun): string | undefined {
+    try {
+      if (saved) EvolutionRun.resume(saved, spec, NO_EVALUATOR);
+      else new EvolutionRun(settings, spec, NO_EVALUATOR);
+      return undefined;
+    } catch (err) {
+      return err instanceof Error ? err.message : String(err);
+    }
   }
 
   /**

@@ -132,6 +132,18 @@ describe('evogait CLI', () => {
     for (const [args, message] of said) expect(evogait(...args), args.join(' ')).toEqual({ code: 2, out: '', err: message });
     // A pasted link's stray space or line break is no part of it.
     expect(evogait('replay', ` ${run.best.url}\n`).out).toBe(evogait('replay', run.best.url).out);
+    // Settings that cannot go together are refused as a bad value is, before any worker starts.
+    const conflicts: [string[], string][] = [
+      [['--character', 'biped', '--mirror', 'swap', '--neurons', '3'], 'error: the swap mirror needs 0 or 4 CPG neurons'],
+      [['--character', 'monoped', '--mirror', 'antiphase'], 'error: a mirrored controller needs a left and a right'],
+      [['--character', 'monoped', '--symmetry', '1'], 'error: the symmetry weight scores left–right pairs of joints'],
+    ];
+    for (const [args, start] of conflicts) {
+      const r = evogait('evolve', ...args, '--out', join(dir, 'conflict.json'));
+      expect(r, args.join(' ')).toMatchObject({ code: 2, out: '' });
+      expect(r.err.startsWith(start), r.err).toBe(true);
+      expect(existsSync(join(dir, 'conflict.json'))).toBe(false);
+    }
     const flag = evogait('evolve', '--eta', '-3', '--out', join(dir, 'x.json'));
     expect(flag.code).toBe(2);
     expect(flag.err).toMatch(/eta must be a number from 0 to 10; got -3/);
@@ -217,7 +229,7 @@ describe('evogait CLI', () => {
     expect(JSON.parse(readFileSync(misfit, 'utf8'))).toEqual(saved);
     // The file of the first test ended at generation 2, while its 3 starts competed until 50.
     const midStarts = evogait('evolve', '--resume', out, '--generations', '4', '--workers', '1', '--quiet');
-    expect(midStarts.code).not.toBe(0);
+    expect(midStarts.code).toBe(2); // refused before any work, as any input is
     expect(midStarts.err).toMatch(/while its 3 independent starts still competed/);
     expect(JSON.parse(readFileSync(out, 'utf8')).history).toHaveLength(3); // the file is kept as it was
   });
