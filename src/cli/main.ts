@@ -19,7 +19,7 @@ import { InlineEvaluator } from '../evaluate/inline.ts';
 import { MAX_WORKERS } from '../evaluate/types.ts';
 import { nodeCharacterSource, readModelXml } from '../characters/model-xml-node.ts';
 import { loadMujoco } from '../../wasm/mujoco.ts';
-import { progressReporter } from './progress.ts';
+import { progressReporter, runPlan } from './progress.ts';
 import { ViewServer, generationMessage, startsMessage, untilStopped } from './serve.ts';
 import { formatTerms, readGenomeSource, replay, replayMismatch, writeTrajectory } from './replay.ts';
 import { exportMotion } from './export.ts';
@@ -121,7 +121,7 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   const evaluator = opts.workers === 0
     ? new InlineEvaluator(await loadMujoco(), nodeCharacterSource)
     : new NodeWorkerPool({ workers: opts.workers as number, deadlineMs: opts.deadline as number });
-  const progress = progressReporter(settings.evolution.maxGenerations, !opts.quiet);
+  const progress = progressReporter(runPlan(settings), !opts.quiet);
   const abort = new AbortController();
   // Ctrl-C, or a terminate signal (a job stopped, `kill`): the run stops as it can, writes its file and tells the views.
   // `on`, not `once`: a second Ctrl-C while the run winds down must not find the signal's default (death, no file).

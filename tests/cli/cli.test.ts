@@ -19,7 +19,7 @@ describe('evogait CLI', () => {
   it('evolves and writes a run file', () => {
     const r = evogait('evolve', '--character', 'monoped', '--population', '8', '--generations', '2', '--seconds', '1', '--workers', '1', '--seed', '5', '--out', out);
     expect(r.err).toMatch(/gen 2\/2 best/);
-    expect(r.err).toMatch(/start 3 · gen 2\/2 best/); // the monoped's preset begins with 3 starts
+    expect(r.err).toMatch(/start 3\/3 · gen 2\/2 best/); // the monoped's preset begins with 3 starts
     expect(r.code, r.err).toBe(0);
     const run = JSON.parse(readFileSync(out, 'utf8'));
     expect(run.format).toBe('evogait-run');
