@@ -2,9 +2,10 @@
  * Where a command will write, checked before it does any work: a run of hours must not be lost
  * at its end to a missing folder, and a file the user keeps must not be replaced unasked. Files
  * are replaced by a rename (`writeReplacing`), which would put a regular file in the place of a
- * device such as /dev/null, so only regular files are written.
+ * device such as /dev/null, so only regular files are written; through a symbolic link, the file
+ * it points to is replaced.
  */
-import { accessSync, constants, renameSync, rmSync, statSync, writeFileSync, type Stats } from 'node:fs';
+import { accessSync, constants, realpathSync, renameSync, rmSync, statSync, writeFileSync, type Stats } from 'node:fs';
 import { dirname, resolve } from 'node:path';
 
 function statOf(path: string): Stats | undefined {
@@ -24,7 +25,7 @@ export function outputProblem(flag: string, path: string, replace: boolean, exis
   if (stat?.isDirectory()) return `${flag} ${path} is a folder; give a file name`;
   if (stat && !stat.isFile()) return `${flag} ${path} is not a regular file; give a file name`;
   if (stat && !replace) return `${flag} ${path} exists; ${exists}`;
-  const folder = dirname(resolve(path));
+  const folder = dirname(resolve(fileOf(path)));
   const parent = statOf(folder);
   if (!parent) return `${flag} ${path}: there is no folder ${folder}`;
   if (!parent.isDirectory()) return `${flag} ${path}: ${folder} is not a folder`;
@@ -48,8 +49,17 @@ export function outputProblem(flag: string, path: string, replace: boolean, exis
   return undefined;
 }
 
-/** The file `writeReplacing` writes before its rename. */
-const temporaryOf = (path: string): string => `${path}.tmp`;
+/** The file `writeReplacing` writes before its rename, beside the file a link points to. */
+const temporaryOf = (path: string): string => `${fileOf(path)}.tmp`;
+
+/** The file that `path` names: a symbolic link's target (a rename over the link would put a file in its place), else `path`. */
+function fileOf(path: string): string {
+  try {
+    return realpathSync(path);
+  } catch {
+    return path; // not there yet
+  }
+}
 
 /** Whether two paths name one file: the same path, or (both existing) the same inode. */
 export function sameFile(a: string, b: string): boolean {
@@ -67,7 +77,7 @@ export function writeReplacing(path: string, data: string | Uint8Array): void {
   const temporary = temporaryOf(path);
   try {
     writeFileSync(temporary, data);
-    renameSync(temporary, path);
+    renameSync(temporary, fileOf(path));
   } catch (err) {
     rmSync(temporary, { force: true });
     throw err;
