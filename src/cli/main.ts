@@ -166,7 +166,8 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
       const pick = v.candidates[v.chosen];
       console.log(`validation: ${v.candidates.length} series leaders on ${v.trials} held-out starts; kept the leader of generation ${pick.generation} (${pick.validation.toFixed(4)})`);
     }
-    console.log(`best: travelled ${result.best.terms.distance.toFixed(2)} m, ${result.best.terms.fell ? 'fell' : 'did not fall'}, ${result.best.terms.steps} steps`);
+    // A run none of whose evaluations succeeded has a first genome but no score for it.
+    console.log(Number.isFinite(result.best.fitness) ? `best: travelled ${result.best.terms.distance.toFixed(2)} m, ${result.best.terms.fell ? 'fell' : 'did not fall'}, ${result.best.terms.steps} steps` : 'best: none, no evaluation succeeded');
     console.log(`wrote ${out}`);
     const failed = result.stopReasons.find((r) => r.reason === 'allFailed');
     if (failed) {
@@ -248,6 +249,7 @@ async function replayCommand(source: string, opts: { trajectory?: string; export
   if (changed) console.warn(`warning: ${changed}`);
   const mismatch = replayMismatch(replayed.result.terms, input.value.recorded);
   if (mismatch) console.warn(`warning: ${mismatch}`);
+  if (input.value.unscored) console.warn(`note: the run in ${source} scored no genome (every evaluation failed): this is its first, replayed with nothing to compare`);
   if (opts.trajectory && replayed.trajectory) {
     writeTrajectory(opts.trajectory, replayed.trajectory);
     console.log(`wrote ${opts.trajectory} (${replayed.trajectory.qpos.length} steps)`);

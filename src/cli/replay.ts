@@ -26,9 +26,10 @@ export interface Trajectory {
 /**
  * A run file path, a URL with a `#genome=` fragment, or the fragment itself, with the
  * fingerprint of the model it was made on where it records one. From a run file also the
- * terms of its best's nominal episode as the run recorded them.
+ * terms of its best's nominal episode as the run recorded them, or `unscored` where the run
+ * scored no genome.
  */
-export function readGenomeSource(source: string): Result<{ settings: Settings; genome: Float32Array; model?: string; recorded?: FitnessTerms }> {
+export function readGenomeSource(source: string): Result<{ settings: Settings; genome: Float32Array; model?: string; recorded?: FitnessTerms; unscored?: true }> {
   const hash = source.indexOf('#');
   if (hash >= 0 || source.startsWith('genome=')) {
     return decodeGenomeFragment(hash >= 0 ? source.slice(hash) : source, characterIds);
@@ -44,7 +45,9 @@ export function readGenomeSource(source: string): Result<{ settings: Settings; g
   const run = parseRunFile(text, characterIds);
   if (!run.ok) return { ok: false, error: `${source}: ${run.error}` };
   const { settings, best, model } = run.value;
-  return { ok: true, value: { settings, genome: Float32Array.from(best.genome), ...(model ? { model } : {}), recorded: best.terms } };
+  // A run whose every evaluation failed keeps its first genome as the best, with empty terms: no record to compare.
+  const record = Number.isFinite(best.fitness) ? { recorded: best.terms } : { unscored: true as const };
+  return { ok: true, value: { settings, genome: Float32Array.from(best.genome), ...(model ? { model } : {}), ...record } };
 }
 
 /**

@@ -260,6 +260,19 @@ describe('evogait CLI', () => {
     expect(file.stopReasons.map((x) => x.reason)).toEqual(['maxGenerations']);
   });
 
+  it('a run whose every evaluation failed exits 1 and claims no best; its replay says there is no record to compare', () => {
+    const failed = join(dir, 'all-failed.json');
+    // A deadline of 1 ms: every batch is abandoned, every evaluation fails.
+    const r = evogait('evolve', '--character', 'monoped', '--starts', '1', '--population', '4', '--generations', '3', '--seconds', '0.5', '--workers', '1', '--deadline', '1', '--out', failed);
+    expect(r.code).toBe(1);
+    expect(r.err).toMatch(/error: the run stopped: every evaluation of generation 0 failed/);
+    expect(r.out).toMatch(/^best: none, no evaluation succeeded$/m);
+    expect(r.out).not.toMatch(/travelled/);
+    const replayed = evogait('replay', failed);
+    expect(replayed.code).toBe(0);
+    expect(replayed.err).toBe(`note: the run in ${failed} scored no genome (every evaluation failed): this is its first, replayed with nothing to compare\n`);
+  });
+
   it('through npm run, Ctrl-C pressed twice still stops the run as it can and writes its file', async () => {
     const out = join(dir, 'interrupted.json');
     // Its own process group, as a terminal's foreground job: Ctrl-C signals every process in it (npm, the shell, node).
