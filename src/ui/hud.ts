@@ -58,6 +58,10 @@ export class Hud {
   private readonly gait = byId('gait');
   private readonly bestCells: HTMLTableCellElement[] = [];
   private readonly liveCells: HTMLTableCellElement[] = [];
+  /** The fitness the strategy ranks by, where it is not the nominal episode's (disturbed trials count); hidden otherwise. */
+  private readonly trialsRow = document.createElement('tr');
+  private readonly trialsLabel = document.createElement('td');
+  private readonly trialsCell = document.createElement('td');
   private lastLiveMs = -Infinity;
   /** The finished episode the check line describes; a sentinel until the first render. */
   private shownFinish: unknown = {};
@@ -77,6 +81,11 @@ export class Hud {
       this.bestCells.push(best);
       this.liveCells.push(live);
     }
+    const none = document.createElement('td');
+    none.textContent = '–'; // the replay plays the nominal episode only
+    this.trialsRow.append(this.trialsLabel, this.trialsCell, none);
+    this.trialsRow.hidden = true;
+    this.bestCells[0].parentElement!.after(this.trialsRow);
   }
 
   render(s: AppState, previous: AppState | undefined): void {
@@ -94,14 +103,24 @@ export class Hud {
       this.progressLabel.textContent = `${s.progress.label}: ${s.progress.done}/${s.progress.total}`;
     }
 
-    if (s.best !== previous?.best) {
+    if (s.best !== previous?.best || s.bestSettings !== previous?.bestSettings) {
       const best = s.best;
       this.bestHeading.textContent = s.bestSource === 'link' ? 'link' : 'best';
-      ROWS.forEach((row, i) => (this.bestCells[i].textContent = best ? row.value(best.terms, best.fitness) : '–'));
+      // The terms are the nominal episode's, and so is the replay: its Z too. With disturbed
+      // trials the strategy ranks by their mean (or worst), which then has a row of its own.
+      const nominal = best && s.bestSettings ? score(best.terms, s.bestSettings.fitness) : best?.fitness;
+      ROWS.forEach((row, i) => (this.bestCells[i].textContent = best ? row.value(best.terms, nominal!) : '–'));
+      const ranked = best !== undefined && s.bestSettings !== undefined && !Object.is(best.fitness, nominal);
+      this.trialsRow.hidden = !ranked;
+      if (ranked) {
+        this.trialsLabel.textContent = `Z, ${s.bestSettings!.evolution.trialScore === 'worst' ? 'worst' : 'mean'} of the trials`;
+        this.trialsCell.textContent = num(best.fitness, 6);
+        this.trialsCell.title = String(best.fitness);
+      }
       if (best) {
         this.table.dataset.bestFitness = String(best.fitness);
         this.table.dataset.bestTerms = termsJson(best.terms);
-        this.bestCells[0].title = String(best.fitness);
+        this.bestCells[0].title = String(nominal);
       } else {
         delete this.table.dataset.bestFitness;
         delete this.table.dataset.bestTerms;

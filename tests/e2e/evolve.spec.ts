@@ -179,6 +179,8 @@ test('s_max re-scores the population at once; η applies from the next generatio
   const after = JSON.parse((await terms(page).getAttribute('data-best-terms'))!) as { sumZ: number; steps: number; fell: boolean };
   const fitness = Number(await terms(page).getAttribute('data-best-fitness'));
   expect(fitness).toBe(Math.min(after.steps, 1) * after.sumZ * (after.fell ? 0.5 : 1)); // equation (5) with s_max = 1, fall cost 0.5
+  await expect(terms(page).locator('tr', { hasText: 'fitness Z' }).locator('td').nth(1)).toHaveAttribute('title', String(fitness));
+  await expect(terms(page).locator('tr', { hasText: 'of the trials' })).toBeHidden(); // one trial: the nominal episode is the evaluation
 
   await typeSetting(page, 'eta', '0.5');
   await expect(page.locator('#notice')).toContainText('takes effect from the next generation');
@@ -187,6 +189,21 @@ test('s_max re-scores the population at once; η applies from the next generatio
   await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
   await expect(page.locator('#notice')).toContainText('Re-evaluated the population under the new η (energy weight)');
   expect(errors).toEqual([]);
+});
+
+test("with disturbed trials the best's Z is its nominal episode's, as the replay's, and the trials' mean has a row of its own", async ({ page }) => {
+  await openApp(page, './?population=4&seconds=1&trials=3&trials-from=0');
+  await page.getByRole('button', { name: 'Step' }).click();
+  await expect(page.locator('#status')).toHaveAttribute('data-phase', 'paused');
+  const best = JSON.parse((await terms(page).getAttribute('data-best-terms'))!) as { sumZ: number; steps: number; fell: boolean };
+  const nominal = Math.min(best.steps, 20) * best.sumZ * (best.fell ? 0.5 : 1); // equation (5), s_max 20
+  const mean = Number(await terms(page).getAttribute('data-best-fitness'));
+  expect(mean, 'the disturbed starts score otherwise than the nominal one').not.toBe(nominal);
+  const row = (label: string) => terms(page).locator('tr', { hasText: label }).locator('td');
+  await expect(row('fitness Z').nth(1)).toHaveAttribute('title', String(nominal));
+  await expect(row('Z, mean of the trials').nth(1)).toHaveAttribute('title', String(mean));
+  await expect(row('Z, mean of the trials').nth(2)).toHaveText('–'); // the replay plays the nominal episode only
+  await expect(page.locator('#check')).toHaveText(/ended: Z = .*its evaluation's, bit for bit$/, { timeout: 30_000 });
 });
 
 test('a worker that cannot load MuJoCo: the run stops and says why', async ({ page }) => {
