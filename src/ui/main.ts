@@ -226,7 +226,16 @@ async function main(): Promise<void> {
     }
   };
 
-  offer = await autosave.latest().catch(() => undefined);
+  /** Finds the run saved last (it changes as this page's runs are saved), for the button and its tooltip. */
+  const refreshOffer = async (): Promise<void> => {
+    offer = await autosave.latest().catch(() => undefined);
+    buttons.resumeSaved.title = offer ? `${offer.name}: ${offer.character} · ${offer.command} · generation ${offer.generation}, saved ${new Date(offer.savedAt).toLocaleString()}` : '';
+    renderResume(store.get());
+  };
+  const renderResume = (s: AppState): void => {
+    buttons.resumeSaved.hidden = !offer || s.phase === 'loading' || s.generation >= 0;
+  };
+  await refreshOffer();
   buttons.resumeSaved.addEventListener('click', () => void resumeOffer());
   const resumeOffer = async (): Promise<void> => {
     if (!offer || !storage) return;
@@ -236,14 +245,13 @@ async function main(): Promise<void> {
     if (!read.ok) store.set({ error: `The saved run “${entry.name}” cannot be resumed: ${read.error}` });
     else resumeRun(read.value, entry.id, entry.name);
   };
-  if (offer) {
-    const when = new Date(offer.savedAt).toLocaleString();
-    buttons.resumeSaved.title = `${offer.name}: ${offer.character} · ${offer.command} · generation ${offer.generation}, saved ${when}`;
-    store.set({ notice: `A run saved in this browser (${offer.character} · ${offer.command} · generation ${offer.generation}, ${when}) can be resumed.` });
-  }
+  if (offer) store.set({ notice: `A run saved in this browser (${offer.character} · ${offer.command} · generation ${offer.generation}, ${new Date(offer.savedAt).toLocaleString()}) can be resumed.` });
   store.subscribe((s, prev) => {
-    buttons.resumeSaved.hidden = !offer || s.phase === 'loading' || s.generation >= 0;
-    if (s.generation < 0 && prev.generation >= 0) autosave.clear();
+    renderResume(s);
+    if (s.generation < 0 && prev.generation >= 0) {
+      autosave.clear();
+      void refreshOffer(); // the run just left, if it was saved
+    }
     if (s.saved !== prev.saved) {
       savedLine.textContent = s.saved.note;
       savedLine.dataset.generation = String(s.saved.generation);

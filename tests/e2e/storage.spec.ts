@@ -244,3 +244,20 @@ test('a genome saved in the gallery replays after a reload; a deleted entry is g
   await expect(page.locator('#gallery-list > li')).toHaveCount(1); // the run itself stays
   expect(errors).toEqual([]);
 });
+
+test('“Resume saved run” offers the run saved last, also one this page left, not the one found at load', async ({ page }) => {
+  await openApp(page, APP);
+  const resume = page.getByRole('button', { name: 'Resume saved run', exact: true });
+  await expect(resume).toBeHidden(); // nothing saved yet
+  await step(page, 0);
+  await step(page, 1);
+  await waitSaved(page, 1);
+  // A shipped gait replaces the run (it is kept in the gallery): the run just left is the one to offer.
+  await page.locator('#demo').selectOption('biped');
+  await expect(page.locator('body')).toHaveAttribute('data-character', 'biped');
+  await expect(resume).toBeVisible();
+  await expect(resume).toHaveAttribute('title', /^monoped-forward-seed1: monoped · forward · generation 1, saved /);
+  await resume.click();
+  await expect(status(page)).toHaveAttribute('data-generation', '1');
+  await expect(page.locator('body')).toHaveAttribute('data-character', 'monoped');
+});
