@@ -25,6 +25,8 @@ export class FitnessChart {
         cursor: { drag: { x: false, y: false } },
         legend: { live: false },
         scales: { x: { time: false }, sigma: { auto: true } },
+        // For tests: the generations the x axis spans, once uPlot has set it (it does so after setData returns).
+        hooks: { setScale: [(u, key) => key === 'x' && (container.dataset.generations = `${u.scales.x.min}–${u.scales.x.max}`)] },
         axes: [
           { size: 28, font: '11px system-ui', ticks: { size: 4 }, incrs: [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000] },
           { size: 44, font: '11px system-ui', ticks: { size: 4 } },
@@ -49,6 +51,8 @@ export class FitnessChart {
     this.drawn = history;
     const finite = (v: number): number | null => (Number.isFinite(v) ? v : null);
     this.plot.setData([history.map((h) => h.generation), history.map((h) => finite(h.best)), history.map((h) => finite(h.mean)), history.map((h) => finite(h.sigma))]);
+    // With no data uPlot keeps the scales it had: an empty chart showed the last run's generations.
+    if (history.length === 0) for (const scale of ['x', 'y', 'sigma']) this.plot.setScale(scale, { min: 0, max: 1 });
     this.container.dataset.points = String(history.length);
   }
 

@@ -35,6 +35,7 @@ test('evolves the monoped; the share link replays the same terms, bit for bit, i
   expect(g).toBeGreaterThanOrEqual(3);
   await expect(page.locator('#status')).toContainText(`generation ${g}`);
   await expect(page.locator('#chart')).toHaveAttribute('data-points', String(g + 1)); // generation 0 … g
+  await expect(page.locator('#chart')).toHaveAttribute('data-generations', `0–${g}`);
   await expect(page.locator('#chart canvas')).toBeVisible();
 
   const fitness = (await terms(page).getAttribute('data-best-fitness'))!;
@@ -166,6 +167,7 @@ test('an out-of-range value is refused with its range; space pauses and resumes,
   await page.keyboard.press('Backspace');
   await expect(page.locator('#status')).toHaveAttribute('data-generation', '-1');
   await expect(page.locator('#chart')).toHaveAttribute('data-points', '0');
+  await expect(page.locator('#chart')).toHaveAttribute('data-generations', '0–1'); // not the run reset's axis
   expect(errors).toEqual([]);
 });
 
