@@ -155,7 +155,8 @@ export class Controls {
   /** Runs a change; on refusal shows why and puts the control back. */
   private apply(name: string, change: () => Result<string>): void {
     const result = change();
-    this.report(result);
+    // The settings' own refusals name them as the address does ("max-steps must be …"): here, as the panel does.
+    this.report(!result.ok && name && result.error.startsWith(`${name} `) ? { ok: false, error: `${labelOf(name)}${result.error.slice(name.length)}` } : result);
     if (!result.ok && name) {
       this.values[name] = this.read(this.store.get().settings, name, this.store.get().workers);
       this.bySetting.get(name)?.updateDisplay();

@@ -44,7 +44,7 @@ export const NOTICE_HOLD_MS = 8000;
 export function checkWorkers(value: unknown): Result<number> {
   const n = numberFromText(value);
   if (typeof n !== 'number' || !Number.isInteger(n) || n < 1 || n > MAX_WORKERS) {
-    return { ok: false, error: `workers must be an integer from 1 to ${MAX_WORKERS}; got ${quote(value)}` };
+    return { ok: false, error: `workers must be an integer from 1 to ${MAX_WORKERS}; got ${typeof n === 'number' && Number.isFinite(n) ? n : quote(value)}` };
   }
   return { ok: true, value: n };
 }

@@ -142,12 +142,14 @@ test('an out-of-range value is refused with its range; space pauses and resumes,
   // Each is refused with its range, and the box shows the value kept; among them what lil-gui
   // alone would take as 12 (`12abc`), put back silently (`abc`), or clamp to the slider's end (3).
   const refused: [name: string, typed: string, says: string[], kept?: string][] = [
-    ['population', '20000', ['population must be an integer from 0 to 10000; got 20000'], '6'],
-    ['max-steps', '0', ['max-steps must be an integer from 1 to 1000; got 0']],
-    ['population', '12abc', ['population must be an integer from 0 to 10000; got "12abc"'], '6'],
-    ['seconds', 'abc', ['seconds must be a number from', 'got "abc"'], '1'],
-    ['fall-factor', '3', ['fall-factor must be a number from 0 to 1; got 3'], '0.5'],
-    ['workers', '0x2', ['workers must be an integer from 1 to 64; got "0x2"']],
+    // Named as the panel names them, not by the address's names.
+    ['population', '20000', ['population μ must be an integer from 0 to 10000; got 20000'], '6'],
+    ['max-steps', '0', ['s_max (step cap) must be an integer from 1 to 1000; got 0']],
+    ['population', '12abc', ['population μ must be an integer from 0 to 10000; got "12abc"'], '6'],
+    ['seconds', 'abc', ['episode length (s) must be a number from', 'got "abc"'], '1'],
+    ['fall-factor', '3', ['fall cost (× score) must be a number from 0 to 1; got 3'], '0.5'],
+    ['workers', '0x2', ['workers (Web Workers) must be an integer from 1 to 64; got "0x2"']],
+    ['workers', '99', ['workers (Web Workers) must be an integer from 1 to 64; got 99']],
   ];
   for (const [name, typed, says, kept] of refused) {
     await typeSetting(page, name, typed);

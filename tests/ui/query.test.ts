@@ -13,7 +13,7 @@ describe('settings from the address', () => {
       'seconds must be a number from 0.5 to 120; got 0',
       'eta must be a number from 0 to 10; got "abc"',
       'neurons must be one of 0, 2, 3, 4; got "5"',
-      'workers must be an integer from 1 to 64; got "1000"',
+      'workers must be an integer from 1 to 64; got 1000',
       "unknown setting 'population2' in the address",
     ]);
   });
