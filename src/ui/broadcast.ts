@@ -43,7 +43,8 @@ export function broadcastBest(store: Store<AppState>, source: string): () => voi
   const unsubscribe = store.subscribe((s, prev) => {
     if (prev.generation >= 0 && s.generation < 0 && !bestMessage(s)) end('the run was reset in the app');
     // Every generation, so the views count them too, even when the best stays the same.
-    else if (s.best !== prev.best || s.bestSettings !== prev.bestSettings || s.generation !== prev.generation) post(s);
+    // And when a genome shown outside a run is named, which comes after the genome itself.
+    else if (s.best !== prev.best || s.bestSettings !== prev.bestSettings || s.generation !== prev.generation || (s.bestSource === 'link' && s.sharedFrom !== prev.sharedFrom)) post(s);
   });
   const gone = (): void => end('the app page was closed or reloaded', true);
   window.addEventListener('pagehide', gone);

@@ -69,6 +69,9 @@ test('a view of a page that replays a genome outside a run says where the genome
   await expect(view.locator('body')).toHaveAttribute('data-best-fitness', fitness);
   await expect(view.locator('#status')).toHaveText('Replaying the genome of the evolved monoped');
   await expect(view.locator('#status')).toHaveAttribute('data-generation', '-1');
+  // Another genome opened while the view is open is named too (it was "the link").
+  await page.locator('#demo').selectOption('biped');
+  await expect(view.locator('#status')).toHaveText('Replaying the genome of the evolved biped');
   // Its scene takes the focus from Tab and orbits by keyboard, as the app's does.
   const scene = view.getByRole('img', { name: /the character, simulated/ });
   await view.keyboard.press('Tab');
