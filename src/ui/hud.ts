@@ -210,6 +210,6 @@ function statusText(s: AppState): string {
     case 'pausing':
       return `Pausing after this generation · generation ${s.generation}${rate}`;
     case 'paused':
-      return `Paused · generation ${s.generation}${rate}${workers}`;
+      return `Paused · generation ${s.generation}${workers}`; // no rate: nothing is evaluated
   }
 }

@@ -34,6 +34,7 @@ test('evolves the monoped; the share link replays the same terms, bit for bit, i
   const g = await generation(page);
   expect(g).toBeGreaterThanOrEqual(3);
   await expect(page.locator('#status')).toContainText(`generation ${g}`);
+  await expect(page.locator('#status')).not.toContainText('evaluations/s'); // paused, nothing is evaluated
   await expect(page.locator('#chart')).toHaveAttribute('data-points', String(g + 1)); // generation 0 … g
   await expect(page.locator('#chart')).toHaveAttribute('data-generations', `0–${g}`);
   await expect(page.locator('#chart canvas')).toBeVisible();
