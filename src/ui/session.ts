@@ -203,7 +203,12 @@ export class EvolutionSession {
       next = p.value;
     }
     this.store.set({ settings: next });
-    if (!this.run) return { ok: true, value: note };
+    if (!this.run) {
+      // A genome shown outside a run plays as it was evaluated: an episode setting waits for a run.
+      const { bestSource, sharedFrom } = this.store.get();
+      const waits = bestSource === 'link' && EPISODE_SETTING_NAMES.includes(name) ? `${labelOf(name)} applies to the run you evolve (Start, or Evolve from here); the replay keeps the settings ${sharedFrom} was evaluated with.` : '';
+      return { ok: true, value: `${note}${waits}` };
+    }
     if (name === 'neurons') {
       const before = this.store.get();
       this.reset();

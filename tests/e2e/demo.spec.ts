@@ -8,7 +8,7 @@ import { modelFingerprintOf } from '../../src/characters/registry.ts';
 import { score, type FitnessTerms } from '../../src/core/fitness.ts';
 import { encodeGenomeFragment } from '../../src/core/genome-url.ts';
 import { validateSettings, type Settings } from '../../src/core/settings.ts';
-import { collectErrors, openApp } from './helpers.ts';
+import { collectErrors, openApp, typeSetting } from './helpers.ts';
 
 test.use({ viewport: { width: 800, height: 500 } });
 
@@ -98,4 +98,12 @@ test('the share box follows the genome shown: its link or embed code is never an
   await expect(box).toHaveValue(/^<script type="module"/); // still embed code, of the quadruped now
   await expect(box).not.toHaveValue(bipedEmbed);
   await expect(box).toHaveAttribute('aria-label', 'embed code');
+});
+
+test('a fitness weight changed while a genome is replayed outside a run says it applies to the run evolved next', async ({ page }) => {
+  await openApp(page);
+  await expect(page.locator('#status')).toContainText('the evolved monoped');
+  await typeSetting(page, 'max-steps', '5');
+  await expect(page.locator('#notice')).toHaveText('s_max (step cap) applies to the run you evolve (Start, or Evolve from here); the replay keeps the settings the evolved monoped was evaluated with.');
+  await expect(page.locator('#error')).toBeEmpty();
 });
