@@ -122,6 +122,14 @@ async function main(): Promise<void> {
     cannotStart(store, err); // no WebGL: the page cannot show what it is for
   }
 
+  // In a narrow window the HUD column spans the top of the view: the character is framed below it.
+  const narrow = matchMedia('(max-width: 720px)');
+  const covering = ['hud', 'network-panel'].map((id) => byId(id, HTMLElement));
+  const measureCover = (): void => viewer.setCoveredTop(narrow.matches ? Math.max(0, ...covering.filter((el) => !el.hidden).map((el) => el.getBoundingClientRect().bottom)) : 0);
+  const coverObserver = new ResizeObserver(measureCover);
+  for (const el of covering) coverObserver.observe(el);
+  narrow.addEventListener('change', measureCover);
+
   const report = (r: Result<string>): void => {
     if (r.ok) store.set({ error: '', ...(r.value ? { notice: r.value } : {}) });
     else store.set({ error: r.error });

@@ -57,6 +57,8 @@ export class Viewer {
   private disposed = false;
   /** While set, the drawing buffer's size in pixels whatever the canvas's CSS size (video recording). */
   private fixedSize: { width: number; height: number; pixelRatio: number } | undefined;
+  /** CSS pixels at the canvas's top that the page covers (the HUD of a narrow window); the character is framed in the rest. */
+  private coveredTop = 0;
   /** Called right after each frame is drawn, while its pixels can still be copied (video recording). */
   readonly afterRender = new Set<() => void>();
 
@@ -80,6 +82,13 @@ export class Viewer {
     this.fixedSize = size && { ...size, pixelRatio };
     this.renderer.setPixelRatio(size ? 1 : pixelRatio);
     this.width = this.height = 0;
+  }
+
+  /** How far down the page covers the view (CSS pixels from its top): the camera centres the character below. */
+  setCoveredTop(px: number): void {
+    if (px === this.coveredTop) return;
+    this.coveredTop = px;
+    this.width = this.height = 0; // the projection is set anew on the next frame
   }
 
   /** Points the camera at the character again. */
@@ -204,5 +213,12 @@ export class Viewer {
     this.height = h;
     this.renderer.setSize(w, h, false);
     scene.setAspect(w / Math.max(h, 1));
+    // The view the whole canvas would show, scaled by k into the part not covered (centred across
+    // it, the sides widened): the canvas is then a larger window on that view. A recording (a
+    // fixed size) is the whole frame.
+    const top = this.fixedSize ? 0 : Math.min(this.coveredTop, 0.8 * h);
+    const k = (h - top) / h;
+    if (top > 0) scene.camera.setViewOffset(w, h, -((1 - k) * w) / 2 / k, -top / k, w / k, h / k);
+    else scene.camera.clearViewOffset();
   }
 }
