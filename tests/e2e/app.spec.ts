@@ -88,18 +88,7 @@ test('on a phone the character is framed in the view below the HUD, not behind i
   // Warm (character-coloured) pixels above and below the HUD's foot, the HUD made see-through (its size kept).
   await page.locator('#left').evaluate((el) => (el.style.visibility = 'hidden'));
   await page.evaluate(() => new Promise((done) => requestAnimationFrame(() => requestAnimationFrame(done))));
-  const png = (await page.screenshot()).toString('base64');
-  const { above, below } = await page.evaluate(async ({ base64, y }) => {
-    const img = new Image();
-    img.src = `data:image/png;base64,${base64}`;
-    await img.decode();
-    const ctx = new OffscreenCanvas(img.width, img.height).getContext('2d')!;
-    ctx.drawImage(img, 0, 0);
-    const px = ctx.getImageData(0, 0, img.width, img.height).data;
-    const count = { above: 0, below: 0 };
-    for (let i = 0; i < px.length; i += 4) if (px[i] - px[i + 2] > 50) count[Math.floor(i / 4 / img.width) * (img.height / 844) < y ? 'above' : 'below']++;
-    return count;
-  }, { base64: png, y: hudBottom });
+  const { warmAbove: above, warmBelow: below } = await canvasStats(page, hudBottom);
   expect(below, 'the character is drawn in sight').toBeGreaterThan(500);
   expect(above / (above + below), 'and not behind the HUD').toBeLessThan(0.05);
 });

@@ -16,12 +16,17 @@ export interface CanvasStats {
   colours: number;
   /** Share of pixels with a warm (character-coloured) hue: the floor and sky are grey-blue. */
   warmShare: number;
+  /** Warm pixels above and below `splitY` (CSS pixels from the top), where it was given. */
+  warmAbove: number;
+  warmBelow: number;
 }
 
 /** Screenshots the canvas as composited and decodes the PNG in the page (no Node image library). */
-export async function canvasStats(page: Page): Promise<CanvasStats> {
-  const png = await page.locator('#view').screenshot();
-  return page.evaluate(async (base64) => {
+export async function canvasStats(page: Page, splitY = Infinity): Promise<CanvasStats> {
+  const view = page.locator('#view');
+  const cssHeight = await view.evaluate((el) => el.getBoundingClientRect().height);
+  const png = await view.screenshot();
+  return page.evaluate(async ({ base64, splitY, cssHeight }) => {
     const img = new Image();
     img.src = `data:image/png;base64,${base64}`;
     await img.decode();
@@ -30,12 +35,17 @@ export async function canvasStats(page: Page): Promise<CanvasStats> {
     const px = ctx.getImageData(0, 0, img.width, img.height).data;
     const colours = new Set<number>();
     let warm = 0;
+    let warmAbove = 0;
+    const splitRow = (splitY * img.height) / cssHeight;
     for (let i = 0; i < px.length; i += 4) {
       colours.add((px[i] << 16) | (px[i + 1] << 8) | px[i + 2]);
-      if (px[i] - px[i + 2] > 50) warm++;
+      if (px[i] - px[i + 2] > 50) {
+        warm++;
+        if (Math.floor(i / 4 / img.width) < splitRow) warmAbove++;
+      }
     }
-    return { colours: colours.size, warmShare: warm / (px.length / 4) };
-  }, png.toString('base64'));
+    return { colours: colours.size, warmShare: warm / (px.length / 4), warmAbove, warmBelow: warm - warmAbove };
+  }, { base64: png.toString('base64'), splitY, cssHeight });
 }
 
 /** How long a fresh page may take to compile MuJoCo's 9 MB of WebAssembly: 3–10 s on 2 cores that also draw in software, more when loaded. */
