@@ -23,7 +23,7 @@ import type { Store } from './store.ts';
 import { actOnChoice } from './dom.ts';
 import { labelOf } from './setting-labels.ts';
 
-/** Windows this narrow start with the panel closed (index.html lays the page out to match). */
+/** Windows this narrow have the panel closed (index.html lays the page out to match); it may be opened. */
 const NARROW = '(max-width: 720px)';
 
 interface SettingControl {
@@ -68,7 +68,10 @@ export class Controls {
     // lil-gui would inject its styles as a <style> element, which the Content-Security-Policy
     // refuses (no 'unsafe-inline'); page.css imports them as a file instead.
     this.gui = new GUI({ container, title: 'settings', width: 270, injectStyles: false });
-    if (matchMedia(NARROW).matches) this.gui.close();
+    // And close as the window becomes narrow (a phone turned, a window resized): open, it covers the HUD's buttons.
+    const narrow = matchMedia(NARROW);
+    if (narrow.matches) this.gui.close();
+    narrow.addEventListener('change', () => narrow.matches && this.gui.close());
     const s = store.get().settings;
 
     const who = this.gui.addFolder('character and command');

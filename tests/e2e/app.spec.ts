@@ -92,3 +92,13 @@ test('on a phone the character is framed in the view below the HUD, not behind i
   expect(below, 'the character is drawn in sight').toBeGreaterThan(500);
   expect(above / (above + below), 'and not behind the HUD').toBeLessThan(0.05);
 });
+
+test('the settings panel closes as the window becomes narrow, so it does not cover the HUD’s buttons', async ({ page }) => {
+  await openApp(page);
+  const panel = page.locator('.lil-gui.lil-root');
+  await expect(panel).not.toHaveClass(/lil-closed/);
+  await page.setViewportSize({ width: 390, height: 844 });
+  await expect(panel).toHaveClass(/lil-closed/);
+  await expect(page.getByRole('button', { name: 'Start', exact: true })).toBeVisible();
+  await page.getByRole('button', { name: 'Start', exact: true }).click({ trial: true }); // nothing over it
+});
