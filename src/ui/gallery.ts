@@ -25,6 +25,8 @@ export interface GalleryActions {
   currentGenome(): Result<{ text: string; name: string }>;
   /** Shows an error ('' clears it) or, when it is fine, a notice. */
   report(result: Result<string>): void;
+  /** Whether the page has a run under way (running or paused), which an import must not replace. */
+  hasRun(): boolean;
 }
 
 
@@ -102,7 +104,8 @@ export class Gallery {
 
   /**
    * Imports run files: each is read and checked, and only one that passes is stored. The last
-   * one imported is replayed. A refused file is named with the reason.
+   * one imported is replayed, unless the page has a run under way (a pick in the list replaces a
+   * run; an import only adds). A refused file is named with the reason.
    */
   async importFiles(files: readonly File[]): Promise<void> {
     const refused: string[] = [];
@@ -128,8 +131,10 @@ export class Gallery {
     // Once per import, not per file: a browser that asks its user asks once.
     if (stored) void requestPersistence();
     await this.refresh();
-    if (last) await this.actions.replay(last.run, `the run file “${last.name}”`);
+    const kept = last && stored && this.actions.hasRun();
+    if (last && !kept) await this.actions.replay(last.run, `the run file “${last.name}”`);
     if (refused.length) this.actions.report({ ok: false, error: refused.join('\n') });
+    else if (kept) this.actions.report({ ok: true, value: `Imported “${last!.name}” into Saved runs: Replay it there (the run in the page goes on).` });
     else if (last && !this.storage) this.actions.report({ ok: true, value: `Replaying “${last.name}”; it was not kept: ${this.unavailable}` });
   }
 

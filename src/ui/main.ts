@@ -186,6 +186,7 @@ async function main(): Promise<void> {
       return { ok: true, value: { text: genomeFileText(s, best, bestSource === 'run' ? history : []), name } };
     },
     report,
+    hasRun: () => store.get().generation >= 0,
   });
   // Leaving would lose a generation that is not in storage yet (or at all): ask first.
   window.addEventListener('beforeunload', (e) => {

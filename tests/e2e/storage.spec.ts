@@ -261,3 +261,14 @@ test('“Resume saved run” offers the run saved last, also one this page left,
   await expect(status(page)).toHaveAttribute('data-generation', '1');
   await expect(page.locator('body')).toHaveAttribute('data-character', 'monoped');
 });
+
+test('a run file imported while a run is under way is added to the gallery; the run is not stopped for it', async ({ page }) => {
+  await openApp(page, APP);
+  await step(page, 0);
+  await page.getByRole('button', { name: 'Saved runs', exact: true }).click();
+  await page.locator('#gallery-import').setInputFiles({ name: 'run-monoped.json', mimeType: 'application/json', buffer: Buffer.from(fixtureText) });
+  await expect(page.locator('#notice')).toHaveText('Imported “run-monoped” into Saved runs: Replay it there (the run in the page goes on).');
+  await expect(status(page)).toHaveAttribute('data-generation', '0');
+  await expect(status(page)).toHaveAttribute('data-phase', 'paused');
+  await expect(page.locator('#gallery-list > li[data-origin="import"]')).toHaveCount(1);
+});
