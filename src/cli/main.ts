@@ -107,6 +107,8 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
   } catch (err) {
     fail(err instanceof Error ? err.message : String(err));
   }
+  const refused = EvolutionRun.refusal(settings, getCharacter(settings.character), resumed);
+  if (refused) fail(refused);
   let server: ViewServer | undefined;
   if (opts.serve !== undefined) {
     try {
@@ -116,8 +118,6 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     }
     console.log(`serving the run to views at ${server.url}`);
   }
-  const refused = EvolutionRun.refusal(settings, getCharacter(settings.character), resumed);
-  if (refused) fail(refused);
   const evaluator = opts.workers === 0
     ? new InlineEvaluator(await loadMujoco(), nodeCharacterSource)
     : new NodeWorkerPool({ workers: opts.workers as number, deadlineMs: opts.deadline as number });
