@@ -5,7 +5,7 @@
  * device such as /dev/null, so only regular files are written; through a symbolic link, the file
  * it points to is replaced.
  */
-import { accessSync, constants, realpathSync, renameSync, rmSync, statSync, writeFileSync, type Stats } from 'node:fs';
+import { accessSync, constants, lstatSync, readlinkSync, realpathSync, renameSync, rmSync, statSync, writeFileSync, type Stats } from 'node:fs';
 import { dirname, resolve } from 'node:path';
 
 function statOf(path: string): Stats | undefined {
@@ -37,7 +37,9 @@ export function outputProblem(flag: string, path: string, replace: boolean, exis
   // The folder may still refuse the file (a name too long, /proc, a read-only mount): make the
   // temporary file `writeReplacing` will write, and take it away, so that it is said now.
   const temporary = temporaryOf(path);
-  if (!statOf(temporary)) {
+  const leftover = statOf(temporary);
+  if (leftover && !leftover.isFile()) return `${flag} ${path}: ${temporary}, where it is written first, is not a regular file; remove it or give another file`;
+  if (!leftover) {
     try {
       writeFileSync(temporary, '', { flag: 'wx' });
       rmSync(temporary);
@@ -52,12 +54,20 @@ export function outputProblem(flag: string, path: string, replace: boolean, exis
 /** The file `writeReplacing` writes before its rename, beside the file a link points to. */
 const temporaryOf = (path: string): string => `${fileOf(path)}.tmp`;
 
-/** The file that `path` names: a symbolic link's target (a rename over the link would put a file in its place), else `path`. */
+/**
+ * The file that `path` names: a symbolic link's target, there or not yet (a rename over the
+ * link would put a file in its place), else `path`.
+ */
 function fileOf(path: string): string {
+  try {
+    if (!lstatSync(path).isSymbolicLink()) return path;
+  } catch {
+    return path; // not there yet
+  }
   try {
     return realpathSync(path);
   } catch {
-    return path; // not there yet
+    return resolve(dirname(path), readlinkSync(path)); // a link to a file not made yet
   }
 }
 
