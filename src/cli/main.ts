@@ -70,6 +70,9 @@ const port = (name: string) => (value: string) => {
   return n;
 };
 
+/** A stop signal this long after the first (ms) stops an evolution at once, not after its generation. */
+const FORCE_STOP_AFTER_MS = 2000;
+
 /** Motion export's frame rates: at most one frame a physics step is kept, whatever is asked. */
 const FPS_RANGE = 'a number from 1 to 1000';
 
@@ -123,10 +126,21 @@ evolveCommand.action(async (opts: Record<string, unknown>, cmd: Command) => {
     : new NodeWorkerPool({ workers: opts.workers as number, deadlineMs: opts.deadline as number });
   const progress = progressReporter(runPlan(settings), !opts.quiet);
   const abort = new AbortController();
-  // Ctrl-C, or a terminate signal (a job stopped, `kill`): the run stops as it can, writes its file and tells the views.
-  // `on`, not `once`: a second Ctrl-C while the run winds down must not find the signal's default (death, no file).
-  process.on('SIGINT', () => abort.abort());
-  process.on('SIGTERM', () => abort.abort());
+  // Ctrl-C, or a terminate signal (a job stopped, `kill`): the run stops after the generation in
+  // flight, writes its file and tells the views. The same signal again within a few seconds is the
+  // same request (`npm run` passes a Ctrl-C on beside the terminal's own); one later stops at once.
+  let stopAsked = 0;
+  const onStopSignal = (): void => {
+    if (stopAsked === 0) {
+      stopAsked = Date.now();
+      abort.abort();
+    } else if (Date.now() - stopAsked > FORCE_STOP_AFTER_MS) {
+      process.stderr.write(`stopped at once, the generation in flight lost: ${out} holds the generations before it, if it was written\n`);
+      process.exit(130);
+    }
+  };
+  process.on('SIGINT', onStopSignal);
+  process.on('SIGTERM', onStopSignal);
   try {
     const spec = getCharacter(settings.character);
     // Competing starts report their generations but write no file: there is no run yet to resume.

@@ -15,14 +15,16 @@ export interface RunPlan {
 
 export function runPlan({ evolution }: Pick<Settings, 'evolution'>): RunPlan {
   const { starts, startsGenerations, maxGenerations } = evolution;
-  return { starts: Math.max(1, starts), until: starts > 1 ? Math.min(startsGenerations, maxGenerations) : maxGenerations, max: maxGenerations };
+  // A single start is its own generation 0, then the run from there.
+  return { starts: Math.max(1, starts), until: starts > 1 ? Math.min(startsGenerations, maxGenerations) : 0, max: maxGenerations };
 }
 
 /** How many of the plan's generations are done once `p` is, and how many there are in all. */
 export function generationsDone(plan: RunPlan, p: Pick<Progress, 'generation' | 'start'>): { done: number; total: number } {
   const perStart = plan.until + 1;
   const total = plan.starts * perStart + (plan.max - plan.until);
-  const done = p.start !== undefined ? p.start * perStart + p.generation + 1 : plan.starts * perStart + (p.generation - plan.until);
+  // (Starts that ended early, at an abort or a cap, count as whole: the count never goes back.)
+  const done = p.start !== undefined ? p.start * perStart + p.generation + 1 : plan.starts * perStart + Math.max(0, p.generation - plan.until);
   return { done, total };
 }
 

@@ -1,5 +1,5 @@
 import { spawn, spawnSync } from 'node:child_process';
-import { existsSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
@@ -171,14 +171,15 @@ describe('evogait CLI', () => {
       ['/dev/null', /^error: --out \/dev\/null is not a regular file; give a file name\n$/],
       // A name the file system refuses, and a folder that takes no files: found before the run, not at its first save.
       [join(dir, `${'a'.repeat(250)}.json`), /^error: --out .*\.json: cannot write a file there: ENAMETOOLONG/],
-      ['/proc/evogait-run.json', /^error: --out \/proc\/evogait-run\.json: cannot write a file there: /],
+      // (As root /proc passes the access check and refuses the file; otherwise the check refuses it.)
+      ['/proc/evogait-run.json', /^error: --out \/proc\/evogait-run\.json: cannot write (a file there: |in \/proc)/],
     ];
     for (const [path, reason] of cases) {
       const r = evogait('evolve', ...tiny, '--out', path, '--overwrite');
       expect(r.code, path).toBe(2);
       expect(r.err).toMatch(reason);
     }
-    expect(existsSync(`${dir}.tmp`)).toBe(false);
+    expect(readdirSync(dir).filter((f) => f.endsWith('.tmp')), 'no temporary file is left by a refusal').toEqual([]);
     // replay's outputs: never the file it replays, and a folder that is there.
     const self = evogait('replay', out, '--trajectory', out);
     expect(self).toMatchObject({ code: 2, err: `error: --trajectory ${out} is the file being replayed; give another file\n` });
@@ -260,6 +261,26 @@ describe('evogait CLI', () => {
     expect(file.stopReasons.map((x) => x.reason)).toEqual(['maxGenerations']);
   });
 
+  it('a stop signal a few seconds after the first stops at once, the generations finished kept', async () => {
+    const out = join(dir, 'forced.json');
+    // Generations of several seconds: 800 episodes of 10 s, none ended early by a fall (800 k steps).
+    const cli = spawn(process.execPath, ['bin/evogait.js', 'evolve', '--character', 'monoped', '--no-preset', '--generations', '50', '--population', '800', '--seconds', '10', '--fall-grace', '10', '--workers', '1', '--out', out], { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
+    let err = '';
+    cli.stderr.on('data', (d: Buffer) => (err += String(d)));
+    const exited = new Promise<number | null>((resolve) => cli.on('close', resolve));
+    try {
+      await Promise.race([new Promise<void>((resolve) => cli.stderr.on('data', () => /gen 0\//.test(err) && resolve())), exited.then(() => expect.fail(`ended before its first generation: ${err}`))]);
+      cli.kill('SIGINT');
+      await new Promise((resolve) => setTimeout(resolve, 2200));
+      cli.kill('SIGINT');
+      expect(await exited).toBe(130);
+      expect(err).toMatch(/stopped at once, the generation in flight lost: .*forced\.json holds the generations before it/);
+      expect(JSON.parse(readFileSync(out, 'utf8')).history).toHaveLength(1); // generation 0
+    } finally {
+      cli.kill('SIGKILL');
+    }
+  }, 120_000);
+
   it('a run whose every evaluation failed exits 1 and claims no best; its replay says there is no record to compare', () => {
     const failed = join(dir, 'all-failed.json');
     // A deadline of 1 ms: every batch is abandoned, every evaluation fails.
@@ -276,7 +297,7 @@ describe('evogait CLI', () => {
   it('through npm run, Ctrl-C pressed twice still stops the run as it can and writes its file', async () => {
     const out = join(dir, 'interrupted.json');
     // Its own process group, as a terminal's foreground job: Ctrl-C signals every process in it (npm, the shell, node).
-    const cli = spawn('npm', ['run', '-s', '--prefix', root, 'evolve', '--', '--character', 'monoped', '--no-preset', '--generations', '500', '--stall-window', '500', '--population', '32', '--seconds', '5', '--workers', '0', '--out', out], { cwd: root, detached: true, stdio: ['ignore', 'pipe', 'pipe'] });
+    const cli = spawn('npm', ['run', '-s', '--prefix', root, 'evolve', '--', '--character', 'monoped', '--no-preset', '--generations', '500', '--stall-window', '500', '--population', '32', '--seconds', '5', '--workers', '1', '--out', out], { cwd: root, detached: true, stdio: ['ignore', 'pipe', 'pipe'] });
     let output = '';
     cli.stdout.on('data', (d: Buffer) => (output += String(d)));
     cli.stderr.on('data', (d: Buffer) => (output += String(d)));
@@ -285,7 +306,8 @@ describe('evogait CLI', () => {
     try {
       await new Promise<void>((resolve) => cli.stderr.on('data', (d: Buffer) => /gen 1\//.test(String(d)) && resolve()));
       process.kill(-cli.pid!, 'SIGINT');
-      // Pressed again while the generation in flight (32 episodes, about a second) is finished.
+      // Pressed again while the generation in flight (32 episodes, about a second) is finished; the
+      // main thread is free (a worker evaluates), so each signal is handled as it comes.
       await new Promise((resolve) => setTimeout(resolve, 50));
       process.kill(-cli.pid!, 'SIGINT');
       await closed;

@@ -10,6 +10,8 @@ describe('evolve progress', () => {
     expect(generationsDone(plan, { generation: 50, start: 2 })).toEqual({ done: 153, total: 1103 });
     expect(generationsDone(plan, { generation: 51 })).toEqual({ done: 154, total: 1103 });
     expect(generationsDone(plan, { generation: 1000 })).toEqual({ done: 1103, total: 1103 });
+    // The starts stopped early (an abort at generation 20 of the last): the kept run's first report does not count back.
+    expect(generationsDone(plan, { generation: 20 }).done).toBe(153);
     expect(whereText(plan, { generation: 5, start: 1 })).toBe('start 2/3 · gen 5/50');
     expect(whereText(plan, { generation: 60 })).toBe('gen 60/1000');
   });
