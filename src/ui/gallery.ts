@@ -109,7 +109,7 @@ export class Gallery {
    */
   async importFiles(files: readonly File[]): Promise<void> {
     const refused: string[] = [];
-    let last: { run: LoadedRun; name: string } | undefined;
+    let last: { run: LoadedRun; name: string; kept: boolean } | undefined;
     let stored = false;
     for (const file of files) {
       const read = await this.readFile(file);
@@ -118,24 +118,28 @@ export class Gallery {
         continue;
       }
       const name = file.name.replace(/\.json$/i, '');
+      let kept = false;
       if (this.storage) {
         try {
           await this.storage.put({ ...read.value.run.summary, id: crypto.randomUUID(), name, origin: 'import', savedAt: Date.now() }, read.value.text);
-          stored = true;
+          stored = kept = true;
         } catch (err) {
           refused.push(`“${file.name}” could not be stored in this browser: ${messageOf(err)}`);
         }
       }
-      last = { run: read.value.run, name };
+      last = { run: read.value.run, name, kept };
     }
     // Once per import, not per file: a browser that asks its user asks once.
     if (stored) void requestPersistence();
     await this.refresh();
-    const kept = last && stored && this.actions.hasRun();
-    if (last && !kept) await this.actions.replay(last.run, `the run file “${last.name}”`);
+    // A run under way is never replaced by an import, whether or not the file could be kept.
+    const runGoesOn = last !== undefined && this.actions.hasRun();
+    if (last && !runGoesOn) await this.actions.replay(last.run, `the run file “${last.name}”`);
+    const unkept = this.storage ? '' : `it was not kept: ${this.unavailable}`;
     if (refused.length) this.actions.report({ ok: false, error: refused.join('\n') });
-    else if (kept) this.actions.report({ ok: true, value: `Imported “${last!.name}” into Saved runs: Replay it there (the run in the page goes on).` });
-    else if (last && !this.storage) this.actions.report({ ok: true, value: `Replaying “${last.name}”; it was not kept: ${this.unavailable}` });
+    else if (runGoesOn && last!.kept) this.actions.report({ ok: true, value: `Imported “${last!.name}” into Saved runs: Replay it there (the run in the page goes on).` });
+    else if (runGoesOn) this.actions.report({ ok: false, error: `“${last!.name}” was not replayed, so that the run in the page goes on, and ${unkept}. Reset the run, then import it again to replay it.` });
+    else if (last && unkept) this.actions.report({ ok: true, value: `Replaying “${last.name}”; ${unkept}` });
   }
 
   private async readFile(file: File): Promise<Result<{ run: LoadedRun; text: string }>> {

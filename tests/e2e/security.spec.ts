@@ -141,9 +141,11 @@ test('nothing is refused by the policy while the app loads, evolves, replays and
   await expect(page.locator('#terms')).toHaveAttribute('data-replay-fitness', /./, { timeout: 30_000 });
   await page.getByRole('button', { name: 'Saved runs', exact: true }).click();
   await page.locator('#gallery-import').setInputFiles({ name: 'run-monoped.json', mimeType: 'application/json', buffer: Buffer.from(fixtureText) });
-  await expect(page.locator('#status')).toContainText('Replaying the genome of the run file');
-  await page.getByRole('button', { name: 'Saved runs', exact: true }).click();
+  // Kept beside the run under way, which goes on; replayed from the list.
+  await expect(page.locator('#notice')).toContainText('Imported “run-monoped” into Saved runs');
   await expect(page.locator('#gallery-list > li')).toHaveCount(2);
+  await page.locator('#gallery-list > li[data-origin="import"]').getByRole('button', { name: 'Replay', exact: true }).click();
+  await expect(page.locator('#status')).toContainText('Replaying the genome of “run-monoped”');
   expect(await violations(page)).toEqual([]);
   expect(errors).toEqual([]);
 });

@@ -120,6 +120,12 @@ test('asks before a reload would lose a run that could not be saved', async ({ p
   await step(page, 0);
   await expect(page.locator('#saved')).toContainText('Not saved');
   await expect(page.locator('#saved')).toHaveAttribute('data-failed', 'true');
+  // A run file imported now cannot be kept, and is not replayed over the run, which exists nowhere else.
+  await page.getByRole('button', { name: 'Saved runs', exact: true }).click();
+  await page.locator('#gallery-import').setInputFiles({ name: 'run-monoped.json', mimeType: 'application/json', buffer: Buffer.from(fixtureText) });
+  await expect(page.getByRole('alert')).toContainText('“run-monoped” was not replayed, so that the run in the page goes on, and it was not kept: browser storage is unavailable here');
+  await expect(status(page)).toHaveAttribute('data-generation', '0');
+  await page.getByRole('button', { name: 'Close', exact: true }).click();
 
   const dialogs: string[] = [];
   page.once('dialog', (d) => {
