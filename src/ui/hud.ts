@@ -7,6 +7,7 @@
  */
 import { footLabel } from '../core/character.ts';
 import { score, type FitnessTerms } from '../core/fitness.ts';
+import { evaluationSettingsAt } from '../evaluate/evolution.ts';
 import { gaitName } from '../sim/assess.ts';
 import type { Replay } from './replay.ts';
 import type { AppState } from './state.ts';
@@ -108,9 +109,11 @@ export class Hud {
       this.bestHeading.textContent = s.bestSource === 'link' ? 'link' : 'best';
       // The terms are the nominal episode's, and so is the replay: its Z too. With disturbed
       // trials the strategy ranks by their mean (or worst), which then has a row of its own.
-      const nominal = best && s.bestSettings ? score(best.terms, s.bestSettings.fitness) : best?.fitness;
+      // (A run that scored nothing has no Z at all, not the 0 of its empty terms.)
+      const nominal = best && s.bestSettings && Number.isFinite(best.fitness) ? score(best.terms, s.bestSettings.fitness) : best?.fitness;
       ROWS.forEach((row, i) => (this.bestCells[i].textContent = best ? row.value(best.terms, nominal!) : '–'));
-      const ranked = best !== undefined && s.bestSettings !== undefined && !Object.is(best.fitness, nominal);
+      const trials = s.bestSettings ? evaluationSettingsAt(s.bestSettings, Math.max(0, s.generation)).evolution.trials : 1;
+      const ranked = best !== undefined && trials > 1 && !Object.is(best.fitness, nominal);
       this.trialsRow.hidden = !ranked;
       if (ranked) {
         this.trialsLabel.textContent = `Z, ${s.bestSettings!.evolution.trialScore === 'worst' ? 'worst' : 'mean'} of the trials`;
