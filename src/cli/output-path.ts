@@ -25,7 +25,8 @@ export function outputProblem(flag: string, path: string, replace: boolean, exis
   if (stat?.isDirectory()) return `${flag} ${path} is a folder; give a file name`;
   if (stat && !stat.isFile()) return `${flag} ${path} is not a regular file; give a file name`;
   if (stat && !replace) return `${flag} ${path} exists; ${exists}`;
-  const folder = dirname(resolve(fileOf(path)));
+  const file = fileOf(path);
+  const folder = dirname(resolve(file));
   const parent = statOf(folder);
   if (!parent) return `${flag} ${path}: there is no folder ${folder}`;
   if (!parent.isDirectory()) return `${flag} ${path}: ${folder} is not a folder`;
@@ -36,7 +37,7 @@ export function outputProblem(flag: string, path: string, replace: boolean, exis
   }
   // The folder may still refuse the file (a name too long, /proc, a read-only mount): make the
   // temporary file `writeReplacing` will write, and take it away, so that it is said now.
-  const temporary = temporaryOf(path);
+  const temporary = temporaryOf(file);
   const leftover = statOf(temporary);
   if (leftover && !leftover.isFile()) return `${flag} ${path}: ${temporary}, where it is written first, is not a regular file; remove it or give another file`;
   if (!leftover) {
@@ -51,8 +52,8 @@ export function outputProblem(flag: string, path: string, replace: boolean, exis
   return undefined;
 }
 
-/** The file `writeReplacing` writes before its rename, beside the file a link points to. */
-const temporaryOf = (path: string): string => `${fileOf(path)}.tmp`;
+/** The file `writeReplacing` writes before its rename to `file` (`fileOf` the path given: beside the file a link points to). */
+const temporaryOf = (file: string): string => `${file}.tmp`;
 
 /**
  * The file that `path` names: a symbolic link's target, there or not yet (a rename over the
@@ -84,10 +85,11 @@ export function sameFile(a: string, b: string): boolean {
  * of the new one.
  */
 export function writeReplacing(path: string, data: string | Uint8Array): void {
-  const temporary = temporaryOf(path);
+  const file = fileOf(path);
+  const temporary = temporaryOf(file);
   try {
     writeFileSync(temporary, data);
-    renameSync(temporary, fileOf(path));
+    renameSync(temporary, file);
   } catch (err) {
     rmSync(temporary, { force: true });
     throw err;
