@@ -23,8 +23,8 @@ import type { Store } from './store.ts';
 import { actOnChoice } from './dom.ts';
 import { labelOf } from './setting-labels.ts';
 
-/** Windows this narrow have the panel closed (index.html lays the page out to match); it may be opened. */
-const NARROW = '(max-width: 720px)';
+/** Windows this narrow have the panel closed, and the HUD across the view's top (page.css lays the page out to match); the panel may be opened. */
+export const NARROW = '(max-width: 720px)';
 
 interface SettingControl {
   name: string;

@@ -132,14 +132,18 @@ export class Gallery {
     // Once per import, not per file: a browser that asks its user asks once.
     if (stored) void requestPersistence();
     await this.refresh();
+    if (!last) {
+      if (refused.length) this.actions.report({ ok: false, error: refused.join('\n') });
+      return;
+    }
     // A run under way is never replaced by an import, whether or not the file could be kept.
-    const runGoesOn = last !== undefined && this.actions.hasRun();
-    if (last && !runGoesOn) await this.actions.replay(last.run, `the run file “${last.name}”`);
+    const runGoesOn = this.actions.hasRun();
+    if (!runGoesOn) await this.actions.replay(last.run, `the run file “${last.name}”`);
     const unkept = this.storage ? '' : `it was not kept: ${this.unavailable}`;
     if (refused.length) this.actions.report({ ok: false, error: refused.join('\n') });
-    else if (runGoesOn && last!.kept) this.actions.report({ ok: true, value: `Imported “${last!.name}” into Saved runs: Replay it there (the run in the page goes on).` });
-    else if (runGoesOn) this.actions.report({ ok: false, error: `“${last!.name}” was not replayed, so that the run in the page goes on, and ${unkept}. Reset the run, then import it again to replay it.` });
-    else if (last && unkept) this.actions.report({ ok: true, value: `Replaying “${last.name}”; ${unkept}` });
+    else if (runGoesOn && last.kept) this.actions.report({ ok: true, value: `Imported “${last.name}” into Saved runs: Replay it there (the run in the page goes on).` });
+    else if (runGoesOn) this.actions.report({ ok: false, error: `“${last.name}” was not replayed, so that the run in the page goes on, and ${unkept}. Reset the run, then import it again to replay it.` });
+    else if (unkept) this.actions.report({ ok: true, value: `Replaying “${last.name}”; ${unkept}` });
   }
 
   private async readFile(file: File): Promise<Result<{ run: LoadedRun; text: string }>> {

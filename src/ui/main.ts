@@ -16,7 +16,7 @@ import { WebWorkerPool, defaultWorkerCount } from '../evaluate/web-pool.ts';
 import { controllerShape } from '../sim/sensors.ts';
 import { FitnessChart } from './chart.ts';
 import { Autosave } from './autosave.ts';
-import { Controls } from './controls.ts';
+import { Controls, NARROW } from './controls.ts';
 import { Gallery } from './gallery.ts';
 import { Hud } from './hud.ts';
 import { installKeys } from './keys.ts';
@@ -123,7 +123,7 @@ async function main(): Promise<void> {
   }
 
   // In a narrow window the HUD column spans the top of the view: the character is framed below it.
-  const narrow = matchMedia('(max-width: 720px)');
+  const narrow = matchMedia(NARROW);
   const covering = ['hud', 'network-panel'].map((id) => byId(id, HTMLElement));
   const measureCover = (): void => viewer.setCoveredTop(narrow.matches ? Math.max(0, ...covering.filter((el) => !el.hidden).map((el) => el.getBoundingClientRect().bottom)) : 0);
   const coverObserver = new ResizeObserver(measureCover);
